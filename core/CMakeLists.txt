@@ -1,0 +1,49 @@
+# core: every algorithm of fleetslam. No gRPC and no protobuf here (server/ and client/ translate).
+fleetslam_library(fleetslam_core
+  SOURCES
+    common/status.cc
+    common/identifier.cc
+    sensor/sensor_data.cc
+    sensor/rig.cc
+    sensor/message_validation.cc
+    mapping/probability_grid.cc
+    mapping/ray_insertion.cc
+    mapping/grid_raster.cc
+    io/map_image.cc
+    io/tum_trajectory.cc
+    odometry/dead_reckoning.cc
+    runtime/thread_pool.cc
+    engine/trajectory_builder.cc
+    engine/fleet_engine.cc
+    config/yaml_section.cc
+    config/server_config.cc
+  DEPS Eigen3::Eigen yaml-cpp PNG::PNG Threads::Threads)
+
+# Modules still being developed build only when named here (e.g. -DFLEETSLAM_STAGED_MODULES="optimization");
+# once reviewed they are added to the list below for good.
+set(FLEETSLAM_STAGED_MODULES "" CACHE STRING "core modules under development to build as well")
+foreach(module IN LISTS FLEETSLAM_STAGED_MODULES)
+  add_subdirectory(${module})
+endforeach()
+
+if(FLEETSLAM_BUILD_TESTS)
+  # Unit tests sit beside the code they test: <component>_test.cc.
+  fleetslam_test(fleetslam_core_test
+    SOURCES
+      common/status_test.cc
+      common/identifier_test.cc
+      transform/rigid2_test.cc
+      sensor/rig_test.cc
+      sensor/message_validation_test.cc
+      mapping/probability_grid_test.cc
+      mapping/ray_insertion_test.cc
+      mapping/grid_raster_test.cc
+      io/map_image_test.cc
+      io/tum_trajectory_test.cc
+      odometry/dead_reckoning_test.cc
+      runtime/thread_pool_test.cc
+      engine/trajectory_builder_test.cc
+      engine/fleet_engine_test.cc
+      config/server_config_test.cc
+    DEPS fleetslam_core)
+endif()

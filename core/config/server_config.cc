@@ -1,0 +1,108 @@
+#include "core/config/server_config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/config/yaml_section.h"
+
+namespace fleetslam {
+namespace {
+
+Status ReadServer(YamlSection s, ServerOptions* o) {
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("listen", &o->listen_address));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("ack_every", &o->ack_every, 1, 100000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_message_bytes", &o->max_message_bytes, 1024, 1024 * 1024 * 1024));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("grpc_threads", &o->grpc_threads, 2, 1024));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("shutdown_grace_s", &o->shutdown_grace_s, 0, 3600));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("processing_timeout_ms", &o->processing_timeout_ms, 1, 3600 * 1000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("subscriber_queue", &o->subscriber_queue, 1, 1000000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("log_level", &o->log_level));
+  static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error"};
+  if (kLevels.count(o->log_level) == 0) {
+    return InvalidArgument("server.log_level: \"" + o->log_level + "\" is not one of trace, debug, info, warn, error");
+  }
+  return s.CheckNoUnknownKeys();
+}
+
+Status ReadEngine(YamlSection s, EngineOptions* o) {
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("worker_threads", &o->worker_threads, 1, 256));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("queue_capacity_per_vehicle", &o->queue_capacity_per_vehicle, std::size_t{1},
+                                  std::size_t{1} << 24));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("enqueue_timeout_ms", &o->enqueue_timeout_ms, 0, 3600 * 1000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_batch_per_task", &o->max_batch_per_task, 1, 1 << 20));
+
+  auto limits = s.Child("limits");
+  FLEETSLAM_RETURN_IF_ERROR(limits.status());
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_detections_per_scan", &o->limits.max_detections_per_scan,
+                                        std::size_t{1}, std::size_t{1} << 20));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_points_per_cloud", &o->limits.max_points_per_cloud, std::size_t{1},
+                                        std::size_t{1} << 26));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("fov_tolerance_rad", &o->limits.fov_tolerance_rad, 0.0, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("range_tolerance_m", &o->limits.range_tolerance_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(limits->CheckNoUnknownKeys());
+
+  auto grid = s.Child("grid");
+  FLEETSLAM_RETURN_IF_ERROR(grid.status());
+  FLEETSLAM_RETURN_IF_ERROR(grid->Get("resolution_m", &o->grid.resolution_m, 0.01, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(grid->Get("tile_size_cells", &o->grid.tile_size_cells, 8, 4096));
+  FLEETSLAM_RETURN_IF_ERROR(grid->Get("min_log_odds", &o->grid.min_log_odds, -50.0f, 0.0f));
+  FLEETSLAM_RETURN_IF_ERROR(grid->Get("max_log_odds", &o->grid.max_log_odds, 0.0f, 50.0f));
+  FLEETSLAM_RETURN_IF_ERROR(grid->CheckNoUnknownKeys());
+
+  auto ins = s.Child("insertion");
+  FLEETSLAM_RETURN_IF_ERROR(ins.status());
+  FLEETSLAM_RETURN_IF_ERROR(ins->Get("p_hit", &o->insertion.p_hit, 0.5, 0.99));
+  FLEETSLAM_RETURN_IF_ERROR(ins->Get("p_free", &o->insertion.p_free, 0.01, 0.5));
+  FLEETSLAM_RETURN_IF_ERROR(ins->Get("min_range_sigma_m", &o->insertion.min_range_sigma_m, 0.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(ins->Get("max_free_ray_m", &o->insertion.max_free_ray_m, 0.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(ins->CheckNoUnknownKeys());
+
+  auto query = s.Child("map_query");
+  FLEETSLAM_RETURN_IF_ERROR(query.status());
+  FLEETSLAM_RETURN_IF_ERROR(query->Get("max_cells", &o->raster.max_cells, std::size_t{1}, std::size_t{1} << 32));
+  FLEETSLAM_RETURN_IF_ERROR(query->CheckNoUnknownKeys());
+
+  auto world = s.Child("world");
+  FLEETSLAM_RETURN_IF_ERROR(world.status());
+  auto origin = world->Child("geodetic_origin");
+  FLEETSLAM_RETURN_IF_ERROR(origin.status());
+  FLEETSLAM_RETURN_IF_ERROR(origin->Get("latitude_deg", &o->default_origin.latitude_deg, -90.0, 90.0));
+  FLEETSLAM_RETURN_IF_ERROR(origin->Get("longitude_deg", &o->default_origin.longitude_deg, -180.0, 180.0));
+  FLEETSLAM_RETURN_IF_ERROR(origin->Get("altitude_m", &o->default_origin.altitude_m, -1e4, 1e5));
+  FLEETSLAM_RETURN_IF_ERROR(origin->CheckNoUnknownKeys());
+  FLEETSLAM_RETURN_IF_ERROR(world->CheckNoUnknownKeys());
+  return s.CheckNoUnknownKeys();
+}
+
+}  // namespace
+
+StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  ServerConfig config;
+  YamlSection top(root, file, "");
+  FLEETSLAM_RETURN_IF_ERROR(top.CheckIsMap());
+  auto server = top.Child("server");
+  FLEETSLAM_RETURN_IF_ERROR(server.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadServer(*server, &config.server));
+  auto engine = top.Child("engine");
+  FLEETSLAM_RETURN_IF_ERROR(engine.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadEngine(*engine, &config.engine));
+  FLEETSLAM_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
+  if (config.engine.insertion.p_free >= 0.5) return InvalidArgument(file + ": engine.insertion.p_free must be < 0.5");
+  return config;
+}
+
+StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return NotFound("config file " + path + " cannot be read");
+  std::stringstream buffer;
+  buffer << f.rdbuf();
+  return ParseServerConfig(buffer.str(), path);
+}
+
+}  // namespace fleetslam

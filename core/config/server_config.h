@@ -1,0 +1,32 @@
+// The server's configuration (config/server.yaml): every key is documented in that file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/common/status.h"
+#include "core/engine/engine_options.h"
+
+namespace fleetslam {
+
+struct ServerOptions {
+  std::string listen_address = "127.0.0.1:50051";  // HOST:PORT; port 0 picks a free port
+  int ack_every = 32;                              // Ingest acknowledges at least every N messages
+  int max_message_bytes = 64 * 1024 * 1024;        // gRPC receive limit per message
+  int grpc_threads = 16;                           // upper bound on concurrently served RPCs
+  int shutdown_grace_s = 30;                       // how long SIGTERM waits for in-flight work
+  int processing_timeout_ms = 120000;              // how long a final ack / FinishTrajectory waits for processing
+  int subscriber_queue = 256;                      // updates buffered per subscriber before dropping the oldest
+  std::string log_level = "info";                  // trace, debug, info, warn, error
+};
+
+struct ServerConfig {
+  ServerOptions server;
+  EngineOptions engine;
+};
+
+// Parses YAML text; `file` names it in error messages. Unknown keys and out-of-range values are errors.
+StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std::string& file);
+StatusOr<ServerConfig> LoadServerConfig(const std::string& path);
+
+}  // namespace fleetslam

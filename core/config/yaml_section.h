@@ -1,0 +1,43 @@
+// Strict reading of one YAML mapping: typed values with range checks, and unknown keys reported as errors
+// with the file, key path and line. Used by every config loader so they all fail the same way.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <string>
+
+#include "core/common/status.h"
+
+namespace fleetslam {
+
+class YamlSection {
+ public:
+  // `node` must be a map or undefined/null (an absent section: every Get keeps its default).
+  YamlSection(YAML::Node node, std::string file, std::string path);
+
+  // Reads `key` into *value if present (absent keys keep the default already in *value).
+  Status Get(const std::string& key, double* value, double lo, double hi);
+  Status Get(const std::string& key, float* value, float lo, float hi);
+  Status Get(const std::string& key, int* value, int lo, int hi);
+  Status Get(const std::string& key, std::size_t* value, std::size_t lo, std::size_t hi);
+  Status Get(const std::string& key, std::string* value);
+  Status Get(const std::string& key, bool* value);
+  StatusOr<YamlSection> Child(const std::string& key);
+  // INVALID_ARGUMENT for the first key that no Get / Child asked for.
+  Status CheckNoUnknownKeys() const;
+  // OK if the node itself is a map (or absent).
+  Status CheckIsMap() const;
+
+ private:
+  std::string Where(const YAML::Node& n, const std::string& key) const;
+  template <typename T>
+  Status GetNumber(const std::string& key, T* value, T lo, T hi);
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string> known_;
+};
+
+}  // namespace fleetslam

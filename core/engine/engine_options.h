@@ -1,0 +1,32 @@
+// Options of the FleetEngine: the server's config file (config/server.yaml, section `engine`) fills them;
+// the defaults here are the documented defaults.
+#pragma once
+
+#include <cstddef>
+
+#include "core/mapping/grid_raster.h"
+#include "core/mapping/probability_grid.h"
+#include "core/mapping/ray_insertion.h"
+#include "core/sensor/message_validation.h"
+
+namespace fleetslam {
+
+struct GeodeticOrigin {
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double altitude_m = 0.0;
+};
+
+struct EngineOptions {
+  int worker_threads = 2;                         // vehicles processed in parallel
+  std::size_t queue_capacity_per_vehicle = 2048;  // accepted but unprocessed messages per vehicle
+  int enqueue_timeout_ms = 10000;                 // how long Accept waits for queue space
+  int max_batch_per_task = 64;                    // messages one worker task processes before yielding
+  MessageLimits limits;
+  ProbabilityGridOptions grid;
+  RayInsertionOptions insertion;
+  RasterLimits raster;
+  GeodeticOrigin default_origin;                  // world-frame origin of maps created without one
+};
+
+}  // namespace fleetslam

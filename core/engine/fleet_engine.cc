@@ -1,0 +1,306 @@
+#include "core/engine/fleet_engine.h"
+
+#include <algorithm>
+
+#include "core/engine/vehicle_session.h"
+#include "core/mapping/ray_insertion.h"
+#include "core/sensor/message_validation.h"
+
+namespace fleetslam {
+namespace {
+
+bool SameDescription(const VehicleDescription& a, const VehicleDescription& b) {
+  if (a.vehicle_id != b.vehicle_id || a.fleet_id != b.fleet_id || a.map_id != b.map_id || a.mode != b.mode) return false;
+  if (a.rig.radars.size() != b.rig.radars.size() || a.rig.point_clouds.size() != b.rig.point_clouds.size()) return false;
+  if (!a.rig.gnss_antenna_vehicle_m.isApprox(b.rig.gnss_antenna_vehicle_m)) return false;
+  for (std::size_t i = 0; i < a.rig.radars.size(); ++i) {
+    const auto &x = a.rig.radars[i], &y = b.rig.radars[i];
+    if (x.sensor_id != y.sensor_id || x.model != y.model || !x.T_vehicle_sensor.isApprox(y.T_vehicle_sensor) ||
+        x.azimuth_fov_rad != y.azimuth_fov_rad || x.elevation_fov_rad != y.elevation_fov_rad ||
+        x.min_range_m != y.min_range_m || x.max_range_m != y.max_range_m || x.cycle_time_s != y.cycle_time_s ||
+        x.range_rms_m != y.range_rms_m || x.azimuth_rms_rad != y.azimuth_rms_rad ||
+        x.range_rate_rms_mps != y.range_rate_rms_mps) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < a.rig.point_clouds.size(); ++i) {
+    const auto &x = a.rig.point_clouds[i], &y = b.rig.point_clouds[i];
+    if (x.sensor_id != y.sensor_id || !x.T_vehicle_sensor.isApprox(y.T_vehicle_sensor) ||
+        x.max_range_m != y.max_range_m) {
+      return false;
+    }
+  }
+  return true;
+}
+
+WorldRegion CellsToRegion(const CellBounds& b, double res) {
+  return {static_cast<double>(b.min.x) * res, static_cast<double>(b.min.y) * res,
+          static_cast<double>(b.max.x + 1) * res, static_cast<double>(b.max.y + 1) * res};
+}
+
+}  // namespace
+
+FleetEngine::FleetEngine(const EngineOptions& options) : options_(options), pool_(options.worker_threads) {}
+
+FleetEngine::~FleetEngine() { BeginShutdown(); }
+
+StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription& vehicle,
+                                                       const std::optional<GeodeticOrigin>& map_origin) {
+  FLEETSLAM_RETURN_IF_ERROR(ValidateVehicleDescription(vehicle));
+  if (vehicle.mode == SessionMode::kLocalization) {
+    return Unimplemented("vehicle.mode: localization-only sessions need a loaded map, which this server version "
+                         "cannot load yet (SLAM core: save / load state)");
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (shutting_down_) return Unavailable("the server is shutting down");
+  if (const auto it = sessions_.find(vehicle.vehicle_id); it != sessions_.end()) {
+    if (!SameDescription(it->second->vehicle, vehicle)) {
+      return AlreadyExists("vehicle \"" + vehicle.vehicle_id +
+                           "\" is already registered with a different rig or map; register it under a new id");
+    }
+    std::lock_guard<std::mutex> session_lock(it->second->mutex);
+    return RegisterOutcome{false, it->second->counters.last_accepted_seq};
+  }
+  auto& map = maps_[vehicle.map_id];
+  if (!map) map = std::make_shared<MapState>(vehicle.map_id, map_origin.value_or(options_.default_origin), options_.grid);
+  sessions_[vehicle.vehicle_id] = std::make_shared<VehicleSession>(vehicle, map);
+  return RegisterOutcome{true, 0};
+}
+
+std::vector<VehicleDescription> FleetEngine::ListVehicles(const std::string& map_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<VehicleDescription> out;
+  for (const auto& [id, s] : sessions_) {
+    if (map_id.empty() || s->vehicle.map_id == map_id) out.push_back(s->vehicle);
+  }
+  return out;
+}
+
+std::shared_ptr<VehicleSession> FleetEngine::FindSession(const std::string& vehicle_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = sessions_.find(vehicle_id);
+  return it == sessions_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<MapState> FleetEngine::FindMap(const std::string& map_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = maps_.find(map_id);
+  return it == maps_.end() ? nullptr : it->second;
+}
+
+StatusOr<uint64_t> FleetEngine::OpenStream(const std::string& vehicle_id) {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  std::lock_guard<std::mutex> lock(s->mutex);
+  if (s->finished) return FailedPrecondition("vehicle \"" + vehicle_id + "\": trajectory is finished");
+  if (s->streaming) return AlreadyExists("vehicle \"" + vehicle_id + "\" already has an open Ingest stream");
+  s->streaming = true;
+  return s->counters.last_accepted_seq;
+}
+
+void FleetEngine::CloseStream(const std::string& vehicle_id) {
+  if (auto s = FindSession(vehicle_id)) {
+    std::lock_guard<std::mutex> lock(s->mutex);
+    s->streaming = false;
+  }
+}
+
+AcceptOutcome FleetEngine::Accept(const std::string& vehicle_id, SensorMessage message) {
+  using Kind = AcceptOutcome::Kind;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (shutting_down_) return {Kind::kStreamError, Unavailable("the server is shutting down")};
+  }
+  auto s = FindSession(vehicle_id);
+  if (!s) return {Kind::kStreamError, NotFound("vehicle \"" + vehicle_id + "\" is not registered")};
+  std::unique_lock<std::mutex> lock(s->mutex);
+  if (s->finished) return {Kind::kStreamError, FailedPrecondition("vehicle \"" + vehicle_id + "\": trajectory is finished")};
+  if (message.seq != 0 && message.seq <= s->counters.last_accepted_seq) return {Kind::kDuplicate, Status::Ok()};
+  Status valid = ValidateSensorMessage(s->vehicle.rig, message, options_.limits);
+  const std::string key = SensorKey(message);
+  if (valid.ok()) {
+    const auto it = s->last_stamp_ns_by_sensor.find(key);
+    if (it != s->last_stamp_ns_by_sensor.end() && message.stamp_ns < it->second) {
+      valid = InvalidArgument("stamp_ns: " + std::to_string(message.stamp_ns) + " is before the previous " + key +
+                              " message's " + std::to_string(it->second) + " (time went backwards)");
+    }
+  }
+  if (!valid.ok()) {
+    ++s->counters.messages_rejected;
+    return {Kind::kRejected, valid.WithContext("seq " + std::to_string(message.seq))};
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(options_.enqueue_timeout_ms);
+  while (s->queue.size() >= options_.queue_capacity_per_vehicle) {
+    if (s->queue_cv.wait_until(lock, deadline) == std::cv_status::timeout &&
+        s->queue.size() >= options_.queue_capacity_per_vehicle) {
+      return {Kind::kStreamError,
+              ResourceExhausted("vehicle \"" + vehicle_id + "\": processing queue full (" +
+                                std::to_string(options_.queue_capacity_per_vehicle) + " messages) for " +
+                                std::to_string(options_.enqueue_timeout_ms) +
+                                " ms; resume from the last acknowledged seq")};
+    }
+  }
+  s->last_stamp_ns_by_sensor[key] = message.stamp_ns;
+  s->counters.last_accepted_seq = message.seq;
+  ++s->counters.messages_accepted;
+  s->queue.push_back(std::move(message));
+  if (!s->scheduled) {
+    s->scheduled = true;
+    pool_.Schedule([this, s] { ProcessSome(s); });
+  }
+  return {Kind::kAccepted, Status::Ok()};
+}
+
+void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
+  for (int n = 0; n < options_.max_batch_per_task; ++n) {
+    SensorMessage message;
+    {
+      std::lock_guard<std::mutex> lock(s->mutex);
+      if (s->queue.empty()) break;
+      message = std::move(s->queue.front());
+      s->queue.pop_front();
+    }
+    s->queue_cv.notify_all();
+    PoseEvent pose_event;
+    std::vector<Ray> rays;
+    {
+      std::lock_guard<std::mutex> lock(s->state_mutex);
+      rays = s->builder.AddMessage(message);
+      pose_event = {s->vehicle.vehicle_id, s->builder.CurrentPose(), message.seq};
+    }
+    std::optional<MapEvent> map_event;
+    if (!rays.empty()) {
+      std::unique_lock<std::shared_mutex> lock(s->map->mutex);
+      if (const auto touched = InsertRays(rays, options_.insertion, &s->map->grid)) {
+        map_event = MapEvent{s->map->map_id, CellsToRegion(*touched, s->map->grid.resolution_m()), ++s->map->version};
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(s->mutex);
+      s->counters.last_processed_seq = message.seq;
+      ++s->counters.messages_processed;
+    }
+    s->queue_cv.notify_all();
+    std::lock_guard<std::mutex> lock(listeners_mutex_);
+    for (auto* l : listeners_) {
+      l->OnPose(pose_event);
+      if (map_event) l->OnMap(*map_event);
+    }
+  }
+  std::lock_guard<std::mutex> lock(s->mutex);
+  if (s->queue.empty()) {
+    s->scheduled = false;
+  } else {
+    pool_.Schedule([this, s] { ProcessSome(s); });  // yield to other vehicles, then continue
+  }
+}
+
+StatusOr<SessionCounters> FleetEngine::WaitProcessed(const std::string& vehicle_id, std::chrono::milliseconds timeout) {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  std::unique_lock<std::mutex> lock(s->mutex);
+  const uint64_t target = s->counters.messages_accepted;
+  if (!s->queue_cv.wait_for(lock, timeout, [&] { return s->counters.messages_processed >= target; })) {
+    return Status(StatusCode::kDeadlineExceeded, "vehicle \"" + vehicle_id + "\": processing did not finish within " +
+                                                     std::to_string(timeout.count()) + " ms");
+  }
+  return s->counters;
+}
+
+StatusOr<StampedPose2d> FleetEngine::GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq) const {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  {
+    std::lock_guard<std::mutex> lock(s->mutex);
+    if (s->counters.messages_processed == 0) {
+      return FailedPrecondition("vehicle \"" + vehicle_id + "\" has no processed data yet");
+    }
+    if (last_processed_seq) *last_processed_seq = s->counters.last_processed_seq;
+  }
+  std::lock_guard<std::mutex> lock(s->state_mutex);
+  return s->builder.CurrentPose();
+}
+
+StatusOr<std::vector<StampedPose2d>> FleetEngine::GetTrajectory(const std::string& vehicle_id) const {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  std::lock_guard<std::mutex> lock(s->state_mutex);
+  return s->builder.trajectory();
+}
+
+StatusOr<GridRaster> FleetEngine::GetMap(const std::string& map_id, const std::optional<WorldRegion>& region,
+                                         double resolution_m) const {
+  auto m = FindMap(map_id);
+  if (!m) return NotFound("map \"" + map_id + "\" does not exist (no vehicle registered for it)");
+  std::shared_lock<std::shared_mutex> lock(m->mutex);
+  return Rasterize(m->grid, region, resolution_m, options_.raster);
+}
+
+std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
+  std::vector<std::shared_ptr<VehicleSession>> sessions;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, s] : sessions_) sessions.push_back(s);
+  }
+  std::vector<VehicleStatusInfo> out;
+  for (const auto& s : sessions) {
+    VehicleStatusInfo info;
+    info.vehicle = s->vehicle;
+    {
+      std::lock_guard<std::mutex> lock(s->mutex);
+      info.finished = s->finished;
+      info.streaming = s->streaming;
+      info.counters = s->counters;
+      info.queue_depth = s->queue.size();
+    }
+    std::lock_guard<std::mutex> lock(s->state_mutex);
+    info.scans_processed = s->builder.counters().scans;
+    info.detections_inserted = s->builder.counters().detections_inserted;
+    info.distance_travelled_m = s->builder.distance_travelled_m();
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+std::vector<MapStatusInfo> FleetEngine::GetMapStatus() const {
+  std::vector<std::shared_ptr<MapState>> maps;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, m] : maps_) maps.push_back(m);
+  }
+  std::vector<MapStatusInfo> out;
+  for (const auto& m : maps) {
+    std::shared_lock<std::shared_mutex> lock(m->mutex);
+    MapStatusInfo info{m->map_id, m->origin, m->grid.resolution_m(), m->grid.tile_count(), m->grid.MemoryBytes(), {}};
+    if (const auto b = m->grid.KnownBounds()) info.extent = CellsToRegion(*b, m->grid.resolution_m());
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
+StatusOr<SessionCounters> FleetEngine::FinishTrajectory(const std::string& vehicle_id, std::chrono::milliseconds timeout) {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  {
+    std::lock_guard<std::mutex> lock(s->mutex);
+    s->finished = true;
+  }
+  return WaitProcessed(vehicle_id, timeout);
+}
+
+void FleetEngine::BeginShutdown() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  shutting_down_ = true;
+}
+
+void FleetEngine::AddListener(EngineListener* listener) {
+  std::lock_guard<std::mutex> lock(listeners_mutex_);
+  listeners_.push_back(listener);
+}
+
+void FleetEngine::RemoveListener(EngineListener* listener) {
+  std::lock_guard<std::mutex> lock(listeners_mutex_);
+  listeners_.erase(std::remove(listeners_.begin(), listeners_.end(), listener), listeners_.end());
+}
+
+}  // namespace fleetslam

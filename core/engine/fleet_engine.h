@@ -1,0 +1,152 @@
+// The fleet engine: every vehicle's session and every map, with the work queued per vehicle and run on a
+// bounded thread pool. It is the whole service without the network: server/ translates gRPC calls into
+// these methods, and `fleetslam run` drives it directly from a log.
+//
+// Threading: all public methods are thread-safe. Each vehicle's messages are processed in acceptance order by
+// one worker at a time; different vehicles run in parallel. Queries copy what they return under the lock of
+// the vehicle or map they read, so they always see a consistent state.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/status.h"
+#include "core/engine/engine_options.h"
+#include "core/io/tum_trajectory.h"
+#include "core/mapping/grid_raster.h"
+#include "core/runtime/thread_pool.h"
+#include "core/sensor/rig.h"
+#include "core/sensor/sensor_data.h"
+
+namespace fleetslam {
+
+struct VehicleSession;
+struct MapState;
+
+struct RegisterOutcome {
+  bool created = false;
+  uint64_t last_accepted_seq = 0;
+};
+
+// What became of one message offered to Accept.
+struct AcceptOutcome {
+  enum class Kind {
+    kAccepted,
+    kDuplicate,    // seq <= last accepted: ignored (a resumed stream re-sending)
+    kRejected,     // this message is bad; `status` says why; the stream goes on
+    kStreamError,  // the stream must end with `status` (finished, shutting down, queue full too long)
+  };
+  Kind kind = Kind::kAccepted;
+  Status status;
+};
+
+struct SessionCounters {
+  uint64_t messages_accepted = 0;
+  uint64_t messages_rejected = 0;
+  uint64_t messages_processed = 0;
+  uint64_t last_accepted_seq = 0;
+  uint64_t last_processed_seq = 0;
+};
+
+struct VehicleStatusInfo {
+  VehicleDescription vehicle;
+  bool finished = false;
+  bool streaming = false;
+  SessionCounters counters;
+  uint64_t scans_processed = 0;
+  uint64_t detections_inserted = 0;
+  std::size_t queue_depth = 0;
+  double distance_travelled_m = 0.0;
+};
+
+struct MapStatusInfo {
+  std::string map_id;
+  GeodeticOrigin origin;
+  double resolution_m = 0.0;
+  std::size_t tiles = 0;
+  std::size_t memory_bytes = 0;
+  std::optional<WorldRegion> extent;
+};
+
+struct PoseEvent {
+  std::string vehicle_id;
+  StampedPose2d pose;
+  uint64_t last_processed_seq = 0;
+};
+struct MapEvent {
+  std::string map_id;
+  WorldRegion changed_region;
+  uint64_t map_version = 0;
+};
+
+// Receives events from worker threads; implementations must return quickly and never call back into the
+// engine while handling one.
+class EngineListener {
+ public:
+  virtual ~EngineListener() = default;
+  virtual void OnPose(const PoseEvent& event) = 0;
+  virtual void OnMap(const MapEvent& event) = 0;
+};
+
+class FleetEngine {
+ public:
+  explicit FleetEngine(const EngineOptions& options);
+  ~FleetEngine();  // processes everything accepted, then stops
+  FleetEngine(const FleetEngine&) = delete;
+  FleetEngine& operator=(const FleetEngine&) = delete;
+
+  StatusOr<RegisterOutcome> RegisterVehicle(const VehicleDescription& vehicle,
+                                            const std::optional<GeodeticOrigin>& map_origin);
+  std::vector<VehicleDescription> ListVehicles(const std::string& map_id) const;
+
+  // A vehicle has at most one open stream. OpenStream returns its last accepted seq (where to resume).
+  StatusOr<uint64_t> OpenStream(const std::string& vehicle_id);
+  void CloseStream(const std::string& vehicle_id);
+  AcceptOutcome Accept(const std::string& vehicle_id, SensorMessage message);
+  // Waits until every message accepted before the call is processed; returns the counters then.
+  StatusOr<SessionCounters> WaitProcessed(const std::string& vehicle_id, std::chrono::milliseconds timeout);
+
+  StatusOr<StampedPose2d> GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq) const;
+  StatusOr<std::vector<StampedPose2d>> GetTrajectory(const std::string& vehicle_id) const;
+  StatusOr<GridRaster> GetMap(const std::string& map_id, const std::optional<WorldRegion>& region,
+                              double resolution_m) const;
+  std::vector<VehicleStatusInfo> GetVehicleStatus() const;
+  std::vector<MapStatusInfo> GetMapStatus() const;
+
+  // Closes the vehicle for further data and waits (up to `timeout`) until its queue is processed.
+  StatusOr<SessionCounters> FinishTrajectory(const std::string& vehicle_id, std::chrono::milliseconds timeout);
+
+  // Stops accepting data (Accept answers UNAVAILABLE); queued messages are still processed.
+  void BeginShutdown();
+
+  void AddListener(EngineListener* listener);
+  void RemoveListener(EngineListener* listener);
+
+  int worker_threads() const { return pool_.num_threads(); }
+  const EngineOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<VehicleSession> FindSession(const std::string& vehicle_id) const;
+  std::shared_ptr<MapState> FindMap(const std::string& map_id) const;
+  void ProcessSome(const std::shared_ptr<VehicleSession>& session);
+
+  const EngineOptions options_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<VehicleSession>> sessions_;  // guarded by mutex_
+  std::map<std::string, std::shared_ptr<MapState>> maps_;            // guarded by mutex_
+  bool shutting_down_ = false;                                       // guarded by mutex_
+
+  mutable std::mutex listeners_mutex_;
+  std::vector<EngineListener*> listeners_;  // guarded by listeners_mutex_
+
+  ThreadPool pool_;  // last member: destroyed (drained) first
+};
+
+}  // namespace fleetslam

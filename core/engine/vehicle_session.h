@@ -1,0 +1,51 @@
+// Internal state of one vehicle and one map inside the FleetEngine (not part of the engine's interface).
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <shared_mutex>
+#include <string>
+
+#include "core/engine/fleet_engine.h"
+#include "core/engine/trajectory_builder.h"
+#include "core/mapping/probability_grid.h"
+
+namespace fleetslam {
+
+struct MapState {
+  MapState(std::string id, const GeodeticOrigin& o, const ProbabilityGridOptions& grid_options)
+      : map_id(std::move(id)), origin(o), grid(grid_options) {}
+
+  const std::string map_id;
+  const GeodeticOrigin origin;
+  mutable std::shared_mutex mutex;  // readers: queries; writer: insertion
+  ProbabilityGrid grid;             // guarded by mutex
+  uint64_t version = 0;             // guarded by mutex
+};
+
+struct VehicleSession {
+  VehicleSession(const VehicleDescription& v, std::shared_ptr<MapState> m)
+      : vehicle(v), map(std::move(m)), builder(v) {}
+
+  const VehicleDescription vehicle;
+  const std::shared_ptr<MapState> map;
+
+  // Queue side: acceptance, ordering checks and counters.
+  mutable std::mutex mutex;
+  std::condition_variable queue_cv;      // space freed / message processed
+  std::deque<SensorMessage> queue;       // guarded by mutex
+  bool scheduled = false;                // a worker task owns the queue; guarded by mutex
+  bool finished = false;                 // guarded by mutex
+  bool streaming = false;                // guarded by mutex
+  SessionCounters counters;              // guarded by mutex
+  std::map<std::string, int64_t> last_stamp_ns_by_sensor;  // guarded by mutex
+
+  // Processing side: touched only by the worker that owns the queue, and read by queries.
+  mutable std::mutex state_mutex;
+  TrajectoryBuilder builder;             // guarded by state_mutex
+};
+
+}  // namespace fleetslam

@@ -1,0 +1,94 @@
+#include "core/io/map_image.h"
+
+#include <png.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace fleetslam {
+namespace {
+
+std::vector<uint8_t> TopDownGrey(const GridRaster& raster) {
+  std::vector<uint8_t> grey(raster.cells.size());
+  for (uint32_t row = 0; row < raster.height; ++row) {
+    const uint32_t image_row = raster.height - 1 - row;
+    for (uint32_t col = 0; col < raster.width; ++col) {
+      grey[static_cast<std::size_t>(image_row) * raster.width + col] = CellToGrey(raster.at(col, row));
+    }
+  }
+  return grey;
+}
+
+void AppendToVector(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + length);
+}
+
+}  // namespace
+
+uint8_t CellToGrey(uint8_t cell) {
+  if (cell == kUnknownCell) return 205;
+  return static_cast<uint8_t>(std::lround((100.0 - cell) * 255.0 / 100.0));
+}
+
+StatusOr<std::vector<uint8_t>> EncodePng(const GridRaster& raster) {
+  if (raster.width == 0 || raster.height == 0) return InvalidArgument("cannot encode an empty map as PNG");
+  std::vector<uint8_t> out;
+  std::vector<uint8_t> grey = TopDownGrey(raster);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (png == nullptr) return Internal("libpng: png_create_write_struct failed");
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return Internal("libpng: encoding failed");
+  }
+  png_set_write_fn(png, &out, AppendToVector, nullptr);
+  png_set_IHDR(png, info, raster.width, raster.height, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (uint32_t row = 0; row < raster.height; ++row) {
+    png_write_row(png, grey.data() + static_cast<std::size_t>(row) * raster.width);
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+std::vector<uint8_t> EncodePgm(const GridRaster& raster) {
+  std::ostringstream header;
+  header << "P5\n# fleetslam occupancy map, resolution " << raster.resolution_m << " m\n"
+         << raster.width << " " << raster.height << "\n255\n";
+  const std::string h = header.str();
+  std::vector<uint8_t> out(h.begin(), h.end());
+  const std::vector<uint8_t> grey = TopDownGrey(raster);
+  out.insert(out.end(), grey.begin(), grey.end());
+  return out;
+}
+
+std::string MapServerYaml(const GridRaster& raster, const std::string& image_file) {
+  std::ostringstream y;
+  y.precision(10);
+  y << "image: " << image_file << "\n"
+    << "resolution: " << raster.resolution_m << "\n"
+    << "origin: [" << raster.origin_x_m << ", " << raster.origin_y_m << ", 0.0]\n"
+    << "negate: 0\n"
+    << "occupied_thresh: 0.65\n"
+    << "free_thresh: 0.196\n";
+  return y.str();
+}
+
+Status WriteFile(const std::string& path, const std::vector<uint8_t>& bytes) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) return Unavailable("cannot open " + path + " for writing");
+  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!f) return Unavailable("writing " + path + " failed");
+  return Status::Ok();
+}
+
+Status WriteFile(const std::string& path, const std::string& text) {
+  return WriteFile(path, std::vector<uint8_t>(text.begin(), text.end()));
+}
+
+}  // namespace fleetslam

@@ -1,0 +1,25 @@
+// Encodings of a GridRaster that other tools read: PNG (any image viewer) and the PGM + YAML pair of the ROS
+// map_server. Both use the map_server's colours: occupied black, free white, unknown grey 205; image row 0
+// is the top of the map (max y).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/common/status.h"
+#include "core/mapping/grid_raster.h"
+
+namespace fleetslam {
+
+// Grey value of one raster cell: round((1 - p) * 255) for known cells, 205 for unknown ones.
+uint8_t CellToGrey(uint8_t cell);
+
+StatusOr<std::vector<uint8_t>> EncodePng(const GridRaster& raster);
+std::vector<uint8_t> EncodePgm(const GridRaster& raster);
+// map_server YAML naming `image_file` (relative to the YAML's folder).
+std::string MapServerYaml(const GridRaster& raster, const std::string& image_file);
+
+Status WriteFile(const std::string& path, const std::vector<uint8_t>& bytes);
+Status WriteFile(const std::string& path, const std::string& text);
+
+}  // namespace fleetslam

@@ -1,0 +1,59 @@
+#include "core/io/map_image.h"
+
+#include <gtest/gtest.h>
+#include <png.h>
+
+namespace fleetslam {
+namespace {
+
+GridRaster TwoByTwo() {
+  GridRaster r;
+  r.resolution_m = 0.5;
+  r.origin_x_m = -1.0;
+  r.origin_y_m = 2.0;
+  r.width = 2;
+  r.height = 2;
+  r.cells = {100, 0, kUnknownCell, 50};  // bottom row: occupied, free; top row: unknown, half
+  return r;
+}
+
+TEST(MapImageTest, GreyLevelsFollowMapServer) {
+  EXPECT_EQ(CellToGrey(100), 0);
+  EXPECT_EQ(CellToGrey(0), 255);
+  EXPECT_EQ(CellToGrey(kUnknownCell), 205);
+}
+
+TEST(MapImageTest, PgmIsTopDown) {
+  const auto pgm = EncodePgm(TwoByTwo());
+  const std::string text(pgm.begin(), pgm.end());
+  ASSERT_EQ(text.rfind("P5\n", 0), 0u);
+  // The last four bytes are the pixels: top row (unknown, half) then bottom row (occupied, free).
+  const std::size_t n = pgm.size();
+  EXPECT_EQ(pgm[n - 4], 205);
+  EXPECT_EQ(pgm[n - 3], 128);
+  EXPECT_EQ(pgm[n - 2], 0);
+  EXPECT_EQ(pgm[n - 1], 255);
+}
+
+TEST(MapImageTest, YamlGivesResolutionAndOrigin) {
+  const std::string y = MapServerYaml(TwoByTwo(), "map.pgm");
+  EXPECT_NE(y.find("image: map.pgm"), std::string::npos);
+  EXPECT_NE(y.find("resolution: 0.5"), std::string::npos);
+  EXPECT_NE(y.find("origin: [-1, 2, 0.0]"), std::string::npos);
+}
+
+TEST(MapImageTest, PngDecodesBackToTheSamePixels) {
+  const auto png = EncodePng(TwoByTwo());
+  ASSERT_TRUE(png.ok());
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_memory(&image, png->data(), png->size()));
+  image.format = PNG_FORMAT_GRAY;
+  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  ASSERT_TRUE(png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr));
+  EXPECT_EQ(image.width, 2u);
+  EXPECT_EQ(pixels, (std::vector<uint8_t>{205, 128, 0, 255}));
+}
+
+}  // namespace
+}  // namespace fleetslam

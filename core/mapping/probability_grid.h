@@ -1,0 +1,72 @@
+// A 2D occupancy grid holding log-odds per cell (binary Bayes filter, seed 003 section 4.1.1), stored in
+// square tiles allocated on first touch, so memory grows with the area observed and not with time.
+//
+// Cell (i, j) covers world x in [i*res, (i+1)*res) and y in [j*res, (j+1)*res); the grid's origin is the
+// world-frame origin. A cell never updated is unknown (no value), which is not the same as probability 0.5.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+namespace fleetslam {
+
+struct CellIndex {
+  int64_t x = 0;
+  int64_t y = 0;
+  bool operator==(const CellIndex& o) const { return x == o.x && y == o.y; }
+  bool operator!=(const CellIndex& o) const { return !(*this == o); }
+};
+
+// Inclusive cell bounds.
+struct CellBounds {
+  CellIndex min;
+  CellIndex max;
+};
+
+struct ProbabilityGridOptions {
+  double resolution_m = 0.2;
+  int tile_size_cells = 128;
+  // Clamping keeps cells able to change their mind (seed 003 section 4.2.1: values must not saturate).
+  float min_log_odds = -4.0f;
+  float max_log_odds = 4.0f;
+};
+
+class ProbabilityGrid {
+ public:
+  explicit ProbabilityGrid(const ProbabilityGridOptions& options);
+
+  double resolution_m() const { return options_.resolution_m; }
+  CellIndex CellOf(const Eigen::Vector2d& p_world_m) const;
+  Eigen::Vector2d CellCenter(const CellIndex& cell) const;
+
+  // Equation (4.4) of seed 003: l_t = l_{t-1} + log(p / (1 - p)) - l_0 with the prior l_0 = 0, clamped.
+  void AddLogOdds(const CellIndex& cell, float delta_log_odds);
+  std::optional<float> LogOdds(const CellIndex& cell) const;
+  // Equation (4.5): p = 1 - 1 / (1 + exp(l)); nullopt for unknown cells.
+  std::optional<double> Probability(const CellIndex& cell) const;
+
+  // Bounds of all allocated tiles, or nullopt when nothing was observed.
+  std::optional<CellBounds> KnownBounds() const;
+  std::size_t tile_count() const { return tiles_.size(); }
+  std::size_t MemoryBytes() const;
+
+ private:
+  struct Tile {
+    std::vector<float> log_odds;  // NaN = unknown
+  };
+  static int64_t FloorDiv(int64_t a, int64_t b);
+  static uint64_t TileKey(int64_t tx, int64_t ty);
+
+  ProbabilityGridOptions options_;
+  std::unordered_map<uint64_t, std::unique_ptr<Tile>> tiles_;
+  std::optional<CellBounds> tile_bounds_;  // in tile indices
+};
+
+// log(p / (1 - p)).
+float ProbabilityToLogOdds(double p);
+
+}  // namespace fleetslam

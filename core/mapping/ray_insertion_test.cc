@@ -1,0 +1,47 @@
+#include "core/mapping/ray_insertion.h"
+
+#include <gtest/gtest.h>
+
+namespace fleetslam {
+namespace {
+
+TEST(RayInsertionTest, FreeAlongTheRayOccupiedAtTheHit) {
+  ProbabilityGridOptions o;
+  o.resolution_m = 0.1;
+  ProbabilityGrid grid(o);
+  RayInsertionOptions ins;
+  const Ray ray{{0.05, 0.05}, {10.05, 0.05}, 0.1};
+  for (int i = 0; i < 5; ++i) InsertRays({ray}, ins, &grid);
+  EXPECT_GT(*grid.Probability(grid.CellOf({10.05, 0.05})), 0.9);
+  EXPECT_LT(*grid.Probability(grid.CellOf({5.0, 0.05})), 0.4);
+  EXPECT_LT(*grid.Probability(grid.CellOf({0.5, 0.05})), 0.4);
+  // Beyond the detection's uncertainty nothing is known.
+  EXPECT_FALSE(grid.Probability(grid.CellOf({11.5, 0.05})).has_value());
+  // Off the ray nothing is known either.
+  EXPECT_FALSE(grid.Probability(grid.CellOf({5.0, 1.0})).has_value());
+}
+
+TEST(RayInsertionTest, RangeUncertaintyWidensTheOccupiedBand) {
+  ProbabilityGridOptions o;
+  o.resolution_m = 0.1;
+  ProbabilityGrid narrow(o), wide(o);
+  RayInsertionOptions ins;
+  ins.min_range_sigma_m = 0.0;
+  InsertRays({Ray{{0.05, 0.05}, {20.05, 0.05}, 0.1}}, ins, &narrow);
+  InsertRays({Ray{{0.05, 0.05}, {20.05, 0.05}, 1.0}}, ins, &wide);
+  const CellIndex near_hit = narrow.CellOf({19.45, 0.05});
+  EXPECT_LT(*narrow.Probability(near_hit), 0.5);
+  EXPECT_GT(*wide.Probability(near_hit), 0.5);
+}
+
+TEST(RayInsertionTest, ReportsTouchedBounds) {
+  ProbabilityGrid grid(ProbabilityGridOptions{});
+  const auto b = InsertRays({Ray{{1.0, 1.0}, {1.0, 5.0}, 0.2}}, RayInsertionOptions{}, &grid);
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->min.y, grid.CellOf({1.0, 1.0}).y);
+  EXPECT_GE(b->max.y, grid.CellOf({1.0, 5.0}).y);
+  EXPECT_FALSE(InsertRays({}, RayInsertionOptions{}, &grid).has_value());
+}
+
+}  // namespace
+}  // namespace fleetslam

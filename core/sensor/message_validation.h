@@ -1,0 +1,23 @@
+// Value checks for one sensor message against the vehicle's rig. Messages that fail are rejected with a
+// Status naming the field by its API path ("radar_scan.detections[17].azimuth_rad: ...").
+#pragma once
+
+#include <cstddef>
+
+#include "core/common/status.h"
+#include "core/sensor/rig.h"
+#include "core/sensor/sensor_data.h"
+
+namespace fleetslam {
+
+struct MessageLimits {
+  std::size_t max_detections_per_scan = 4096;
+  std::size_t max_points_per_cloud = 2'000'000;
+  // Tolerance on the field-of-view and range checks, for detections reported right at the edge.
+  double fov_tolerance_rad = 0.02;
+  double range_tolerance_m = 0.5;
+};
+
+Status ValidateSensorMessage(const SensorRig& rig, const SensorMessage& message, const MessageLimits& limits);
+
+}  // namespace fleetslam

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs every Debian bookworm package fleetslam needs to build, test and run.
+# Idempotent: packages already installed are skipped, and nothing is done when all are present.
+# Used by scripts/demo.sh, scripts/test.sh, CI and the Dockerfile's build stage.
+#
+#   scripts/install-deps.sh            build + test dependencies (default)
+#   scripts/install-deps.sh --container  also buildah and debootstrap for scripts/container-test.sh
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config git
+  libceres-dev libsuitesparse-dev libeigen3-dev
+  liboctomap-dev libpcl-dev
+  libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
+  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
+  libgeographiclib-dev libpng-dev libsqlite3-dev
+  googletest libgtest-dev libgmock-dev libbenchmark-dev
+  python3
+)
+if [[ "${1:-}" == "--container" ]]; then
+  packages+=(buildah debootstrap)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+if [[ $(id -u) -ne 0 ]]; then
+  echo "install-deps: missing packages: ${missing[*]}" >&2
+  echo "install-deps: run as root (or: sudo $0) to install them" >&2
+  exit 1
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq "${missing[@]}"
+echo "install-deps: done"
