@@ -31,6 +31,9 @@ find_package(PNG REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# Debian ships GeographicLib's find module outside CMake's default module path.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 
 if(FLEETSLAM_BUILD_TESTS)
   enable_testing()

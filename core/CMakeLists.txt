@@ -17,7 +17,10 @@ fleetslam_library(fleetslam_core
     engine/fleet_engine.cc
     config/yaml_section.cc
     config/server_config.cc
-  DEPS Eigen3::Eigen yaml-cpp PNG::PNG Threads::Threads)
+    config/vehicle_config.cc
+    geo/local_enu.cc
+  DEPS Eigen3::Eigen yaml-cpp PNG::PNG Threads::Threads ${GeographicLib_LIBRARIES})
+target_include_directories(fleetslam_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 
 # Modules still being developed build only when named here (e.g. -DFLEETSLAM_STAGED_MODULES="optimization");
 # once reviewed they are added to the list below for good.
@@ -45,5 +48,7 @@ if(FLEETSLAM_BUILD_TESTS)
       engine/trajectory_builder_test.cc
       engine/fleet_engine_test.cc
       config/server_config_test.cc
+      config/vehicle_config_test.cc
+      geo/local_enu_test.cc
     DEPS fleetslam_core)
 endif()

@@ -23,3 +23,14 @@ protobuf_generate(TARGET fleetslam_grpc LANGUAGE grpc
                   PLUGIN "protoc-gen-grpc=\$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+
+# Client side of the standard gRPC health checking protocol.
+add_library(fleetslam_health_grpc STATIC grpc/health/v1/health.proto)
+target_link_libraries(fleetslam_health_grpc PUBLIC gRPC::grpc++)
+target_include_directories(fleetslam_health_grpc PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET fleetslam_health_grpc LANGUAGE cpp
+                  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET fleetslam_health_grpc LANGUAGE grpc
+                  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+                  PLUGIN "protoc-gen-grpc=\$<TARGET_FILE:gRPC::grpc_cpp_plugin>"
+                  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})

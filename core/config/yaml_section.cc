@@ -85,6 +85,11 @@ StatusOr<YamlSection> YamlSection::Child(const std::string& key) {
   return child;
 }
 
+YAML::Node YamlSection::Raw(const std::string& key) {
+  known_.insert(key);
+  return node_.IsMap() ? node_[key] : YAML::Node();
+}
+
 Status YamlSection::CheckNoUnknownKeys() const {
   if (!node_.IsMap()) return Status::Ok();
   for (const auto& kv : node_) {

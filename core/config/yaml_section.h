@@ -24,6 +24,8 @@ class YamlSection {
   Status Get(const std::string& key, std::string* value);
   Status Get(const std::string& key, bool* value);
   StatusOr<YamlSection> Child(const std::string& key);
+  // The raw node under `key` (undefined if absent), for lists; marks the key as known.
+  YAML::Node Raw(const std::string& key);
   // INVALID_ARGUMENT for the first key that no Get / Child asked for.
   Status CheckNoUnknownKeys() const;
   // OK if the node itself is a map (or absent).

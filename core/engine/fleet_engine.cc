@@ -151,6 +151,13 @@ AcceptOutcome FleetEngine::Accept(const std::string& vehicle_id, SensorMessage m
   return {Kind::kAccepted, Status::Ok()};
 }
 
+void FleetEngine::CountRejected(const std::string& vehicle_id) {
+  if (auto s = FindSession(vehicle_id)) {
+    std::lock_guard<std::mutex> lock(s->mutex);
+    ++s->counters.messages_rejected;
+  }
+}
+
 void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
   for (int n = 0; n < options_.max_batch_per_task; ++n) {
     SensorMessage message;
@@ -193,6 +200,13 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
   } else {
     pool_.Schedule([this, s] { ProcessSome(s); });  // yield to other vehicles, then continue
   }
+}
+
+StatusOr<SessionCounters> FleetEngine::GetCounters(const std::string& vehicle_id) const {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  std::lock_guard<std::mutex> lock(s->mutex);
+  return s->counters;
 }
 
 StatusOr<SessionCounters> FleetEngine::WaitProcessed(const std::string& vehicle_id, std::chrono::milliseconds timeout) {

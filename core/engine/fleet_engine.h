@@ -110,6 +110,9 @@ class FleetEngine {
   StatusOr<uint64_t> OpenStream(const std::string& vehicle_id);
   void CloseStream(const std::string& vehicle_id);
   AcceptOutcome Accept(const std::string& vehicle_id, SensorMessage message);
+  // Counts a message rejected before it reached Accept (e.g. malformed on the wire) in the vehicle's status.
+  void CountRejected(const std::string& vehicle_id);
+  StatusOr<SessionCounters> GetCounters(const std::string& vehicle_id) const;
   // Waits until every message accepted before the call is processed; returns the counters then.
   StatusOr<SessionCounters> WaitProcessed(const std::string& vehicle_id, std::chrono::milliseconds timeout);
 

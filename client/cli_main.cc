@@ -1,0 +1,112 @@
+// fleetslam: the command-line client. One binary with subcommands (`fleetslam --help`); every command that
+// talks to a server uses the same fleetslam.v1 API a fleet client does.
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+
+#include "client/commands/commands.h"
+
+int main(int argc, char** argv) {
+  using namespace fleetslam::cli;
+  CLI::App app{"fleetslam: client for the fleetslam radar SLAM service"};
+  app.require_subcommand(1);
+  Global g;
+  if (const char* env = std::getenv("FLEETSLAM_SERVER")) g.server = env;
+  app.add_option("--server", g.server, "server address HOST:PORT (default: $FLEETSLAM_SERVER or 127.0.0.1:50051)");
+  app.add_option("--connect-timeout-ms", g.connect_timeout_ms, "how long to wait for the server")->capture_default_str();
+  app.set_version_flag("--version", FLEETSLAM_VERSION);
+  int rc = 0;
+
+  auto* status = app.add_subcommand("status", "server and per-vehicle session status");
+  status->add_flag("--json", g.json, "machine-readable output");
+  status->callback([&] { rc = ShowStatus(g); });
+
+  auto* health = app.add_subcommand("health", "grpc.health.v1 check; exit status 0 when SERVING");
+  health->add_flag("--json", g.json, "machine-readable output");
+  health->callback([&] { rc = Health(g); });
+
+  std::string map_id;
+  auto* vehicles = app.add_subcommand("vehicles", "list registered vehicles");
+  vehicles->add_option("--map-id", map_id, "only vehicles of this map");
+  vehicles->add_flag("--json", g.json, "machine-readable output");
+  vehicles->callback([&] { rc = Vehicles(g, map_id); });
+
+  std::string vehicle_file, from_log;
+  auto* reg = app.add_subcommand("register", "register a vehicle and its sensor rig");
+  reg->add_option("--vehicle", vehicle_file, "vehicle YAML (see config/vehicles/)")->check(CLI::ExistingFile);
+  reg->add_option("--from-log", from_log, "register every vehicle named in a log's header")->check(CLI::ExistingFile);
+  reg->add_flag("--json", g.json, "machine-readable output");
+  reg->callback([&] { rc = Register(g, vehicle_file, from_log); });
+
+  ReplayOptions replay;
+  auto* rep = app.add_subcommand("replay", "stream a recorded log to the server, honouring acknowledgements");
+  rep->add_option("log", replay.log, "fleetslam log file")->required()->check(CLI::ExistingFile);
+  rep->add_option("--rate", replay.rate, "playback speed: 0 = as fast as the server takes it, 1 = real time")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  rep->add_option("--max-in-flight", replay.max_in_flight, "unacknowledged messages allowed per vehicle")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  rep->add_flag("--finish", replay.finish, "finish each vehicle's trajectory afterwards");
+  rep->add_flag("!--no-progress", replay.progress, "no progress bar");
+  rep->add_flag("--json", g.json, "machine-readable summary");
+  rep->callback([&] { rc = Replay(g, replay); });
+
+  std::string vehicle_id, format = "tum", out;
+  auto* pose = app.add_subcommand("pose", "a vehicle's latest pose");
+  pose->add_option("vehicle", vehicle_id, "vehicle id")->required();
+  pose->add_flag("--json", g.json, "machine-readable output");
+  pose->callback([&] { rc = Pose(g, vehicle_id); });
+
+  auto* traj = app.add_subcommand("trajectory", "a vehicle's trajectory");
+  traj->add_option("vehicle", vehicle_id, "vehicle id")->required();
+  traj->add_option("--format", format, "tum | json")->check(CLI::IsMember({"tum", "json"}))->capture_default_str();
+  traj->add_option("-o,--out", out, "output file (default: standard output)");
+  traj->callback([&] { rc = Trajectory(g, vehicle_id, format, out); });
+
+  MapOptions map;
+  auto* mapc = app.add_subcommand("map", "export an occupancy map (PNG, PGM + map_server YAML, or cells as JSON)");
+  mapc->add_option("--map-id", map.map_id, "map id (default: default)");
+  mapc->add_option("--region", map.region, "min_x,min_y,max_x,max_y in world metres (default: all mapped)");
+  mapc->add_option("--resolution", map.resolution_m, "cell size, a multiple of the map's (default: native)");
+  mapc->add_option("--format", map.format, "png | pgm | cells")->check(CLI::IsMember({"png", "pgm", "cells"}))->capture_default_str();
+  mapc->add_option("-o,--out", map.out, "output file (PGM also writes the .yaml beside it)")->required();
+  mapc->add_flag("--json", g.json, "machine-readable output");
+  mapc->callback([&] { rc = Map(g, map); });
+
+  auto* fin = app.add_subcommand("finish", "finish a vehicle's trajectory (no more data; queued data is processed)");
+  fin->add_option("vehicle", vehicle_id, "vehicle id")->required();
+  fin->add_flag("--json", g.json, "machine-readable output");
+  fin->callback([&] { rc = Finish(g, vehicle_id); });
+
+  std::string out_dir;
+  auto* exp = app.add_subcommand("export", "write map.png, map.pgm/.yaml, trajectories (TUM) and summary.json");
+  exp->add_option("--map-id", map_id, "map id (default: default)");
+  exp->add_option("--out", out_dir, "output directory")->required();
+  exp->add_flag("--json", g.json, "print the summary as JSON");
+  exp->callback([&] { rc = Export(g, map_id, out_dir); });
+
+  SimOptions sim;
+  auto* simc = app.add_subcommand("sim", "simulate a radar fleet drive into a log (+ ground truth)");
+  simc->add_flag("--list", sim.list, "list the scenarios");
+  simc->add_option("--scenario", sim.scenario, "scenario name")->capture_default_str();
+  simc->add_option("--seed", sim.seed, "random seed (same seed, same log)")->capture_default_str();
+  simc->add_option("-o,--out", sim.out, "output log");
+  simc->add_option("--truth", sim.truth, "output ground truth (JSON)");
+  simc->add_option("--duration", sim.duration_s, "seconds to simulate (default: the scenario's)");
+  simc->add_flag("--json", g.json, "machine-readable output");
+  simc->callback([&] { rc = Sim(g, sim); });
+
+  RunOptions run;
+  auto* runc = app.add_subcommand("run", "run the pipeline offline on a log (no server) and write the products");
+  runc->add_option("log", run.log, "fleetslam log file")->required()->check(CLI::ExistingFile);
+  runc->add_option("--config", run.config, "server configuration YAML (default: built-in defaults)")->check(CLI::ExistingFile);
+  runc->add_option("--out", run.out, "output directory")->required();
+  runc->add_option("--threads", run.threads, "worker threads (default: the config's)");
+  runc->add_flag("--json", g.json, "print the summary as JSON");
+  runc->callback([&] { rc = Run(g, run); });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return rc;
+}

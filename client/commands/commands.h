@@ -1,0 +1,62 @@
+// The `fleetslam` CLI's commands. cli_main.cc parses the command line (CLI11 lives only there) and calls one
+// of these with plain option structs; each returns the process exit code:
+//   0 success, 1 the server or a file answered with an error, 2 bad usage, 3 replay finished with rejections.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace fleetslam::cli {
+
+struct Global {
+  std::string server = "127.0.0.1:50051";
+  int connect_timeout_ms = 5000;
+  bool json = false;
+};
+
+int ShowStatus(const Global& g);
+// grpc.health.v1 check: exit 0 when the server is SERVING (for container health checks).
+int Health(const Global& g);
+int Vehicles(const Global& g, const std::string& map_id);
+int Register(const Global& g, const std::string& vehicle_file, const std::string& from_log);
+int Pose(const Global& g, const std::string& vehicle_id);
+int Trajectory(const Global& g, const std::string& vehicle_id, const std::string& format, const std::string& out);
+struct MapOptions {
+  std::string map_id;
+  std::string region;  // "min_x,min_y,max_x,max_y" in metres, empty = everything
+  double resolution_m = 0.0;
+  std::string format = "png";
+  std::string out;
+};
+int Map(const Global& g, const MapOptions& o);
+int Finish(const Global& g, const std::string& vehicle_id);
+int Export(const Global& g, const std::string& map_id, const std::string& out_dir);
+
+struct ReplayOptions {
+  std::string log;
+  double rate = 0.0;
+  bool progress = true;
+  bool finish = false;
+  uint64_t max_in_flight = 4096;
+};
+int Replay(const Global& g, const ReplayOptions& o);
+
+struct SimOptions {
+  bool list = false;
+  std::string scenario = "demo-loop";
+  uint64_t seed = 1;
+  std::string out;
+  std::string truth;
+  double duration_s = 0.0;  // 0 = the scenario's own
+};
+int Sim(const Global& g, const SimOptions& o);
+
+struct RunOptions {
+  std::string log;
+  std::string config;
+  std::string out;
+  int threads = 0;  // 0 = the config's engine.worker_threads
+};
+int Run(const Global& g, const RunOptions& o);
+
+}  // namespace fleetslam::cli

@@ -1,0 +1,260 @@
+// Query commands: status, vehicles, pose, trajectory, map, finish, export.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "client/commands/cli_util.h"
+#include "client/commands/commands.h"
+#include "client/products.h"
+#include "core/io/map_image.h"
+#include "server/translate.h"
+
+namespace fleetslam::cli {
+namespace {
+
+nlohmann::json PoseJson(const v1::Pose2D& p) { return {{"x_m", p.x_m()}, {"y_m", p.y_m()}, {"yaw_rad", p.yaw_rad()}}; }
+
+std::vector<StampedPose2d> ToPoses(const v1::GetTrajectoryResponse& t) {
+  std::vector<StampedPose2d> poses;
+  poses.reserve(static_cast<std::size_t>(t.nodes_size()));
+  for (const auto& n : t.nodes()) poses.push_back({n.stamp_ns(), FromProto(n.t_world_vehicle())});
+  return poses;
+}
+
+StatusOr<v1::Region2D> ParseRegion(const std::string& text) {
+  std::istringstream in(text);
+  double v[4];
+  char comma;
+  if (!(in >> v[0] >> comma >> v[1] >> comma >> v[2] >> comma >> v[3])) {
+    return InvalidArgument("--region: expected min_x,min_y,max_x,max_y in metres, got \"" + text + "\"");
+  }
+  return ToProto(WorldRegion{v[0], v[1], v[2], v[3]});
+}
+
+}  // namespace
+
+int ShowStatus(const Global& g) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto s = client->GetStatus();
+  if (!s.ok()) return Fail("status", s.status());
+  if (g.json) {
+    nlohmann::json j = {{"serving", s->serving()}, {"version", s->version()}, {"uptime_s", s->uptime_s()},
+                        {"worker_threads", s->worker_threads()}, {"vehicles", nlohmann::json::array()},
+                        {"maps", nlohmann::json::array()}};
+    for (const auto& v : s->vehicles()) {
+      j["vehicles"].push_back({{"vehicle_id", v.vehicle_id()}, {"map_id", v.map_id()}, {"finished", v.finished()},
+                               {"streaming", v.streaming()}, {"messages_accepted", v.messages_accepted()},
+                               {"messages_rejected", v.messages_rejected()},
+                               {"messages_processed", v.messages_processed()}, {"scans_processed", v.scans_processed()},
+                               {"detections_inserted", v.detections_inserted()},
+                               {"last_accepted_seq", v.last_accepted_seq()},
+                               {"last_processed_seq", v.last_processed_seq()}, {"queue_depth", v.queue_depth()},
+                               {"distance_travelled_m", v.distance_travelled_m()}});
+    }
+    for (const auto& m : s->maps()) {
+      nlohmann::json mj = {{"map_id", m.map_id()}, {"resolution_m", m.resolution_m()}, {"tiles", m.tiles()},
+                           {"geodetic_origin", {{"latitude_deg", m.geodetic_origin().latitude_deg()},
+                                                {"longitude_deg", m.geodetic_origin().longitude_deg()},
+                                                {"altitude_m", m.geodetic_origin().altitude_m()}}}};
+      if (m.has_extent()) {
+        mj["extent"] = {m.extent().min_x_m(), m.extent().min_y_m(), m.extent().max_x_m(), m.extent().max_y_m()};
+      }
+      j["maps"].push_back(mj);
+    }
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("fleetslam-server %s at %s: %s, up %.1f s, %u worker threads\n", s->version().c_str(), g.server.c_str(),
+              s->serving() ? "serving" : "shutting down", s->uptime_s(), s->worker_threads());
+  for (const auto& v : s->vehicles()) {
+    std::printf("  vehicle %-16s map %-10s %s%s accepted %llu rejected %llu processed %llu scans %llu queue %u "
+                "distance %.1f m\n",
+                v.vehicle_id().c_str(), v.map_id().c_str(), v.finished() ? "finished " : "",
+                v.streaming() ? "streaming " : "", static_cast<unsigned long long>(v.messages_accepted()),
+                static_cast<unsigned long long>(v.messages_rejected()),
+                static_cast<unsigned long long>(v.messages_processed()),
+                static_cast<unsigned long long>(v.scans_processed()), v.queue_depth(), v.distance_travelled_m());
+  }
+  for (const auto& m : s->maps()) {
+    std::printf("  map %-10s %.2f m cells, %llu tiles\n", m.map_id().c_str(), m.resolution_m(),
+                static_cast<unsigned long long>(m.tiles()));
+  }
+  return 0;
+}
+
+int Health(const Global& g) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto serving = client->CheckHealth();
+  if (!serving.ok()) return Fail("health", serving.status());
+  if (g.json) PrintJson({{"serving", *serving}});
+  else std::printf("%s\n", *serving ? "SERVING" : "NOT_SERVING");
+  return *serving ? 0 : 1;
+}
+
+int Vehicles(const Global& g, const std::string& map_id) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto r = client->ListVehicles(map_id);
+  if (!r.ok()) return Fail("vehicles", r.status());
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& v : r->vehicles()) {
+    if (g.json) {
+      j.push_back({{"vehicle_id", v.vehicle_id()}, {"map_id", v.map_id()}, {"fleet_id", v.fleet_id()},
+                   {"radars", v.rig().radars_size()}});
+    } else {
+      std::printf("%s  map %s  fleet %s  %d radars\n", v.vehicle_id().c_str(), v.map_id().c_str(),
+                  v.fleet_id().c_str(), v.rig().radars_size());
+    }
+  }
+  if (g.json) PrintJson(j);
+  return 0;
+}
+
+int Pose(const Global& g, const std::string& vehicle_id) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto p = client->GetPose(vehicle_id);
+  if (!p.ok()) return Fail("pose " + vehicle_id, p.status());
+  if (g.json) {
+    PrintJson({{"vehicle_id", vehicle_id}, {"stamp_ns", p->stamp_ns()}, {"T_world_vehicle", PoseJson(p->t_world_vehicle())},
+               {"source", v1::PoseSource_Name(p->source())}, {"last_processed_seq", p->last_processed_seq()}});
+  } else {
+    std::printf("%s at %.3f s: x %.3f m, y %.3f m, yaw %.4f rad (%s)\n", vehicle_id.c_str(), static_cast<double>(p->stamp_ns()) * 1e-9,
+                p->t_world_vehicle().x_m(), p->t_world_vehicle().y_m(), p->t_world_vehicle().yaw_rad(),
+                v1::PoseSource_Name(p->source()).c_str());
+  }
+  return 0;
+}
+
+int Trajectory(const Global& g, const std::string& vehicle_id, const std::string& format, const std::string& out) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto t = client->GetTrajectory(vehicle_id);
+  if (!t.ok()) return Fail("trajectory " + vehicle_id, t.status());
+  std::string text;
+  if (format == "tum") {
+    text = FormatTum(ToPoses(*t));
+  } else {
+    nlohmann::json j = {{"vehicle_id", vehicle_id}, {"source", v1::PoseSource_Name(t->source())}, {"nodes", nlohmann::json::array()}};
+    for (const auto& n : t->nodes()) j["nodes"].push_back({{"stamp_ns", n.stamp_ns()}, {"T_world_vehicle", PoseJson(n.t_world_vehicle())}});
+    text = j.dump(2) + "\n";
+  }
+  if (out.empty() || out == "-") {
+    std::cout << text;
+    return 0;
+  }
+  const fleetslam::Status w = WriteFile(out, text);
+  if (!w.ok()) return Fail("trajectory", w);
+  std::fprintf(stderr, "wrote %d poses of %s to %s\n", t->nodes_size(), vehicle_id.c_str(), out.c_str());
+  return 0;
+}
+
+int Map(const Global& g, const MapOptions& o) {
+  v1::GetMapRequest request;
+  request.set_map_id(o.map_id);
+  request.set_resolution_m(o.resolution_m);
+  if (!o.region.empty()) {
+    const auto region = ParseRegion(o.region);
+    if (!region.ok()) return Fail("map", region.status()) + 1;
+    *request.mutable_region() = *region;
+  }
+  if (o.out.empty()) return Fail("map", InvalidArgument("-o/--out is required")) + 1;
+  request.set_format(o.format == "png" ? v1::MAP_FORMAT_PNG : (o.format == "pgm" ? v1::MAP_FORMAT_PGM : v1::MAP_FORMAT_CELLS));
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto r = client->GetMap(request);
+  if (!r.ok()) return Fail("map", r.status());
+  const GridRaster raster = FromProto(r->grid());
+  fleetslam::Status w;
+  if (o.format == "png" || o.format == "pgm") {
+    w = WriteFile(o.out, std::vector<uint8_t>(r->image().begin(), r->image().end()));
+    if (w.ok() && o.format == "pgm") {
+      // The server's YAML names "map.pgm"; point it at the file actually written.
+      std::filesystem::path yaml(o.out);
+      yaml.replace_extension(".yaml");
+      w = WriteFile(yaml.string(), MapServerYaml(raster, std::filesystem::path(o.out).filename().string()));
+    }
+  } else {
+    nlohmann::json j = {{"resolution_m", raster.resolution_m}, {"origin_x_m", raster.origin_x_m},
+                        {"origin_y_m", raster.origin_y_m}, {"width", raster.width}, {"height", raster.height},
+                        {"cells", raster.cells}};
+    w = WriteFile(o.out, j.dump() + "\n");
+  }
+  if (!w.ok()) return Fail("map", w);
+  if (g.json) {
+    PrintJson({{"file", o.out}, {"format", o.format}, {"width", raster.width}, {"height", raster.height},
+               {"resolution_m", raster.resolution_m}, {"origin_x_m", raster.origin_x_m}, {"origin_y_m", raster.origin_y_m}});
+  } else {
+    std::fprintf(stderr, "wrote %ux%u map (%.2f m cells, origin %.1f, %.1f) to %s\n", raster.width, raster.height,
+                 raster.resolution_m, raster.origin_x_m, raster.origin_y_m, o.out.c_str());
+  }
+  return 0;
+}
+
+int Finish(const Global& g, const std::string& vehicle_id) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto r = client->FinishTrajectory(vehicle_id);
+  if (!r.ok()) return Fail("finish " + vehicle_id, r.status());
+  if (g.json) PrintJson({{"vehicle_id", vehicle_id}, {"last_processed_seq", r->last_processed_seq()}});
+  else std::printf("%s finished (last processed seq %llu)\n", vehicle_id.c_str(), static_cast<unsigned long long>(r->last_processed_seq()));
+  return 0;
+}
+
+int Export(const Global& g, const std::string& map_id_in, const std::string& out_dir) {
+  const std::string map_id = map_id_in.empty() ? "default" : map_id_in;
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  v1::GetMapRequest request;
+  request.set_map_id(map_id);
+  const auto map = client->GetMap(request);
+  if (!map.ok()) return Fail("export: map " + map_id, map.status());
+  const GridRaster raster = FromProto(map->grid());
+  fleetslam::Status w = WriteMapProducts(out_dir, raster);
+  if (!w.ok()) return Fail("export", w);
+  const auto vehicles = client->ListVehicles(map_id);
+  if (!vehicles.ok()) return Fail("export: vehicles", vehicles.status());
+  const auto status = client->GetStatus();
+  if (!status.ok()) return Fail("export: status", status.status());
+  Trajectories trajectories;
+  for (const auto& v : vehicles->vehicles()) {
+    const auto t = client->GetTrajectory(v.vehicle_id());
+    if (!t.ok()) return Fail("export: trajectory " + v.vehicle_id(), t.status());
+    trajectories[v.vehicle_id()] = ToPoses(*t);
+  }
+  w = WriteTrajectoryProducts(out_dir, trajectories);
+  if (!w.ok()) return Fail("export", w);
+  uint64_t scans = 0, poses = 0, detections = 0;
+  double distance_m = 0.0;
+  nlohmann::json per_vehicle = nlohmann::json::object();
+  for (const auto& v : status->vehicles()) {
+    if (v.map_id() != map_id) continue;
+    scans += v.scans_processed();
+    detections += v.detections_inserted();
+    distance_m += v.distance_travelled_m();
+    const uint64_t n = trajectories[v.vehicle_id()].size();
+    poses += n;
+    per_vehicle[v.vehicle_id()] = {{"scans_ingested", v.scans_processed()}, {"poses", n},
+                                   {"messages_accepted", v.messages_accepted()},
+                                   {"messages_rejected", v.messages_rejected()},
+                                   {"distance_travelled_m", v.distance_travelled_m()}};
+  }
+  const nlohmann::json summary = {
+      {"map_id", map_id}, {"vehicles", trajectories.size()}, {"scans_ingested", scans}, {"poses", poses},
+      {"detections_inserted", detections}, {"distance_travelled_m", distance_m},
+      {"map", {{"width", raster.width}, {"height", raster.height}, {"resolution_m", raster.resolution_m},
+               {"origin_x_m", raster.origin_x_m}, {"origin_y_m", raster.origin_y_m}}},
+      {"per_vehicle", per_vehicle}, {"server_version", status->version()}, {"pose_source", "DEAD_RECKONING"}};
+  w = WriteJson(out_dir + "/summary.json", summary);
+  if (!w.ok()) return Fail("export", w);
+  if (g.json) PrintJson(summary);
+  else std::printf("exported map %s (%ux%u cells) and %zu trajectories to %s/\n", map_id.c_str(), raster.width,
+                   raster.height, trajectories.size(), out_dir.c_str());
+  return 0;
+}
+
+}  // namespace fleetslam::cli

@@ -1,0 +1,176 @@
+// `fleetslam register` and `fleetslam replay`: vehicles and their recorded data into a server.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "client/commands/cli_util.h"
+#include "client/commands/commands.h"
+#include "client/log_file.h"
+#include "core/config/vehicle_config.h"
+#include "server/translate.h"
+
+namespace fleetslam::cli {
+namespace {
+
+// One vehicle's messages from a log file, restartable by reopening the file.
+class LogVehicleSource final : public MessageSource {
+ public:
+  LogVehicleSource(std::string path, std::string vehicle_id) : path_(std::move(path)), vehicle_id_(std::move(vehicle_id)) {}
+
+  fleetslam::Status Restart() override {
+    auto reader = LogReader::Open(path_);
+    if (!reader.ok()) return reader.status();
+    reader_ = std::move(*reader);
+    return fleetslam::Status::Ok();
+  }
+  bool Next(v1::SensorMessage* message) override {
+    v1::LogRecord record;
+    while (reader_ && reader_->Next(&record)) {
+      if (record.vehicle_id() == vehicle_id_) {
+        *message = std::move(*record.mutable_message());
+        return true;
+      }
+    }
+    return false;
+  }
+  fleetslam::Status status() const override { return reader_ ? reader_->status() : fleetslam::Status::Ok(); }
+
+ private:
+  std::string path_;
+  std::string vehicle_id_;
+  std::unique_ptr<LogReader> reader_;
+};
+
+int RegisterAll(FleetClient* client, const v1::LogHeader& header, bool quiet) {
+  for (const auto& v : header.vehicles()) {
+    v1::RegisterVehicleRequest request;
+    *request.mutable_vehicle() = v;
+    if (header.has_geodetic_origin()) *request.mutable_map_origin() = header.geodetic_origin();
+    const auto r = client->RegisterVehicle(request);
+    if (!r.ok()) return Fail("register " + v.vehicle_id(), r.status());
+    if (!quiet) {
+      std::fprintf(stderr, "%s %s (last accepted seq %llu)\n", r->created() ? "registered" : "already registered",
+                   v.vehicle_id().c_str(), static_cast<unsigned long long>(r->last_accepted_seq()));
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+int Register(const Global& g, const std::string& vehicle_file, const std::string& from_log) {
+  if (vehicle_file.empty() == from_log.empty()) {
+    return Fail("register", InvalidArgument("give exactly one of --vehicle FILE.yaml or --from-log LOG")) + 1;
+  }
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  if (!from_log.empty()) {
+    auto reader = LogReader::Open(from_log);
+    if (!reader.ok()) return Fail("register", reader.status());
+    return RegisterAll(client.get(), (*reader)->header(), g.json);
+  }
+  const auto vehicle = LoadVehicleYaml(vehicle_file);
+  if (!vehicle.ok()) return Fail("register", vehicle.status());
+  v1::RegisterVehicleRequest request;
+  *request.mutable_vehicle() = ToProto(*vehicle);
+  const auto r = client->RegisterVehicle(request);
+  if (!r.ok()) return Fail("register " + vehicle->vehicle_id, r.status());
+  if (g.json) PrintJson({{"vehicle_id", vehicle->vehicle_id}, {"created", r->created()}, {"last_accepted_seq", r->last_accepted_seq()}});
+  else std::printf("%s %s\n", r->created() ? "registered" : "already registered", vehicle->vehicle_id.c_str());
+  return 0;
+}
+
+int Replay(const Global& g, const ReplayOptions& o) {
+  auto reader = LogReader::Open(o.log);
+  if (!reader.ok()) return Fail("replay", reader.status());
+  const v1::LogHeader header = (*reader)->header();
+  uint64_t total = 0;
+  {
+    v1::LogRecord record;
+    while ((*reader)->Next(&record)) ++total;
+    if (!(*reader)->status().ok()) return Fail("replay", (*reader)->status());
+  }
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  if (const int rc = RegisterAll(client.get(), header, g.json || !o.progress); rc != 0) return rc;
+
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t n = static_cast<std::size_t>(header.vehicles_size());
+  std::vector<StreamProgress> progress(n);
+  std::vector<StatusOr<StreamReport>> reports(n, StatusOr<StreamReport>(Unavailable("not run")));
+  std::vector<std::thread> threads;
+  StreamOptions options;
+  options.rate = o.rate;
+  options.max_in_flight = o.max_in_flight;
+  for (std::size_t i = 0; i < n; ++i) {
+    threads.emplace_back([&, i] {
+      LogVehicleSource source(o.log, header.vehicles(static_cast<int>(i)).vehicle_id());
+      reports[i] = client->StreamVehicle(header.vehicles(static_cast<int>(i)).vehicle_id(), &source, options, &progress[i]);
+    });
+  }
+  const bool bar = o.progress && !g.json && isatty(STDERR_FILENO);
+  std::atomic<bool> done{false};
+  std::thread ticker([&] {
+    while (!done) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      if (!bar) continue;
+      uint64_t sent = 0, rejected = 0;
+      for (const auto& p : progress) {
+        sent += p.sent;
+        rejected += p.rejected;
+      }
+      const double frac = total ? static_cast<double>(sent) / static_cast<double>(total) : 1.0;
+      const int width = 30, filled = static_cast<int>(frac * width);
+      std::fprintf(stderr, "\r[%-*s] %5.1f%%  %llu/%llu messages  %llu rejected", width,
+                   std::string(static_cast<std::size_t>(filled), '#').c_str(), 100.0 * frac,
+                   static_cast<unsigned long long>(sent), static_cast<unsigned long long>(total),
+                   static_cast<unsigned long long>(rejected));
+    }
+  });
+  for (auto& t : threads) t.join();
+  done = true;
+  ticker.join();
+  if (bar) std::fprintf(stderr, "\n");
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  int rc = 0;
+  uint64_t sent = 0, rejected = 0, skipped = 0;
+  nlohmann::json per_vehicle = nlohmann::json::object();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string& id = header.vehicles(static_cast<int>(i)).vehicle_id();
+    if (!reports[i].ok()) {
+      rc = Fail("replay " + id, reports[i].status());
+      continue;
+    }
+    const StreamReport& r = *reports[i];
+    sent += r.sent;
+    rejected += r.rejections.size();
+    skipped += r.skipped_already_accepted;
+    per_vehicle[id] = {{"sent", r.sent}, {"rejected", r.rejections.size()}, {"duplicates", r.duplicates},
+                       {"skipped_already_accepted", r.skipped_already_accepted},
+                       {"last_processed_seq", r.last_processed_seq}, {"reconnects", r.reconnects}};
+    for (std::size_t k = 0; k < r.rejections.size() && k < 5; ++k) {
+      std::fprintf(stderr, "fleetslam: replay %s: rejected seq %llu: %s\n", id.c_str(),
+                   static_cast<unsigned long long>(r.rejections[k].seq()), r.rejections[k].message().c_str());
+    }
+    if (o.finish) {
+      const auto f = client->FinishTrajectory(id);
+      if (!f.ok()) rc = Fail("finish " + id, f.status());
+    }
+  }
+  if (rc == 0 && rejected > 0) rc = 3;
+  if (g.json) {
+    PrintJson({{"log", o.log}, {"messages", total}, {"sent", sent}, {"rejected", rejected},
+               {"skipped_already_accepted", skipped}, {"wall_s", wall_s}, {"vehicles", per_vehicle}});
+  } else {
+    std::printf("replayed %llu of %llu messages for %zu vehicles in %.2f s (%llu rejected, %llu already accepted)\n",
+                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(total), n, wall_s,
+                static_cast<unsigned long long>(rejected), static_cast<unsigned long long>(skipped));
+  }
+  return rc;
+}
+
+}  // namespace fleetslam::cli

@@ -1,0 +1,192 @@
+#include "client/fleet_client.h"
+
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace fleetslam {
+namespace {
+
+template <typename Response, typename Call>
+StatusOr<Response> Unary(Call call) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(300));
+  Response response;
+  const grpc::Status status = call(&context, &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  return response;
+}
+
+bool Retryable(StatusCode code) { return code == StatusCode::kUnavailable || code == StatusCode::kResourceExhausted; }
+
+}  // namespace
+
+Status FromGrpcStatus(const grpc::Status& status) {
+  if (status.ok()) return Status::Ok();
+  return Status(static_cast<StatusCode>(status.error_code()), status.error_message());
+}
+
+FleetClient::FleetClient(std::shared_ptr<grpc::Channel> channel)
+    : channel_(std::move(channel)), stub_(v1::FleetSlam::NewStub(channel_)) {}
+
+StatusOr<std::unique_ptr<FleetClient>> FleetClient::Connect(const std::string& address,
+                                                            std::chrono::milliseconds timeout) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(256 * 1024 * 1024);
+  auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  if (!channel->WaitForConnected(std::chrono::system_clock::now() + timeout)) {
+    return Unavailable("cannot connect to fleetslam-server at " + address + " within " +
+                       std::to_string(timeout.count()) + " ms");
+  }
+  return std::unique_ptr<FleetClient>(new FleetClient(std::move(channel)));
+}
+
+StatusOr<v1::RegisterVehicleResponse> FleetClient::RegisterVehicle(const v1::RegisterVehicleRequest& request) {
+  return Unary<v1::RegisterVehicleResponse>(
+      [&](grpc::ClientContext* c, v1::RegisterVehicleResponse* r) { return stub_->RegisterVehicle(c, request, r); });
+}
+
+StatusOr<v1::ListVehiclesResponse> FleetClient::ListVehicles(const std::string& map_id) {
+  v1::ListVehiclesRequest request;
+  request.set_map_id(map_id);
+  return Unary<v1::ListVehiclesResponse>(
+      [&](grpc::ClientContext* c, v1::ListVehiclesResponse* r) { return stub_->ListVehicles(c, request, r); });
+}
+
+StatusOr<v1::GetStatusResponse> FleetClient::GetStatus() {
+  return Unary<v1::GetStatusResponse>(
+      [&](grpc::ClientContext* c, v1::GetStatusResponse* r) { return stub_->GetStatus(c, v1::GetStatusRequest(), r); });
+}
+
+StatusOr<v1::GetPoseResponse> FleetClient::GetPose(const std::string& vehicle_id) {
+  v1::GetPoseRequest request;
+  request.set_vehicle_id(vehicle_id);
+  return Unary<v1::GetPoseResponse>(
+      [&](grpc::ClientContext* c, v1::GetPoseResponse* r) { return stub_->GetPose(c, request, r); });
+}
+
+StatusOr<v1::GetTrajectoryResponse> FleetClient::GetTrajectory(const std::string& vehicle_id) {
+  v1::GetTrajectoryRequest request;
+  request.set_vehicle_id(vehicle_id);
+  return Unary<v1::GetTrajectoryResponse>(
+      [&](grpc::ClientContext* c, v1::GetTrajectoryResponse* r) { return stub_->GetTrajectory(c, request, r); });
+}
+
+StatusOr<v1::GetMapResponse> FleetClient::GetMap(const v1::GetMapRequest& request) {
+  return Unary<v1::GetMapResponse>(
+      [&](grpc::ClientContext* c, v1::GetMapResponse* r) { return stub_->GetMap(c, request, r); });
+}
+
+StatusOr<v1::FinishTrajectoryResponse> FleetClient::FinishTrajectory(const std::string& vehicle_id) {
+  v1::FinishTrajectoryRequest request;
+  request.set_vehicle_id(vehicle_id);
+  return Unary<v1::FinishTrajectoryResponse>(
+      [&](grpc::ClientContext* c, v1::FinishTrajectoryResponse* r) { return stub_->FinishTrajectory(c, request, r); });
+}
+
+StatusOr<bool> FleetClient::CheckHealth() {
+  auto health = grpc::health::v1::Health::NewStub(channel_);
+  const auto r = Unary<grpc::health::v1::HealthCheckResponse>(
+      [&](grpc::ClientContext* c, grpc::health::v1::HealthCheckResponse* out) {
+        return health->Check(c, grpc::health::v1::HealthCheckRequest(), out);
+      });
+  if (!r.ok()) return r.status();
+  return r->status() == grpc::health::v1::HealthCheckResponse::SERVING;
+}
+
+StatusOr<StreamReport> FleetClient::StreamVehicle(const std::string& vehicle_id, MessageSource* source,
+                                                  const StreamOptions& options, StreamProgress* progress) {
+  StreamReport report;
+  for (int attempt = 1;; ++attempt) {
+    const auto done = StreamOnce(vehicle_id, source, options, progress, &report);
+    if (done.ok()) return report;
+    if (!Retryable(done.status().code()) || attempt >= options.max_attempts) return done.status();
+    ++report.reconnects;
+    ++progress->reconnects;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200 * attempt));
+  }
+}
+
+// One Ingest stream: returns true when the final ack arrived, or the status that ended the stream.
+StatusOr<bool> FleetClient::StreamOnce(const std::string& vehicle_id, MessageSource* source,
+                                       const StreamOptions& options, StreamProgress* progress, StreamReport* report) {
+  grpc::ClientContext context;
+  auto stream = stub_->Ingest(&context);
+  v1::IngestRequest open;
+  open.mutable_open()->set_vehicle_id(vehicle_id);
+  if (!stream->Write(open)) return FromGrpcStatus(stream->Finish());
+  v1::IngestResponse first;
+  if (!stream->Read(&first)) return FromGrpcStatus(stream->Finish());
+  const uint64_t resume_after = first.ack().last_accepted_seq();
+
+  std::mutex mutex;
+  std::condition_variable cv;
+  uint64_t acked_seq = resume_after;  // highest seq the server has answered for (accepted or rejected)
+  bool final_seen = false, reader_done = false;
+  std::thread reader([&] {
+    v1::IngestResponse response;
+    while (stream->Read(&response)) {
+      const auto& ack = response.ack();
+      std::lock_guard<std::mutex> lock(mutex);
+      acked_seq = std::max(acked_seq, ack.last_accepted_seq());
+      for (const auto& r : ack.rejections()) {
+        acked_seq = std::max(acked_seq, r.seq());
+        report->rejections.push_back(r);
+        ++progress->rejected;
+      }
+      report->duplicates += ack.duplicates();
+      progress->duplicates += ack.duplicates();
+      report->last_accepted_seq = ack.last_accepted_seq();
+      report->last_processed_seq = ack.last_processed_seq();
+      progress->acknowledged_seq = ack.last_accepted_seq();
+      progress->processed_seq = ack.last_processed_seq();
+      if (ack.final()) final_seen = true;
+      cv.notify_all();
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    reader_done = true;
+    cv.notify_all();
+  });
+
+  Status source_status = source->Restart();
+  const auto wall_start = std::chrono::steady_clock::now();
+  int64_t first_stamp_ns = -1;
+  v1::IngestRequest request;
+  bool write_failed = false;
+  while (source_status.ok() && source->Next(request.mutable_message())) {
+    const auto& m = request.message();
+    if (m.seq() <= resume_after) {
+      ++report->skipped_already_accepted;
+      continue;
+    }
+    if (options.rate > 0.0) {
+      if (first_stamp_ns < 0) first_stamp_ns = m.stamp_ns();
+      const auto due = wall_start + std::chrono::nanoseconds(
+                                        static_cast<int64_t>(static_cast<double>(m.stamp_ns() - first_stamp_ns) / options.rate));
+      std::this_thread::sleep_until(due);
+    }
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait(lock, [&] { return reader_done || m.seq() <= acked_seq + options.max_in_flight; });
+      if (reader_done) break;
+    }
+    if (!stream->Write(request)) {
+      write_failed = true;
+      break;
+    }
+    ++report->sent;
+    ++progress->sent;
+  }
+  if (source_status.ok()) source_status = source->status();
+  if (!write_failed) stream->WritesDone();
+  reader.join();
+  const Status finish = FromGrpcStatus(stream->Finish());
+  if (!source_status.ok()) return source_status;
+  if (!finish.ok()) return finish;
+  if (!final_seen) return Unavailable("the Ingest stream ended without its final acknowledgement");
+  return true;
+}
+
+}  // namespace fleetslam

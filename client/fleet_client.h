@@ -1,0 +1,87 @@
+// A client library for the fleetslam.v1 API: what the CLI uses, and what a fleet gateway can use.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <grpcpp/grpcpp.h>
+
+#include "core/common/status.h"
+#include "fleetslam/v1/service.grpc.pb.h"
+
+namespace fleetslam {
+
+Status FromGrpcStatus(const grpc::Status& status);
+
+// A restartable sequence of one vehicle's messages in seq order (a replay restarts it after a reconnect).
+class MessageSource {
+ public:
+  virtual ~MessageSource() = default;
+  virtual Status Restart() = 0;
+  // False at the end (or on error: status()).
+  virtual bool Next(v1::SensorMessage* message) = 0;
+  virtual Status status() const = 0;
+};
+
+struct StreamOptions {
+  uint64_t max_in_flight = 4096;  // messages sent but not yet acknowledged
+  int max_attempts = 5;           // stream attempts on UNAVAILABLE / RESOURCE_EXHAUSTED, resuming each time
+  double rate = 0.0;              // 0 = as fast as the server takes it; 1 = real time (by stamp_ns); 2 = twice
+};
+
+struct StreamProgress {
+  std::atomic<uint64_t> sent{0};
+  std::atomic<uint64_t> acknowledged_seq{0};
+  std::atomic<uint64_t> processed_seq{0};
+  std::atomic<uint64_t> rejected{0};
+  std::atomic<uint64_t> duplicates{0};
+  std::atomic<int> reconnects{0};
+};
+
+struct StreamReport {
+  uint64_t sent = 0;
+  uint64_t skipped_already_accepted = 0;
+  uint64_t last_accepted_seq = 0;
+  uint64_t last_processed_seq = 0;
+  uint64_t duplicates = 0;
+  int reconnects = 0;
+  std::vector<v1::Rejection> rejections;
+};
+
+class FleetClient {
+ public:
+  // Connects to HOST:PORT, waiting up to `timeout` for the channel.
+  static StatusOr<std::unique_ptr<FleetClient>> Connect(const std::string& address, std::chrono::milliseconds timeout);
+
+  StatusOr<v1::RegisterVehicleResponse> RegisterVehicle(const v1::RegisterVehicleRequest& request);
+  StatusOr<v1::ListVehiclesResponse> ListVehicles(const std::string& map_id);
+  StatusOr<v1::GetStatusResponse> GetStatus();
+  StatusOr<v1::GetPoseResponse> GetPose(const std::string& vehicle_id);
+  StatusOr<v1::GetTrajectoryResponse> GetTrajectory(const std::string& vehicle_id);
+  StatusOr<v1::GetMapResponse> GetMap(const v1::GetMapRequest& request);
+  StatusOr<v1::FinishTrajectoryResponse> FinishTrajectory(const std::string& vehicle_id);
+  // The standard grpc.health.v1 check of the whole server: true when SERVING.
+  StatusOr<bool> CheckHealth();
+
+  // Streams a vehicle's messages through Ingest, honouring acknowledgements: at most max_in_flight messages
+  // unacknowledged, resumes after the server's last accepted seq on reconnect, waits for the final ack
+  // (everything processed). Rejected messages are reported, not retried.
+  StatusOr<StreamReport> StreamVehicle(const std::string& vehicle_id, MessageSource* source,
+                                       const StreamOptions& options, StreamProgress* progress);
+
+  v1::FleetSlam::Stub* stub() { return stub_.get(); }
+
+ private:
+  explicit FleetClient(std::shared_ptr<grpc::Channel> channel);
+  StatusOr<bool> StreamOnce(const std::string& vehicle_id, MessageSource* source, const StreamOptions& options,
+                            StreamProgress* progress, StreamReport* report);
+
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::FleetSlam::Stub> stub_;
+};
+
+}  // namespace fleetslam

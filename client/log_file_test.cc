@@ -1,0 +1,71 @@
+#include "client/log_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fleetslam {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("fleetslam_log_test_" + name)).string();
+}
+
+TEST(LogFileTest, WritesAndReadsBack) {
+  const std::string path = TempPath("roundtrip.log");
+  v1::LogHeader header;
+  header.set_description("test");
+  header.add_vehicles()->set_vehicle_id("car-1");
+  auto writer = LogWriter::Create(path, header);
+  ASSERT_TRUE(writer.ok());
+  for (uint64_t i = 1; i <= 100; ++i) {
+    v1::LogRecord r;
+    r.set_vehicle_id("car-1");
+    r.mutable_message()->set_seq(i);
+    if (i % 2) {
+      r.mutable_message()->mutable_wheel_speed()->set_speed_mps(static_cast<double>(i));
+    } else {
+      r.mutable_message()->mutable_radar_scan()->add_detections()->set_range_m(static_cast<double>(i));
+    }
+    ASSERT_TRUE((*writer)->Append(r).ok());
+  }
+  ASSERT_TRUE((*writer)->Close().ok());
+  auto reader = LogReader::Open(path);
+  ASSERT_TRUE(reader.ok()) << reader.status().ToString();
+  EXPECT_EQ((*reader)->header().format_version(), kLogFormatVersion);
+  EXPECT_EQ((*reader)->header().vehicles(0).vehicle_id(), "car-1");
+  v1::LogRecord r;
+  uint64_t n = 0;
+  while ((*reader)->Next(&r)) {
+    EXPECT_EQ(r.message().seq(), ++n);
+    // Records are independent: a scan read after another scan has only its own detections.
+    if (n % 2 == 0) {
+      EXPECT_EQ(r.message().radar_scan().detections_size(), 1);
+    }
+  }
+  EXPECT_EQ(n, 100u);
+  EXPECT_TRUE((*reader)->status().ok());
+}
+
+TEST(LogFileTest, RejectsForeignFilesAndReportsTruncation) {
+  const std::string foreign = TempPath("foreign.log");
+  std::ofstream(foreign) << "hello world, not a log";
+  EXPECT_NE(LogReader::Open(foreign).status().message().find("bad magic"), std::string::npos);
+
+  const std::string path = TempPath("truncated.log");
+  auto writer = LogWriter::Create(path, v1::LogHeader());
+  v1::LogRecord r;
+  r.mutable_message()->mutable_radar_scan()->set_sensor_id(std::string(200, 'x'));
+  ASSERT_TRUE((*writer)->Append(r).ok());
+  ASSERT_TRUE((*writer)->Close().ok());
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 50);
+  auto reader = LogReader::Open(path);
+  ASSERT_TRUE(reader.ok());
+  EXPECT_FALSE((*reader)->Next(&r));
+  EXPECT_NE((*reader)->status().message().find("record 0 is truncated"), std::string::npos);
+  EXPECT_EQ(LogReader::Open(TempPath("missing.log")).status().code(), StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace fleetslam

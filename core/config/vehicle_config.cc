@@ -1,0 +1,107 @@
+#include "core/config/vehicle_config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/config/yaml_section.h"
+
+namespace fleetslam {
+namespace {
+
+StatusOr<RadarModel> ParseModel(const std::string& where, const std::string& name) {
+  for (RadarModel m : {RadarModel::kGenericRange, RadarModel::kContinentalArs408, RadarModel::kDelphiSrr,
+                       RadarModel::kGenericRadar}) {
+    if (name == RadarModelName(m)) return m;
+  }
+  return InvalidArgument(where + ": \"" + name +
+                         "\" is not one of generic_range, continental_ars408, delphi_srr, generic_radar");
+}
+
+Status ReadMount(YamlSection s, const std::string& where, RadarMount* m) {
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("sensor_id", &m->sensor_id));
+  std::string model;
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("model", &model));
+  auto parsed = ParseModel(where + ".model", model);
+  if (!parsed.ok()) return parsed.status();
+  m->model = *parsed;
+  auto pose = s.Child("T_vehicle_sensor");
+  FLEETSLAM_RETURN_IF_ERROR(pose.status());
+  double x = 0, y = 0, z = 0, yaw = 0;
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("x_m", &x, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("y_m", &y, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("z_m", &z, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("yaw_rad", &yaw, -10.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->CheckNoUnknownKeys());
+  m->T_vehicle_sensor = Eigen::Isometry3d::Identity();
+  m->T_vehicle_sensor.translation() = Eigen::Vector3d(x, y, z);
+  m->T_vehicle_sensor.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("azimuth_fov_rad", &m->azimuth_fov_rad, 0.0, 7.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("elevation_fov_rad", &m->elevation_fov_rad, 0.0, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_range_m", &m->min_range_m, 0.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_range_m", &m->max_range_m, 0.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("cycle_time_s", &m->cycle_time_s, 0.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("range_rms_m", &m->range_rms_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("azimuth_rms_rad", &m->azimuth_rms_rad, 0.0, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("range_rate_rms_mps", &m->range_rate_rms_mps, 0.0, 100.0));
+  return s.CheckNoUnknownKeys();
+}
+
+}  // namespace
+
+StatusOr<VehicleDescription> ParseVehicleYaml(const std::string& yaml_text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  VehicleDescription v;
+  YamlSection top(root, file, "");
+  FLEETSLAM_RETURN_IF_ERROR(top.CheckIsMap());
+  FLEETSLAM_RETURN_IF_ERROR(top.Get("vehicle_id", &v.vehicle_id));
+  FLEETSLAM_RETURN_IF_ERROR(top.Get("map_id", &v.map_id));
+  FLEETSLAM_RETURN_IF_ERROR(top.Get("fleet_id", &v.fleet_id));
+  const YAML::Node radars = top.Raw("radars");
+  const YAML::Node antenna = top.Raw("gnss_antenna_vehicle_m");
+  FLEETSLAM_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
+  if (v.fleet_id.empty()) v.fleet_id = "default";
+  if (antenna.IsDefined()) {
+    if (!antenna.IsSequence() || antenna.size() != 3) {
+      return InvalidArgument(file + ":" + std::to_string(antenna.Mark().line + 1) +
+                             ": gnss_antenna_vehicle_m: expected [x, y, z]");
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      try {
+        v.rig.gnss_antenna_vehicle_m[static_cast<int>(i)] = antenna[i].as<double>();
+      } catch (const YAML::Exception&) {
+        return InvalidArgument(file + ":" + std::to_string(antenna.Mark().line + 1) +
+                               ": gnss_antenna_vehicle_m: expected three numbers");
+      }
+    }
+  }
+  if (radars.IsDefined()) {
+    if (!radars.IsSequence()) {
+      return InvalidArgument(file + ":" + std::to_string(radars.Mark().line + 1) + ": radars: expected a list");
+    }
+    for (std::size_t i = 0; i < radars.size(); ++i) {
+      const std::string where = "radars[" + std::to_string(i) + "]";
+      YamlSection s(radars[i], file, where);
+      FLEETSLAM_RETURN_IF_ERROR(s.CheckIsMap());
+      RadarMount m;
+      FLEETSLAM_RETURN_IF_ERROR(ReadMount(s, file + ": " + where, &m));
+      v.rig.radars.push_back(std::move(m));
+    }
+  }
+  FLEETSLAM_RETURN_IF_ERROR(ValidateVehicleDescription(v).WithContext(file));
+  return v;
+}
+
+StatusOr<VehicleDescription> LoadVehicleYaml(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) return NotFound("vehicle file " + path + " cannot be read");
+  std::stringstream buffer;
+  buffer << f.rdbuf();
+  return ParseVehicleYaml(buffer.str(), path);
+}
+
+}  // namespace fleetslam

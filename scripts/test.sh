@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs every test with ctest; exits non-zero on any failure.
+# Slow evaluations on ../shared/data carry the ctest label `slow` and run only with FLEETSLAM_SLOW=1.
+#   scripts/test.sh [extra ctest arguments, e.g. -R Engine]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+label_args=(-LE slow)
+if [[ "${FLEETSLAM_SLOW:-0}" == "1" ]]; then label_args=(); fi
+ctest --test-dir build --output-on-failure --timeout 600 -j"$(nproc)" "${label_args[@]}" "$@"

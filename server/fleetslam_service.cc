@@ -1,0 +1,178 @@
+#include "server/fleetslam_service.h"
+
+#include "core/io/map_image.h"
+#include "server/grpc_status.h"
+#include "server/translate.h"
+
+namespace fleetslam {
+namespace {
+
+std::string MapIdOrDefault(const std::string& id) { return id.empty() ? "default" : id; }
+
+grpc::Status NotYet(const char* rpc, const char* capability) {
+  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
+                      std::string(rpc) + " is not available in this server version: it arrives with " + capability);
+}
+
+}  // namespace
+
+FleetSlamService::FleetSlamService(FleetEngine* engine, const ServerOptions& options)
+    : engine_(engine), options_(options) {}
+
+void FleetSlamService::BeginShutdown() { shutting_down_ = true; }
+
+grpc::Status FleetSlamService::RegisterVehicle(grpc::ServerContext*, const v1::RegisterVehicleRequest* request,
+                                               v1::RegisterVehicleResponse* response) {
+  if (!request->has_vehicle()) return ToGrpcStatus(InvalidArgument("vehicle: not set"));
+  auto vehicle = FromProto(request->vehicle());
+  if (!vehicle.ok()) return ToGrpcStatus(vehicle.status());
+  std::optional<GeodeticOrigin> origin;
+  if (request->has_map_origin()) {
+    const auto& o = request->map_origin();
+    if (!(std::abs(o.latitude_deg()) <= 90.0) || !(std::abs(o.longitude_deg()) <= 180.0) ||
+        !std::isfinite(o.altitude_m())) {
+      return ToGrpcStatus(InvalidArgument("map_origin: latitude_deg must be in [-90, 90], longitude_deg in "
+                                          "[-180, 180], altitude_m finite"));
+    }
+    origin = FromProto(o);
+  }
+  const auto outcome = engine_->RegisterVehicle(*vehicle, origin);
+  if (!outcome.ok()) return ToGrpcStatus(outcome.status());
+  response->set_created(outcome->created);
+  response->set_last_accepted_seq(outcome->last_accepted_seq);
+  return grpc::Status::OK;
+}
+
+grpc::Status FleetSlamService::ListVehicles(grpc::ServerContext*, const v1::ListVehiclesRequest* request,
+                                            v1::ListVehiclesResponse* response) {
+  for (const auto& v : engine_->ListVehicles(request->map_id())) *response->add_vehicles() = ToProto(v);
+  return grpc::Status::OK;
+}
+
+grpc::Status FleetSlamService::GetPose(grpc::ServerContext*, const v1::GetPoseRequest* request,
+                                       v1::GetPoseResponse* response) {
+  uint64_t last_processed_seq = 0;
+  const auto pose = engine_->GetPose(request->vehicle_id(), &last_processed_seq);
+  if (!pose.ok()) return ToGrpcStatus(pose.status());
+  response->set_stamp_ns(pose->stamp_ns);
+  *response->mutable_t_world_vehicle() = ToProto(pose->T_world_vehicle);
+  response->set_source(v1::POSE_SOURCE_DEAD_RECKONING);
+  response->set_last_processed_seq(last_processed_seq);
+  return grpc::Status::OK;
+}
+
+grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext*, const v1::GetTrajectoryRequest* request,
+                                             v1::GetTrajectoryResponse* response) {
+  const auto trajectory = engine_->GetTrajectory(request->vehicle_id());
+  if (!trajectory.ok()) return ToGrpcStatus(trajectory.status());
+  for (const auto& node : *trajectory) {
+    auto* n = response->add_nodes();
+    n->set_stamp_ns(node.stamp_ns);
+    *n->mutable_t_world_vehicle() = ToProto(node.T_world_vehicle);
+  }
+  response->set_source(v1::POSE_SOURCE_DEAD_RECKONING);
+  return grpc::Status::OK;
+}
+
+grpc::Status FleetSlamService::GetMap(grpc::ServerContext*, const v1::GetMapRequest* request,
+                                      v1::GetMapResponse* response) {
+  std::optional<WorldRegion> region;
+  if (request->has_region()) region = FromProto(request->region());
+  const auto raster = engine_->GetMap(MapIdOrDefault(request->map_id()), region, request->resolution_m());
+  if (!raster.ok()) return ToGrpcStatus(raster.status());
+  switch (request->format()) {
+    case v1::MAP_FORMAT_UNSPECIFIED:
+    case v1::MAP_FORMAT_CELLS:
+      *response->mutable_grid() = ToProto(*raster, /*with_cells=*/true);
+      break;
+    case v1::MAP_FORMAT_PNG: {
+      const auto png = EncodePng(*raster);
+      if (!png.ok()) return ToGrpcStatus(png.status());
+      *response->mutable_grid() = ToProto(*raster, false);
+      response->set_image(std::string(png->begin(), png->end()));
+      break;
+    }
+    case v1::MAP_FORMAT_PGM: {
+      const auto pgm = EncodePgm(*raster);
+      *response->mutable_grid() = ToProto(*raster, false);
+      response->set_image(std::string(pgm.begin(), pgm.end()));
+      response->set_map_server_yaml(MapServerYaml(*raster, "map.pgm"));
+      break;
+    }
+    default:
+      return ToGrpcStatus(InvalidArgument("format: unknown value " + std::to_string(request->format())));
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status FleetSlamService::GetRoadBoundaries(grpc::ServerContext*, const v1::GetRoadBoundariesRequest*,
+                                                 v1::GetRoadBoundariesResponse*) {
+  return NotYet("GetRoadBoundaries", "road-boundary detection");
+}
+
+grpc::Status FleetSlamService::GetDynamicObjects(grpc::ServerContext*, const v1::GetDynamicObjectsRequest*,
+                                                 v1::GetDynamicObjectsResponse*) {
+  return NotYet("GetDynamicObjects", "the radar front end (Doppler static/dynamic split and clustering)");
+}
+
+grpc::Status FleetSlamService::GetMergedView(grpc::ServerContext*, const v1::GetMergedViewRequest*,
+                                             v1::GetMergedViewResponse*) {
+  return NotYet("GetMergedView", "multi-vehicle map merging");
+}
+
+grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStatusRequest*,
+                                         v1::GetStatusResponse* response) {
+  response->set_serving(!shutting_down_);
+  response->set_version(FLEETSLAM_VERSION);
+  response->set_uptime_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count());
+  response->set_worker_threads(static_cast<uint32_t>(engine_->worker_threads()));
+  for (const auto& info : engine_->GetVehicleStatus()) {
+    auto* v = response->add_vehicles();
+    v->set_vehicle_id(info.vehicle.vehicle_id);
+    v->set_map_id(info.vehicle.map_id);
+    v->set_finished(info.finished);
+    v->set_streaming(info.streaming);
+    v->set_messages_accepted(info.counters.messages_accepted);
+    v->set_messages_rejected(info.counters.messages_rejected);
+    v->set_messages_processed(info.counters.messages_processed);
+    v->set_scans_processed(info.scans_processed);
+    v->set_detections_inserted(info.detections_inserted);
+    v->set_last_accepted_seq(info.counters.last_accepted_seq);
+    v->set_last_processed_seq(info.counters.last_processed_seq);
+    v->set_queue_depth(static_cast<uint32_t>(info.queue_depth));
+    v->set_distance_travelled_m(info.distance_travelled_m);
+  }
+  for (const auto& info : engine_->GetMapStatus()) {
+    auto* m = response->add_maps();
+    m->set_map_id(info.map_id);
+    *m->mutable_geodetic_origin() = ToProto(info.origin);
+    m->set_resolution_m(info.resolution_m);
+    m->set_tiles(info.tiles);
+    if (info.extent) *m->mutable_extent() = ToProto(*info.extent);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::FinishTrajectoryRequest* request,
+                                                v1::FinishTrajectoryResponse* response) {
+  const auto counters =
+      engine_->FinishTrajectory(request->vehicle_id(), std::chrono::milliseconds(options_.processing_timeout_ms));
+  if (!counters.ok()) return ToGrpcStatus(counters.status());
+  response->set_last_processed_seq(counters->last_processed_seq);
+  return grpc::Status::OK;
+}
+
+grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest*,
+                                                    v1::RunFinalOptimizationResponse*) {
+  return NotYet("RunFinalOptimization", "the pose graph (SLAM core)");
+}
+
+grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveStateRequest*, v1::SaveStateResponse*) {
+  return NotYet("SaveState", "the SLAM core's persisted state");
+}
+
+grpc::Status FleetSlamService::LoadState(grpc::ServerContext*, const v1::LoadStateRequest*, v1::LoadStateResponse*) {
+  return NotYet("LoadState", "the SLAM core's persisted state");
+}
+
+}  // namespace fleetslam

@@ -1,0 +1,51 @@
+// The gRPC service: translates fleetslam.v1 requests into FleetEngine calls and engine answers back into
+// responses. It holds no SLAM logic; each RPC is a short method (ingest and subscribe, which are streams,
+// live in their own files).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+
+#include "core/config/server_config.h"
+#include "core/engine/fleet_engine.h"
+#include "fleetslam/v1/service.grpc.pb.h"
+
+namespace fleetslam {
+
+class FleetSlamService final : public v1::FleetSlam::Service {
+ public:
+  FleetSlamService(FleetEngine* engine, const ServerOptions& options);
+
+  // After this, new streams and data are refused with UNAVAILABLE and Subscribe streams end.
+  void BeginShutdown();
+
+  grpc::Status RegisterVehicle(grpc::ServerContext*, const v1::RegisterVehicleRequest*, v1::RegisterVehicleResponse*) override;
+  grpc::Status ListVehicles(grpc::ServerContext*, const v1::ListVehiclesRequest*, v1::ListVehiclesResponse*) override;
+  grpc::Status Ingest(grpc::ServerContext*, grpc::ServerReaderWriter<v1::IngestResponse, v1::IngestRequest>*) override;
+  grpc::Status GetPose(grpc::ServerContext*, const v1::GetPoseRequest*, v1::GetPoseResponse*) override;
+  grpc::Status GetTrajectory(grpc::ServerContext*, const v1::GetTrajectoryRequest*, v1::GetTrajectoryResponse*) override;
+  grpc::Status GetMap(grpc::ServerContext*, const v1::GetMapRequest*, v1::GetMapResponse*) override;
+  grpc::Status GetRoadBoundaries(grpc::ServerContext*, const v1::GetRoadBoundariesRequest*,
+                                 v1::GetRoadBoundariesResponse*) override;
+  grpc::Status GetDynamicObjects(grpc::ServerContext*, const v1::GetDynamicObjectsRequest*,
+                                 v1::GetDynamicObjectsResponse*) override;
+  grpc::Status GetMergedView(grpc::ServerContext*, const v1::GetMergedViewRequest*, v1::GetMergedViewResponse*) override;
+  grpc::Status GetStatus(grpc::ServerContext*, const v1::GetStatusRequest*, v1::GetStatusResponse*) override;
+  grpc::Status Subscribe(grpc::ServerContext*, const v1::SubscribeRequest*, grpc::ServerWriter<v1::Update>*) override;
+  grpc::Status FinishTrajectory(grpc::ServerContext*, const v1::FinishTrajectoryRequest*,
+                                v1::FinishTrajectoryResponse*) override;
+  grpc::Status RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest*,
+                                    v1::RunFinalOptimizationResponse*) override;
+  grpc::Status SaveState(grpc::ServerContext*, const v1::SaveStateRequest*, v1::SaveStateResponse*) override;
+  grpc::Status LoadState(grpc::ServerContext*, const v1::LoadStateRequest*, v1::LoadStateResponse*) override;
+
+ private:
+  void FillAck(const std::string& vehicle_id, v1::IngestAck* ack) const;
+
+  FleetEngine* const engine_;  // not owned
+  const ServerOptions options_;
+  const std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
+  std::atomic<bool> shutting_down_{false};
+};
+
+}  // namespace fleetslam

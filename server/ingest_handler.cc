@@ -1,0 +1,112 @@
+// FleetSlamService::Ingest: one vehicle's bidirectional sensor stream (protocol in service.proto).
+#include <spdlog/spdlog.h>
+
+#include "server/fleetslam_service.h"
+#include "server/grpc_status.h"
+#include "server/translate.h"
+
+namespace fleetslam {
+namespace {
+
+using Stream = grpc::ServerReaderWriter<v1::IngestResponse, v1::IngestRequest>;
+
+// Closes the vehicle's stream slot however the handler returns.
+class StreamSlot {
+ public:
+  StreamSlot(FleetEngine* engine, std::string vehicle_id) : engine_(engine), vehicle_id_(std::move(vehicle_id)) {}
+  ~StreamSlot() { engine_->CloseStream(vehicle_id_); }
+  StreamSlot(const StreamSlot&) = delete;
+  StreamSlot& operator=(const StreamSlot&) = delete;
+
+ private:
+  FleetEngine* engine_;
+  std::string vehicle_id_;
+};
+
+}  // namespace
+
+void FleetSlamService::FillAck(const std::string& vehicle_id, v1::IngestAck* ack) const {
+  if (const auto counters = engine_->GetCounters(vehicle_id); counters.ok()) {
+    ack->set_last_accepted_seq(counters->last_accepted_seq);
+    ack->set_last_processed_seq(counters->last_processed_seq);
+  }
+  ack->set_last_stored_seq(0);  // no durable store yet (documented in service.proto)
+}
+
+grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stream) {
+  if (shutting_down_) return ToGrpcStatus(Unavailable("the server is shutting down"));
+  v1::IngestRequest request;
+  if (!stream->Read(&request)) return grpc::Status::OK;  // client closed without sending anything
+  if (!request.has_open()) {
+    return ToGrpcStatus(InvalidArgument("the first IngestRequest must be `open` naming the vehicle"));
+  }
+  const std::string vehicle_id = request.open().vehicle_id();
+  if (const auto opened = engine_->OpenStream(vehicle_id); !opened.ok()) return ToGrpcStatus(opened.status());
+  StreamSlot slot(engine_, vehicle_id);
+  spdlog::info("ingest: stream opened for vehicle {} from {}", vehicle_id, context->peer());
+
+  v1::IngestResponse response;
+  FillAck(vehicle_id, response.mutable_ack());
+  if (!stream->Write(response)) return grpc::Status::OK;
+
+  v1::IngestAck pending;
+  int since_ack = 0;
+  const auto send_pending = [&]() -> bool {
+    v1::IngestResponse r;
+    *r.mutable_ack() = pending;
+    FillAck(vehicle_id, r.mutable_ack());
+    pending.Clear();
+    since_ack = 0;
+    return stream->Write(r);
+  };
+
+  while (stream->Read(&request)) {
+    if (!request.has_message()) {
+      return ToGrpcStatus(InvalidArgument(request.has_open() ? "`open` may only be the first request of a stream"
+                                                              : "IngestRequest: neither `open` nor `message` is set"));
+    }
+    const uint64_t seq = request.message().seq();
+    auto message = FromProto(request.message());
+    AcceptOutcome outcome;
+    if (!message.ok()) {
+      engine_->CountRejected(vehicle_id);
+      outcome = {AcceptOutcome::Kind::kRejected, message.status()};
+    } else {
+      outcome = engine_->Accept(vehicle_id, std::move(*message));
+    }
+    switch (outcome.kind) {
+      case AcceptOutcome::Kind::kAccepted:
+        ++since_ack;
+        break;
+      case AcceptOutcome::Kind::kDuplicate:
+        pending.set_duplicates(pending.duplicates() + 1);
+        ++since_ack;
+        break;
+      case AcceptOutcome::Kind::kRejected: {
+        auto* r = pending.add_rejections();
+        r->set_seq(seq);
+        r->set_code(static_cast<int>(outcome.status.code()));
+        r->set_message(outcome.status.message());
+        spdlog::debug("ingest: vehicle {} seq {} rejected: {}", vehicle_id, seq, outcome.status.ToString());
+        if (!send_pending()) return grpc::Status::OK;
+        break;
+      }
+      case AcceptOutcome::Kind::kStreamError:
+        send_pending();
+        spdlog::warn("ingest: vehicle {} stream ended: {}", vehicle_id, outcome.status.ToString());
+        return ToGrpcStatus(outcome.status);
+    }
+    if (since_ack >= options_.ack_every && !send_pending()) return grpc::Status::OK;
+  }
+  if (context->IsCancelled()) return grpc::Status::CANCELLED;
+
+  // The client half-closed: report once everything accepted has been processed.
+  const auto processed = engine_->WaitProcessed(vehicle_id, std::chrono::milliseconds(options_.processing_timeout_ms));
+  if (!processed.ok()) return ToGrpcStatus(processed.status());
+  pending.set_final(true);
+  send_pending();
+  spdlog::info("ingest: stream closed for vehicle {} (last processed seq {})", vehicle_id, processed->last_processed_seq);
+  return grpc::Status::OK;
+}
+
+}  // namespace fleetslam

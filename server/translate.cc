@@ -1,0 +1,381 @@
+#include "server/translate.h"
+
+#include <cmath>
+
+namespace fleetslam {
+namespace {
+
+StatusOr<Eigen::Isometry3d> PoseFromProto(const std::string& field, const v1::Pose3D& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const auto& t = p.translation_m();
+  T.translation() = Eigen::Vector3d(t.x(), t.y(), t.z());
+  if (!T.translation().allFinite()) return InvalidArgument(field + ".translation_m: must be finite");
+  if (p.has_rotation()) {
+    const auto& q = p.rotation();
+    Eigen::Quaterniond quat(q.w(), q.x(), q.y(), q.z());
+    const double norm = quat.norm();
+    if (!std::isfinite(norm)) return InvalidArgument(field + ".rotation: must be finite");
+    if (norm == 0.0) {
+      quat = Eigen::Quaterniond::Identity();  // an all-zero rotation is read as the identity (documented)
+    } else if (std::abs(norm - 1.0) > 1e-3) {
+      return InvalidArgument(field + ".rotation: quaternion norm " + std::to_string(norm) + " is not 1");
+    }
+    T.linear() = quat.normalized().toRotationMatrix();
+  }
+  return T;
+}
+
+v1::Pose3D PoseToProto(const Eigen::Isometry3d& T) {
+  v1::Pose3D p;
+  p.mutable_translation_m()->set_x(T.translation().x());
+  p.mutable_translation_m()->set_y(T.translation().y());
+  p.mutable_translation_m()->set_z(T.translation().z());
+  const Eigen::Quaterniond q(T.rotation());
+  p.mutable_rotation()->set_w(q.w());
+  p.mutable_rotation()->set_x(q.x());
+  p.mutable_rotation()->set_y(q.y());
+  p.mutable_rotation()->set_z(q.z());
+  return p;
+}
+
+RadarModel ModelFromProto(v1::RadarModel m) {
+  switch (m) {
+    case v1::RADAR_MODEL_GENERIC_RANGE: return RadarModel::kGenericRange;
+    case v1::RADAR_MODEL_CONTINENTAL_ARS408: return RadarModel::kContinentalArs408;
+    case v1::RADAR_MODEL_DELPHI_SRR: return RadarModel::kDelphiSrr;
+    case v1::RADAR_MODEL_GENERIC_RADAR: return RadarModel::kGenericRadar;
+    default: return RadarModel::kUnspecified;
+  }
+}
+
+v1::RadarModel ModelToProto(RadarModel m) {
+  switch (m) {
+    case RadarModel::kGenericRange: return v1::RADAR_MODEL_GENERIC_RANGE;
+    case RadarModel::kContinentalArs408: return v1::RADAR_MODEL_CONTINENTAL_ARS408;
+    case RadarModel::kDelphiSrr: return v1::RADAR_MODEL_DELPHI_SRR;
+    case RadarModel::kGenericRadar: return v1::RADAR_MODEL_GENERIC_RADAR;
+    case RadarModel::kUnspecified: break;
+  }
+  return v1::RADAR_MODEL_UNSPECIFIED;
+}
+
+std::string OrDefault(const std::string& s) { return s.empty() ? "default" : s; }
+
+Ars408Cluster ArsFromProto(const v1::Ars408Cluster& a) {
+  Ars408Cluster c;
+  c.cluster_id = a.cluster_id();
+  c.dyn_prop = a.dyn_prop();
+  c.ambig_state = a.ambig_state();
+  c.invalid_state = a.invalid_state();
+  c.is_quality_valid = a.is_quality_valid();
+  c.pdh0 = a.pdh0();
+  c.x_rms_m = a.x_rms_m();
+  c.y_rms_m = a.y_rms_m();
+  c.vx_rms_mps = a.vx_rms_mps();
+  c.vy_rms_mps = a.vy_rms_mps();
+  c.vx_mps = a.vx_mps();
+  c.vy_mps = a.vy_mps();
+  c.vx_comp_mps = a.vx_comp_mps();
+  c.vy_comp_mps = a.vy_comp_mps();
+  return c;
+}
+
+void ArsToProto(const Ars408Cluster& c, v1::Ars408Cluster* a) {
+  a->set_cluster_id(c.cluster_id);
+  a->set_dyn_prop(c.dyn_prop);
+  a->set_ambig_state(c.ambig_state);
+  a->set_invalid_state(c.invalid_state);
+  a->set_is_quality_valid(c.is_quality_valid);
+  a->set_pdh0(c.pdh0);
+  a->set_x_rms_m(c.x_rms_m);
+  a->set_y_rms_m(c.y_rms_m);
+  a->set_vx_rms_mps(c.vx_rms_mps);
+  a->set_vy_rms_mps(c.vy_rms_mps);
+  a->set_vx_mps(c.vx_mps);
+  a->set_vy_mps(c.vy_mps);
+  a->set_vx_comp_mps(c.vx_comp_mps);
+  a->set_vy_comp_mps(c.vy_comp_mps);
+}
+
+GnssFixType FixFromProto(v1::GnssFix::FixType t) {
+  switch (t) {
+    case v1::GnssFix::FIX_TYPE_NONE: return GnssFixType::kNone;
+    case v1::GnssFix::FIX_TYPE_SINGLE: return GnssFixType::kSingle;
+    case v1::GnssFix::FIX_TYPE_DGPS: return GnssFixType::kDgps;
+    case v1::GnssFix::FIX_TYPE_RTK_FLOAT: return GnssFixType::kRtkFloat;
+    case v1::GnssFix::FIX_TYPE_RTK_FIXED: return GnssFixType::kRtkFixed;
+    default: return GnssFixType::kUnspecified;
+  }
+}
+
+v1::GnssFix::FixType FixToProto(GnssFixType t) {
+  switch (t) {
+    case GnssFixType::kNone: return v1::GnssFix::FIX_TYPE_NONE;
+    case GnssFixType::kSingle: return v1::GnssFix::FIX_TYPE_SINGLE;
+    case GnssFixType::kDgps: return v1::GnssFix::FIX_TYPE_DGPS;
+    case GnssFixType::kRtkFloat: return v1::GnssFix::FIX_TYPE_RTK_FLOAT;
+    case GnssFixType::kRtkFixed: return v1::GnssFix::FIX_TYPE_RTK_FIXED;
+    case GnssFixType::kUnspecified: break;
+  }
+  return v1::GnssFix::FIX_TYPE_UNSPECIFIED;
+}
+
+}  // namespace
+
+StatusOr<VehicleDescription> FromProto(const v1::Vehicle& p) {
+  VehicleDescription v;
+  v.vehicle_id = p.vehicle_id();
+  v.fleet_id = OrDefault(p.fleet_id());
+  v.map_id = OrDefault(p.map_id());
+  v.mode = p.mode() == v1::SESSION_MODE_LOCALIZATION ? SessionMode::kLocalization : SessionMode::kMapping;
+  for (int i = 0; i < p.rig().radars_size(); ++i) {
+    const auto& r = p.rig().radars(i);
+    const std::string f = "vehicle.rig.radars[" + std::to_string(i) + "]";
+    RadarMount m;
+    m.sensor_id = r.sensor_id();
+    m.model = ModelFromProto(r.model());
+    if (m.model == RadarModel::kUnspecified && r.model() != v1::RADAR_MODEL_UNSPECIFIED) {
+      return InvalidArgument(f + ".model: unknown value " + std::to_string(r.model()));
+    }
+    auto T = PoseFromProto(f + ".T_vehicle_sensor", r.t_vehicle_sensor());
+    if (!T.ok()) return T.status();
+    m.T_vehicle_sensor = *T;
+    m.azimuth_fov_rad = r.azimuth_fov_rad();
+    m.elevation_fov_rad = r.elevation_fov_rad();
+    m.min_range_m = r.min_range_m();
+    m.max_range_m = r.max_range_m();
+    m.cycle_time_s = r.cycle_time_s();
+    m.range_rms_m = r.range_rms_m();
+    m.azimuth_rms_rad = r.azimuth_rms_rad();
+    m.range_rate_rms_mps = r.range_rate_rms_mps();
+    v.rig.radars.push_back(std::move(m));
+  }
+  for (int i = 0; i < p.rig().point_clouds_size(); ++i) {
+    const auto& c = p.rig().point_clouds(i);
+    PointCloudMount m;
+    m.sensor_id = c.sensor_id();
+    auto T = PoseFromProto("vehicle.rig.point_clouds[" + std::to_string(i) + "].T_vehicle_sensor", c.t_vehicle_sensor());
+    if (!T.ok()) return T.status();
+    m.T_vehicle_sensor = *T;
+    m.max_range_m = c.max_range_m();
+    v.rig.point_clouds.push_back(std::move(m));
+  }
+  const auto& g = p.rig().gnss_antenna_vehicle_m();
+  v.rig.gnss_antenna_vehicle_m = Eigen::Vector3d(g.x(), g.y(), g.z());
+  return v;
+}
+
+v1::Vehicle ToProto(const VehicleDescription& v) {
+  v1::Vehicle p;
+  p.set_vehicle_id(v.vehicle_id);
+  p.set_fleet_id(v.fleet_id);
+  p.set_map_id(v.map_id);
+  p.set_mode(v.mode == SessionMode::kLocalization ? v1::SESSION_MODE_LOCALIZATION : v1::SESSION_MODE_MAPPING);
+  for (const auto& m : v.rig.radars) {
+    auto* r = p.mutable_rig()->add_radars();
+    r->set_sensor_id(m.sensor_id);
+    r->set_model(ModelToProto(m.model));
+    *r->mutable_t_vehicle_sensor() = PoseToProto(m.T_vehicle_sensor);
+    r->set_azimuth_fov_rad(m.azimuth_fov_rad);
+    r->set_elevation_fov_rad(m.elevation_fov_rad);
+    r->set_min_range_m(m.min_range_m);
+    r->set_max_range_m(m.max_range_m);
+    r->set_cycle_time_s(m.cycle_time_s);
+    r->set_range_rms_m(m.range_rms_m);
+    r->set_azimuth_rms_rad(m.azimuth_rms_rad);
+    r->set_range_rate_rms_mps(m.range_rate_rms_mps);
+  }
+  for (const auto& m : v.rig.point_clouds) {
+    auto* c = p.mutable_rig()->add_point_clouds();
+    c->set_sensor_id(m.sensor_id);
+    *c->mutable_t_vehicle_sensor() = PoseToProto(m.T_vehicle_sensor);
+    c->set_max_range_m(m.max_range_m);
+  }
+  auto* g = p.mutable_rig()->mutable_gnss_antenna_vehicle_m();
+  g->set_x(v.rig.gnss_antenna_vehicle_m.x());
+  g->set_y(v.rig.gnss_antenna_vehicle_m.y());
+  g->set_z(v.rig.gnss_antenna_vehicle_m.z());
+  return p;
+}
+
+StatusOr<SensorMessage> FromProto(const v1::SensorMessage& p) {
+  SensorMessage m;
+  m.seq = p.seq();
+  m.stamp_ns = p.stamp_ns();
+  switch (p.payload_case()) {
+    case v1::SensorMessage::kRadarScan: {
+      RadarScan scan;
+      scan.sensor_id = p.radar_scan().sensor_id();
+      scan.detections.reserve(static_cast<std::size_t>(p.radar_scan().detections_size()));
+      for (const auto& d : p.radar_scan().detections()) {
+        RadarDetection det;
+        det.range_m = d.range_m();
+        det.azimuth_rad = d.azimuth_rad();
+        if (d.has_elevation_rad()) det.elevation_rad = d.elevation_rad();
+        if (d.has_range_rate_mps()) det.range_rate_mps = d.range_rate_mps();
+        det.rcs_dbsm = d.rcs_dbsm();
+        det.range_rms_m = d.range_rms_m();
+        det.azimuth_rms_rad = d.azimuth_rms_rad();
+        det.range_rate_rms_mps = d.range_rate_rms_mps();
+        if (d.has_ars408()) det.ars408 = ArsFromProto(d.ars408());
+        scan.detections.push_back(det);
+      }
+      m.payload = std::move(scan);
+      break;
+    }
+    case v1::SensorMessage::kWheelSpeed:
+      m.payload = WheelSpeed{p.wheel_speed().speed_mps()};
+      break;
+    case v1::SensorMessage::kImu: {
+      Imu imu;
+      const auto& w = p.imu().angular_velocity_radps();
+      const auto& a = p.imu().linear_acceleration_mps2();
+      imu.angular_velocity_radps = Eigen::Vector3d(w.x(), w.y(), w.z());
+      imu.linear_acceleration_mps2 = Eigen::Vector3d(a.x(), a.y(), a.z());
+      m.payload = imu;
+      break;
+    }
+    case v1::SensorMessage::kGnss: {
+      const auto& g = p.gnss();
+      if (!g.has_position()) return InvalidArgument("gnss.position: not set");
+      GnssFix fix;
+      fix.latitude_deg = g.position().latitude_deg();
+      fix.longitude_deg = g.position().longitude_deg();
+      fix.altitude_m = g.position().altitude_m();
+      fix.horizontal_accuracy_m = g.horizontal_accuracy_m();
+      fix.vertical_accuracy_m = g.vertical_accuracy_m();
+      fix.fix_type = FixFromProto(g.fix_type());
+      m.payload = fix;
+      break;
+    }
+    case v1::SensorMessage::kPointCloud: {
+      const auto& c = p.point_cloud();
+      if (c.xyz_m_size() % 3 != 0) {
+        return InvalidArgument("point_cloud.xyz_m: " + std::to_string(c.xyz_m_size()) + " values, not a multiple of 3");
+      }
+      PointCloud cloud;
+      cloud.sensor_id = c.sensor_id();
+      cloud.points_m.reserve(static_cast<std::size_t>(c.xyz_m_size() / 3));
+      for (int i = 0; i + 2 < c.xyz_m_size(); i += 3) cloud.points_m.emplace_back(c.xyz_m(i), c.xyz_m(i + 1), c.xyz_m(i + 2));
+      cloud.intensity.assign(c.intensity().begin(), c.intensity().end());
+      m.payload = std::move(cloud);
+      break;
+    }
+    case v1::SensorMessage::PAYLOAD_NOT_SET:
+      return InvalidArgument("seq " + std::to_string(p.seq()) + ": payload: none of radar_scan, wheel_speed, imu, gnss, "
+                             "point_cloud is set");
+  }
+  return m;
+}
+
+v1::SensorMessage ToProto(const SensorMessage& m) {
+  v1::SensorMessage p;
+  p.set_seq(m.seq);
+  p.set_stamp_ns(m.stamp_ns);
+  struct Visitor {
+    v1::SensorMessage* p;
+    void operator()(const RadarScan& s) const {
+      auto* scan = p->mutable_radar_scan();
+      scan->set_sensor_id(s.sensor_id);
+      for (const auto& d : s.detections) {
+        auto* o = scan->add_detections();
+        o->set_range_m(d.range_m);
+        o->set_azimuth_rad(d.azimuth_rad);
+        if (d.elevation_rad) o->set_elevation_rad(*d.elevation_rad);
+        if (d.range_rate_mps) o->set_range_rate_mps(*d.range_rate_mps);
+        o->set_rcs_dbsm(d.rcs_dbsm);
+        o->set_range_rms_m(d.range_rms_m);
+        o->set_azimuth_rms_rad(d.azimuth_rms_rad);
+        o->set_range_rate_rms_mps(d.range_rate_rms_mps);
+        if (d.ars408) ArsToProto(*d.ars408, o->mutable_ars408());
+      }
+    }
+    void operator()(const WheelSpeed& w) const { p->mutable_wheel_speed()->set_speed_mps(w.speed_mps); }
+    void operator()(const Imu& i) const {
+      auto* w = p->mutable_imu()->mutable_angular_velocity_radps();
+      w->set_x(i.angular_velocity_radps.x());
+      w->set_y(i.angular_velocity_radps.y());
+      w->set_z(i.angular_velocity_radps.z());
+      auto* a = p->mutable_imu()->mutable_linear_acceleration_mps2();
+      a->set_x(i.linear_acceleration_mps2.x());
+      a->set_y(i.linear_acceleration_mps2.y());
+      a->set_z(i.linear_acceleration_mps2.z());
+    }
+    void operator()(const GnssFix& g) const {
+      auto* o = p->mutable_gnss();
+      o->mutable_position()->set_latitude_deg(g.latitude_deg);
+      o->mutable_position()->set_longitude_deg(g.longitude_deg);
+      o->mutable_position()->set_altitude_m(g.altitude_m);
+      o->set_horizontal_accuracy_m(g.horizontal_accuracy_m);
+      o->set_vertical_accuracy_m(g.vertical_accuracy_m);
+      o->set_fix_type(FixToProto(g.fix_type));
+    }
+    void operator()(const PointCloud& c) const {
+      auto* o = p->mutable_point_cloud();
+      o->set_sensor_id(c.sensor_id);
+      for (const auto& pt : c.points_m) {
+        o->add_xyz_m(pt.x());
+        o->add_xyz_m(pt.y());
+        o->add_xyz_m(pt.z());
+      }
+      for (float v : c.intensity) o->add_intensity(v);
+    }
+  };
+  std::visit(Visitor{&p}, m.payload);
+  return p;
+}
+
+GeodeticOrigin FromProto(const v1::GeodeticPoint& p) { return {p.latitude_deg(), p.longitude_deg(), p.altitude_m()}; }
+
+v1::GeodeticPoint ToProto(const GeodeticOrigin& o) {
+  v1::GeodeticPoint p;
+  p.set_latitude_deg(o.latitude_deg);
+  p.set_longitude_deg(o.longitude_deg);
+  p.set_altitude_m(o.altitude_m);
+  return p;
+}
+
+v1::Pose2D ToProto(const Rigid2d& pose) {
+  v1::Pose2D p;
+  p.set_x_m(pose.x_m());
+  p.set_y_m(pose.y_m());
+  p.set_yaw_rad(pose.yaw_rad());
+  return p;
+}
+
+Rigid2d FromProto(const v1::Pose2D& p) { return Rigid2d({p.x_m(), p.y_m()}, p.yaw_rad()); }
+
+WorldRegion FromProto(const v1::Region2D& r) { return {r.min_x_m(), r.min_y_m(), r.max_x_m(), r.max_y_m()}; }
+
+v1::Region2D ToProto(const WorldRegion& r) {
+  v1::Region2D p;
+  p.set_min_x_m(r.min_x_m);
+  p.set_min_y_m(r.min_y_m);
+  p.set_max_x_m(r.max_x_m);
+  p.set_max_y_m(r.max_y_m);
+  return p;
+}
+
+v1::OccupancyGrid ToProto(const GridRaster& r, bool with_cells) {
+  v1::OccupancyGrid g;
+  g.set_resolution_m(r.resolution_m);
+  g.set_origin_x_m(r.origin_x_m);
+  g.set_origin_y_m(r.origin_y_m);
+  g.set_width(r.width);
+  g.set_height(r.height);
+  if (with_cells) g.set_cells(std::string(r.cells.begin(), r.cells.end()));
+  return g;
+}
+
+GridRaster FromProto(const v1::OccupancyGrid& g) {
+  GridRaster r;
+  r.resolution_m = g.resolution_m();
+  r.origin_x_m = g.origin_x_m();
+  r.origin_y_m = g.origin_y_m();
+  r.width = g.width();
+  r.height = g.height();
+  r.cells.assign(g.cells().begin(), g.cells().end());
+  return r;
+}
+
+}  // namespace fleetslam

@@ -1,0 +1,40 @@
+// Translation between the API's protobuf messages (fleetslam.v1) and core types. Structural problems that
+// only exist in the wire format (an unset oneof, a non-unit quaternion) are reported here with the field's
+// path; value rules live in core/ (sensor/rig.h, sensor/message_validation.h).
+// Uses protobuf only (no gRPC), so the offline runner and tools share it with the server.
+#pragma once
+
+#include <optional>
+
+#include "core/common/status.h"
+#include "core/engine/engine_options.h"
+#include "core/io/tum_trajectory.h"
+#include "core/mapping/grid_raster.h"
+#include "core/sensor/rig.h"
+#include "core/sensor/sensor_data.h"
+#include "fleetslam/v1/geometry.pb.h"
+#include "fleetslam/v1/map.pb.h"
+#include "fleetslam/v1/sensors.pb.h"
+#include "fleetslam/v1/vehicle.pb.h"
+
+namespace fleetslam {
+
+StatusOr<VehicleDescription> FromProto(const v1::Vehicle& vehicle);
+v1::Vehicle ToProto(const VehicleDescription& vehicle);
+
+StatusOr<SensorMessage> FromProto(const v1::SensorMessage& message);
+v1::SensorMessage ToProto(const SensorMessage& message);
+
+GeodeticOrigin FromProto(const v1::GeodeticPoint& point);
+v1::GeodeticPoint ToProto(const GeodeticOrigin& origin);
+
+v1::Pose2D ToProto(const Rigid2d& pose);
+Rigid2d FromProto(const v1::Pose2D& pose);
+
+WorldRegion FromProto(const v1::Region2D& region);
+v1::Region2D ToProto(const WorldRegion& region);
+
+v1::OccupancyGrid ToProto(const GridRaster& raster, bool with_cells);
+GridRaster FromProto(const v1::OccupancyGrid& grid);
+
+}  // namespace fleetslam

@@ -1,0 +1,14 @@
+# End-to-end tests: the real fleetslam-server on a loopback port, driven by the real fleetslam CLI and by
+# a raw gRPC client for the malformed-input corpus.
+add_library(fleetslam_test_support STATIC server_process.cc)
+target_include_directories(fleetslam_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(fleetslam_test_support PUBLIC
+  FLEETSLAM_SERVER_BIN="$<TARGET_FILE:fleetslam-server>" FLEETSLAM_CLI_BIN="$<TARGET_FILE:fleetslam>")
+fleetslam_warnings(fleetslam_test_support)
+
+fleetslam_test(fleetslam_e2e_test
+  SOURCES e2e_replay_test.cc e2e_malformed_test.cc
+  DEPS fleetslam_test_support fleetslam_client fleetslam_log fleetslam_translate fleetslam_sim
+       nlohmann_json::nlohmann_json PNG::PNG
+  LABELS e2e)
+add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)

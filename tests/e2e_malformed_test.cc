@@ -1,0 +1,252 @@
+// Malformed input against the real server: each bad request gets its documented status and names the field,
+// and the session keeps working (the good messages around the bad ones are all processed).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "client/fleet_client.h"
+#include "server/translate.h"
+#include "tests/server_process.h"
+#include "tools/sim/default_rig.h"
+
+namespace fleetslam {
+namespace {
+
+using Stream = grpc::ClientReaderWriter<v1::IngestRequest, v1::IngestResponse>;
+
+class MalformedE2eTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const std::string dir = testing::MakeTempDir();
+    config_ = new std::string(dir + "/server.yaml");
+    std::ofstream(*config_) << "server:\n  ack_every: 1\n  max_message_bytes: 1048576\n";
+    server_ = new testing::ServerProcess(*config_);
+    ASSERT_TRUE(server_->ready());
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete config_;
+  }
+  void SetUp() override {
+    auto c = FleetClient::Connect(server_->address(), std::chrono::seconds(5));
+    ASSERT_TRUE(c.ok());
+    client_ = std::move(*c);
+  }
+
+  void Register(const std::string& id) {
+    v1::RegisterVehicleRequest r;
+    *r.mutable_vehicle() = ToProto(sim::DefaultCarRig(id));
+    ASSERT_TRUE(client_->RegisterVehicle(r).ok());
+  }
+
+  static v1::IngestRequest Wheel(uint64_t seq, int64_t stamp_ns, double speed) {
+    v1::IngestRequest r;
+    r.mutable_message()->set_seq(seq);
+    r.mutable_message()->set_stamp_ns(stamp_ns);
+    r.mutable_message()->mutable_wheel_speed()->set_speed_mps(speed);
+    return r;
+  }
+  static v1::IngestRequest Scan(uint64_t seq, int64_t stamp_ns, const std::string& sensor, double range_m, double az) {
+    v1::IngestRequest r;
+    r.mutable_message()->set_seq(seq);
+    r.mutable_message()->set_stamp_ns(stamp_ns);
+    auto* scan = r.mutable_message()->mutable_radar_scan();
+    scan->set_sensor_id(sensor);
+    auto* d = scan->add_detections();
+    d->set_range_m(range_m);
+    d->set_azimuth_rad(az);
+    return r;
+  }
+
+  static std::string* config_;
+  static testing::ServerProcess* server_;
+  std::unique_ptr<FleetClient> client_;
+};
+std::string* MalformedE2eTest::config_ = nullptr;
+testing::ServerProcess* MalformedE2eTest::server_ = nullptr;
+
+TEST_F(MalformedE2eTest, EachBadMessageIsRejectedWithItsFieldAndTheSessionGoesOn) {
+  Register("bad-input-car");
+  grpc::ClientContext context;
+  auto stream = client_->stub()->Ingest(&context);
+  v1::IngestRequest open;
+  open.mutable_open()->set_vehicle_id("bad-input-car");
+  ASSERT_TRUE(stream->Write(open));
+  v1::IngestResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  EXPECT_EQ(response.ack().last_accepted_seq(), 0u);
+
+  const int64_t t0 = 1'000'000'000;
+  struct Case {
+    v1::IngestRequest request;
+    std::string field;  // expected in the rejection message; empty = must be accepted
+  };
+  std::vector<Case> corpus;
+  corpus.push_back({Wheel(1, t0, 5.0), ""});
+  corpus.push_back({Scan(2, t0 + 1, "front", std::nan(""), 0.0), "radar_scan.detections[0].range_m"});
+  corpus.push_back({Scan(3, t0 + 2, "front", 20.0, 1.2), "radar_scan.detections[0].azimuth_rad"});
+  corpus.push_back({Scan(4, t0 + 3, "front", 500.0, 0.0), "radar_scan.detections[0].range_m"});
+  corpus.push_back({Scan(5, t0 + 4, "roof", 20.0, 0.0), "radar_scan.sensor_id"});
+  corpus.push_back({Wheel(6, t0 + 5, std::numeric_limits<double>::infinity()), "wheel_speed.speed_mps"});
+  corpus.push_back({Wheel(7, t0 - 10, 5.0), "time went backwards"});
+  v1::IngestRequest empty;
+  empty.mutable_message()->set_seq(8);
+  empty.mutable_message()->set_stamp_ns(t0 + 6);
+  corpus.push_back({empty, "payload"});
+  v1::IngestRequest zero_stamp = Wheel(9, 0, 1.0);
+  corpus.push_back({zero_stamp, "stamp_ns"});
+  v1::IngestRequest gnss;
+  gnss.mutable_message()->set_seq(10);
+  gnss.mutable_message()->set_stamp_ns(t0 + 7);
+  gnss.mutable_message()->mutable_gnss()->mutable_position()->set_latitude_deg(123.0);
+  gnss.mutable_message()->mutable_gnss()->set_horizontal_accuracy_m(2.0);
+  corpus.push_back({gnss, "gnss.position.latitude_deg"});
+  v1::IngestRequest many = Scan(11, t0 + 8, "front", 20.0, 0.0);
+  for (int i = 0; i < 5000; ++i) {
+    *many.mutable_message()->mutable_radar_scan()->add_detections() = many.message().radar_scan().detections(0);
+  }
+  corpus.push_back({many, "exceed the limit of 4096"});
+  corpus.push_back({Scan(12, t0 + 9, "front", 20.0, 0.1), ""});
+  corpus.push_back({Wheel(12, t0 + 10, 5.0), ""});  // duplicate seq: acknowledged, not applied
+  corpus.push_back({Wheel(13, t0 + 11, 6.0), ""});
+
+  for (const auto& c : corpus) {
+    ASSERT_TRUE(stream->Write(c.request));
+    ASSERT_TRUE(stream->Read(&response)) << "stream ended at seq " << c.request.message().seq();
+    const auto& ack = response.ack();
+    if (c.field.empty()) {
+      EXPECT_EQ(ack.rejections_size(), 0) << "seq " << c.request.message().seq() << ": "
+                                           << (ack.rejections_size() ? ack.rejections(0).message() : "");
+    } else {
+      ASSERT_EQ(ack.rejections_size(), 1) << "seq " << c.request.message().seq() << " should be rejected";
+      EXPECT_EQ(ack.rejections(0).seq(), c.request.message().seq());
+      EXPECT_EQ(ack.rejections(0).code(), grpc::StatusCode::INVALID_ARGUMENT);
+      EXPECT_NE(ack.rejections(0).message().find(c.field), std::string::npos) << ack.rejections(0).message();
+    }
+  }
+  stream->WritesDone();
+  uint64_t duplicates = 0;
+  bool final_seen = false;
+  while (stream->Read(&response)) {
+    duplicates += response.ack().duplicates();
+    if (response.ack().final()) {
+      final_seen = true;
+      EXPECT_EQ(response.ack().last_processed_seq(), 13u);
+      EXPECT_EQ(response.ack().last_accepted_seq(), 13u);
+    }
+  }
+  EXPECT_TRUE(final_seen);
+  EXPECT_TRUE(stream->Finish().ok());
+  const auto pose = client_->GetPose("bad-input-car");
+  ASSERT_TRUE(pose.ok());
+  EXPECT_EQ(pose->last_processed_seq(), 13u);
+  const auto status = client_->GetStatus();
+  for (const auto& v : status->vehicles()) {
+    if (v.vehicle_id() != "bad-input-car") continue;
+    EXPECT_EQ(v.messages_accepted(), 3u);  // seqs 1, 12 (the scan) and 13
+    EXPECT_EQ(v.messages_rejected(), 10u);
+    EXPECT_EQ(v.scans_processed(), 1u);
+  }
+}
+
+TEST_F(MalformedE2eTest, StreamLevelErrors) {
+  Register("stream-car");
+  {  // first request must be open
+    grpc::ClientContext context;
+    auto stream = client_->stub()->Ingest(&context);
+    stream->Write(Wheel(1, 1, 1.0));
+    stream->WritesDone();
+    v1::IngestResponse r;
+    while (stream->Read(&r)) {}
+    EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+  {  // unknown vehicle
+    grpc::ClientContext context;
+    auto stream = client_->stub()->Ingest(&context);
+    v1::IngestRequest open;
+    open.mutable_open()->set_vehicle_id("ghost");
+    stream->Write(open);
+    stream->WritesDone();
+    v1::IngestResponse r;
+    while (stream->Read(&r)) {}
+    const auto s = stream->Finish();
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+    EXPECT_NE(s.error_message().find("ghost"), std::string::npos);
+  }
+  {  // a second stream for the same vehicle, and an oversized message on the first
+    grpc::ClientContext c1, c2;
+    auto s1 = client_->stub()->Ingest(&c1);
+    v1::IngestRequest open;
+    open.mutable_open()->set_vehicle_id("stream-car");
+    s1->Write(open);
+    v1::IngestResponse r;
+    ASSERT_TRUE(s1->Read(&r));
+    auto s2 = client_->stub()->Ingest(&c2);
+    s2->Write(open);
+    s2->WritesDone();
+    while (s2->Read(&r)) {}
+    EXPECT_EQ(s2->Finish().error_code(), grpc::StatusCode::ALREADY_EXISTS);
+
+    v1::IngestRequest huge = Scan(1, 5, "front", 20.0, 0.0);
+    // About 2 MB: over the server's 1 MiB message limit.
+    for (int i = 0; i < 100000; ++i) {
+      *huge.mutable_message()->mutable_radar_scan()->add_detections() = huge.message().radar_scan().detections(0);
+    }
+    s1->Write(huge);
+    s1->WritesDone();
+    while (s1->Read(&r)) {}
+    EXPECT_EQ(s1->Finish().error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  }
+  // The vehicle can stream again afterwards, and nothing was accepted from the failed stream.
+  const auto status = client_->GetStatus();
+  for (const auto& v : status->vehicles()) {
+    if (v.vehicle_id() == "stream-car") {
+      EXPECT_EQ(v.messages_accepted(), 0u);
+    }
+  }
+}
+
+TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {
+  v1::RegisterVehicleRequest bad;
+  *bad.mutable_vehicle() = ToProto(sim::DefaultCarRig("Bad Id!"));
+  auto r = client_->RegisterVehicle(bad);
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("vehicle.vehicle_id"), std::string::npos);
+  *bad.mutable_vehicle() = ToProto(sim::DefaultCarRig("ok-id"));
+  bad.mutable_vehicle()->mutable_rig()->mutable_radars(2)->set_max_range_m(-1.0);
+  EXPECT_NE(client_->RegisterVehicle(bad).status().message().find("vehicle.rig.radars[2].max_range_m"), std::string::npos);
+
+  Register("query-car");
+  v1::RegisterVehicleRequest changed;
+  *changed.mutable_vehicle() = ToProto(sim::DefaultCarRig("query-car"));
+  changed.mutable_vehicle()->set_map_id("other");
+  EXPECT_EQ(client_->RegisterVehicle(changed).status().code(), StatusCode::kAlreadyExists);
+
+  EXPECT_EQ(client_->GetPose("nobody").status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(client_->GetPose("query-car").status().code(), StatusCode::kFailedPrecondition);
+  v1::GetMapRequest map;
+  map.set_map_id("nowhere");
+  EXPECT_EQ(client_->GetMap(map).status().code(), StatusCode::kNotFound);
+  map.set_map_id("default");
+  map.mutable_region()->set_min_x_m(10.0);
+  map.mutable_region()->set_max_x_m(0.0);
+  map.mutable_region()->set_max_y_m(5.0);
+  EXPECT_EQ(client_->GetMap(map).status().code(), StatusCode::kInvalidArgument);
+
+  grpc::ClientContext c1, c2, c3;
+  v1::GetRoadBoundariesResponse boundaries;
+  EXPECT_EQ(client_->stub()->GetRoadBoundaries(&c1, v1::GetRoadBoundariesRequest(), &boundaries).error_code(),
+            grpc::StatusCode::UNIMPLEMENTED);
+  v1::RunFinalOptimizationResponse optimized;
+  EXPECT_EQ(client_->stub()->RunFinalOptimization(&c2, v1::RunFinalOptimizationRequest(), &optimized).error_code(),
+            grpc::StatusCode::UNIMPLEMENTED);
+  v1::GetMergedViewResponse merged;
+  const auto s = client_->stub()->GetMergedView(&c3, v1::GetMergedViewRequest(), &merged);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  EXPECT_NE(s.error_message().find("not available in this server version"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fleetslam

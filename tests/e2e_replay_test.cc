@@ -1,0 +1,165 @@
+// A simulated drive replayed through the real server with the real CLI; every answer is checked against
+// what was sent (the same pipeline run in this process on the same messages).
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "client/log_file.h"
+#include "core/engine/fleet_engine.h"
+#include "core/engine/trajectory_builder.h"
+#include "server/translate.h"
+#include "tests/server_process.h"
+
+namespace fleetslam {
+namespace {
+
+using testing::RunCli;
+
+class ReplayE2eTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(testing::MakeTempDir());
+    log_ = new std::string(*dir_ + "/drive.log");
+    const auto sim = RunCli({"sim", "--scenario", "demo-loop", "--seed", "3", "--duration", "6", "-o", *log_,
+                             "--truth", *dir_ + "/truth.json"});
+    ASSERT_EQ(sim.exit_code, 0) << sim.out;
+    server_ = new testing::ServerProcess();
+    ASSERT_TRUE(server_->ready()) << "fleetslam-server did not start";
+    const auto replay = RunCli({"--server", server_->address(), "replay", *log_, "--no-progress", "--json"});
+    ASSERT_EQ(replay.exit_code, 0) << replay.out;
+    replay_summary_ = new nlohmann::json(nlohmann::json::parse(replay.out));
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete replay_summary_;
+    delete log_;
+    delete dir_;
+  }
+
+  // What the server should have computed: the same builder fed the same messages, per vehicle.
+  static std::map<std::string, TrajectoryBuilder> Expected() {
+    auto reader = LogReader::Open(*log_);
+    std::map<std::string, TrajectoryBuilder> builders;
+    for (const auto& v : (*reader)->header().vehicles()) builders.emplace(v.vehicle_id(), TrajectoryBuilder(*FromProto(v)));
+    v1::LogRecord record;
+    while ((*reader)->Next(&record)) builders.at(record.vehicle_id()).AddMessage(*FromProto(record.message()));
+    return builders;
+  }
+
+  static nlohmann::json CliJson(std::vector<std::string> args) {
+    args.insert(args.begin(), {"--server", server_->address()});
+    const auto r = RunCli(args);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    return nlohmann::json::parse(r.out);
+  }
+
+  static std::string* dir_;
+  static std::string* log_;
+  static testing::ServerProcess* server_;
+  static nlohmann::json* replay_summary_;
+};
+std::string* ReplayE2eTest::dir_ = nullptr;
+std::string* ReplayE2eTest::log_ = nullptr;
+testing::ServerProcess* ReplayE2eTest::server_ = nullptr;
+nlohmann::json* ReplayE2eTest::replay_summary_ = nullptr;
+
+TEST_F(ReplayE2eTest, EveryMessageWasSentAcceptedAndProcessed) {
+  EXPECT_EQ((*replay_summary_)["sent"], (*replay_summary_)["messages"]);
+  EXPECT_EQ((*replay_summary_)["rejected"], 0);
+  const auto status = CliJson({"status", "--json"});
+  EXPECT_EQ(status["serving"], true);
+  ASSERT_EQ(status["vehicles"].size(), 2u);
+  uint64_t accepted = 0;
+  for (const auto& v : status["vehicles"]) {
+    accepted += v["messages_accepted"].get<uint64_t>();
+    EXPECT_EQ(v["messages_processed"], v["messages_accepted"]);
+    EXPECT_EQ(v["queue_depth"], 0);
+  }
+  EXPECT_EQ(accepted, (*replay_summary_)["messages"].get<uint64_t>());
+}
+
+TEST_F(ReplayE2eTest, PoseAndTrajectoryAreWhatTheSentOdometryGives) {
+  for (const auto& [id, expected] : Expected()) {
+    const auto pose = CliJson({"pose", id, "--json"});
+    EXPECT_NEAR(pose["T_world_vehicle"]["x_m"].get<double>(), expected.CurrentPose().T_world_vehicle.x_m(), 1e-9);
+    EXPECT_NEAR(pose["T_world_vehicle"]["y_m"].get<double>(), expected.CurrentPose().T_world_vehicle.y_m(), 1e-9);
+    EXPECT_EQ(pose["stamp_ns"].get<int64_t>(), expected.CurrentPose().stamp_ns);
+    const auto trajectory = CliJson({"trajectory", id, "--format", "json"});
+    ASSERT_EQ(trajectory["nodes"].size(), expected.trajectory().size()) << id;
+    for (std::size_t i = 0; i < expected.trajectory().size(); i += 97) {
+      EXPECT_EQ(trajectory["nodes"][i]["stamp_ns"].get<int64_t>(), expected.trajectory()[i].stamp_ns);
+      EXPECT_NEAR(trajectory["nodes"][i]["T_world_vehicle"]["yaw_rad"].get<double>(),
+                  expected.trajectory()[i].T_world_vehicle.yaw_rad(), 1e-9);
+    }
+  }
+}
+
+TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
+  const std::string cells_file = *dir_ + "/cells.json";
+  CliJson({"map", "--format", "cells", "-o", cells_file, "--json"});
+  std::ifstream in(cells_file);
+  const auto served = nlohmann::json::parse(in);
+  // Offline: the same engine on the same log. Two vehicles write one map, so clamped log-odds may differ
+  // where their updates interleave differently; nearly every cell must agree.
+  FleetEngine engine{EngineOptions{}};
+  auto reader = LogReader::Open(*log_);
+  for (const auto& v : (*reader)->header().vehicles()) ASSERT_TRUE(engine.RegisterVehicle(*FromProto(v), std::nullopt).ok());
+  v1::LogRecord record;
+  while ((*reader)->Next(&record)) engine.Accept(record.vehicle_id(), *FromProto(record.message()));
+  for (const auto& v : (*reader)->header().vehicles()) ASSERT_TRUE(engine.WaitProcessed(v.vehicle_id(), std::chrono::seconds(60)).ok());
+  const auto offline = engine.GetMap("default", std::nullopt, 0.0);
+  ASSERT_TRUE(offline.ok());
+  ASSERT_EQ(served["width"].get<uint32_t>(), offline->width);
+  ASSERT_EQ(served["height"].get<uint32_t>(), offline->height);
+  const auto cells = served["cells"].get<std::vector<int>>();
+  std::size_t same = 0, occupied = 0;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (std::abs(cells[i] - offline->cells[i]) <= 1) ++same;
+    if (cells[i] != kUnknownCell && cells[i] > 65) ++occupied;
+  }
+  EXPECT_GT(static_cast<double>(same) / static_cast<double>(cells.size()), 0.99);
+  EXPECT_GT(occupied, 500u) << "the drive passes buildings and poles: the map must show them";
+}
+
+TEST_F(ReplayE2eTest, PngAndExportProducts) {
+  const std::string png_file = *dir_ + "/map.png";
+  const auto meta = CliJson({"map", "--format", "png", "--resolution", "0.4", "-o", png_file, "--json"});
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&image, png_file.c_str()));
+  EXPECT_EQ(image.width, meta["width"].get<uint32_t>());
+  EXPECT_EQ(image.height, meta["height"].get<uint32_t>());
+  png_image_free(&image);
+
+  const std::string out = *dir_ + "/export";
+  const auto summary = CliJson({"export", "--out", out, "--json"});
+  EXPECT_EQ(summary["vehicles"], 2);
+  EXPECT_GT(summary["scans_ingested"].get<uint64_t>(), 0u);
+  EXPECT_EQ(summary["poses"], summary["scans_ingested"]);
+  for (const char* f : {"/map.png", "/map.pgm", "/map.yaml", "/summary.json", "/trajectory_demo-car.tum",
+                        "/trajectory_demo-car-2.tum"}) {
+    EXPECT_TRUE(std::ifstream(out + f).good()) << f;
+  }
+}
+
+TEST_F(ReplayE2eTest, ReplayingAgainResumesWithoutDuplicates) {
+  const auto again = CliJson({"replay", *log_, "--no-progress", "--json"});
+  EXPECT_EQ(again["sent"], 0);
+  EXPECT_EQ(again["skipped_already_accepted"], again["messages"]);
+  const auto health = RunCli({"--server", server_->address(), "health"});
+  EXPECT_EQ(health.exit_code, 0);
+  EXPECT_EQ(health.out, "SERVING\n");
+}
+
+TEST(ServerLifecycleE2eTest, SigtermDrainsAndExitsZero) {
+  testing::ServerProcess server;
+  ASSERT_TRUE(server.ready());
+  EXPECT_EQ(RunCli({"--server", server.address(), "status", "--json"}).exit_code, 0);
+  EXPECT_EQ(server.Terminate(), 0);
+}
+
+}  // namespace
+}  // namespace fleetslam

@@ -1,0 +1,96 @@
+#include "tests/server_process.h"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace fleetslam::testing {
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+std::string MakeTempDir() {
+  char tmpl[] = "/tmp/fleetslam_test_XXXXXX";
+  const char* dir = mkdtemp(tmpl);
+  return dir ? dir : "/tmp";
+}
+
+ServerProcess::ServerProcess(const std::string& config) : dir_(MakeTempDir()) {
+  const std::string ready = dir_ + "/ready";
+  std::vector<std::string> args = {FLEETSLAM_SERVER_BIN, "--config", config, "--listen", "127.0.0.1:0", "--ready-file", ready};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  if (posix_spawn(&pid_, FLEETSLAM_SERVER_BIN, nullptr, nullptr, argv.data(), environ) != 0) {
+    pid_ = -1;
+    return;
+  }
+  for (int i = 0; i < 300; ++i) {
+    std::ifstream f(ready);
+    std::string address;
+    if (f >> address && !address.empty()) {
+      address_ = address;
+      return;
+    }
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+int ServerProcess::Terminate(double timeout_s) {
+  if (pid_ <= 0) return -1;
+  kill(pid_, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return -1;
+}
+
+ServerProcess::~ServerProcess() {
+  if (pid_ > 0 && Terminate(30.0) < 0) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+}
+
+CommandResult RunCli(const std::vector<std::string>& args) {
+  std::string cmd = Quote(FLEETSLAM_CLI_BIN);
+  for (const auto& a : args) cmd += " " + Quote(a);
+  CommandResult result;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return result;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) result.out.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+}  // namespace fleetslam::testing

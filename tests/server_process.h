@@ -1,0 +1,40 @@
+// Test helpers that run the real binaries: fleetslam-server on a free loopback port, and the fleetslam CLI.
+#pragma once
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace fleetslam::testing {
+
+// Starts fleetslam-server with `config` on 127.0.0.1:0 and waits for its ready file.
+class ServerProcess {
+ public:
+  explicit ServerProcess(const std::string& config = "config/server.yaml");
+  ~ServerProcess();  // SIGTERM if still running
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  bool ready() const { return !address_.empty(); }
+  const std::string& address() const { return address_; }
+  // Sends SIGTERM and returns the exit status (or -1 if it did not exit within `timeout_s`).
+  int Terminate(double timeout_s = 30.0);
+
+ private:
+  pid_t pid_ = -1;
+  std::string address_;
+  std::string dir_;
+};
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // standard output (standard error goes to the test's log)
+};
+
+// Runs the fleetslam CLI with `args` and returns its exit code and standard output.
+CommandResult RunCli(const std::vector<std::string>& args);
+
+// A fresh temporary directory for one test.
+std::string MakeTempDir();
+
+}  // namespace fleetslam::testing

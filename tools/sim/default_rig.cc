@@ -1,0 +1,41 @@
+#include "tools/sim/default_rig.h"
+
+namespace fleetslam::sim {
+namespace {
+
+RadarMount Mount(const std::string& id, RadarModel model, double x, double y, double yaw, double fov, double min_r,
+                 double max_r, double cycle, double range_rms, double az_rms, double rr_rms) {
+  RadarMount m;
+  m.sensor_id = id;
+  m.model = model;
+  m.T_vehicle_sensor = Eigen::Isometry3d::Identity();
+  m.T_vehicle_sensor.translation() = Eigen::Vector3d(x, y, 0.5);
+  m.T_vehicle_sensor.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  m.azimuth_fov_rad = fov;
+  m.min_range_m = min_r;
+  m.max_range_m = max_r;
+  m.cycle_time_s = cycle;
+  m.range_rms_m = range_rms;
+  m.azimuth_rms_rad = az_rms;
+  m.range_rate_rms_mps = rr_rms;
+  return m;
+}
+
+}  // namespace
+
+VehicleDescription DefaultCarRig(const std::string& vehicle_id) {
+  VehicleDescription v;
+  v.vehicle_id = vehicle_id;
+  v.rig.gnss_antenna_vehicle_m = Eigen::Vector3d(1.2, 0.0, 1.6);
+  const auto srr = RadarModel::kDelphiSrr;
+  v.rig.radars = {
+      Mount("front", RadarModel::kContinentalArs408, 3.7, 0.0, 0.0, 1.047, 0.2, 120.0, 0.072, 0.25, 0.005, 0.1),
+      Mount("front_left", srr, 3.5, 0.8, 0.785, 2.6, 0.5, 60.0, 0.05, 0.2, 0.01, 0.15),
+      Mount("front_right", srr, 3.5, -0.8, -0.785, 2.6, 0.5, 60.0, 0.05, 0.2, 0.01, 0.15),
+      Mount("rear_left", srr, -0.8, 0.8, 2.356, 2.6, 0.5, 60.0, 0.05, 0.2, 0.01, 0.15),
+      Mount("rear_right", srr, -0.8, -0.8, -2.356, 2.6, 0.5, 60.0, 0.05, 0.2, 0.01, 0.15),
+  };
+  return v;
+}
+
+}  // namespace fleetslam::sim
