@@ -1,0 +1,12 @@
+# Google Benchmark programs (not tests: they never run in ctest and never fail CI on timing).
+# Results and how to reproduce them: docs/performance.md.
+function(fleetslam_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  fleetslam_warnings(${name})
+endfunction()
+
+fleetslam_benchmark(mapping_bench SOURCES mapping_bench.cc DEPS fleetslam_core)
+fleetslam_benchmark(engine_bench SOURCES engine_bench.cc DEPS fleetslam_core fleetslam_sim)
