@@ -84,6 +84,8 @@ grpc::Status FleetSlamService::Subscribe(grpc::ServerContext* context, const v1:
   }
   UpdateQueue queue(*request, static_cast<std::size_t>(options_.subscriber_queue));
   engine_->AddListener(&queue);
+  // Initial metadata tells the client the subscription is live: every update after it is delivered.
+  writer->SendInitialMetadata();
   v1::Update update;
   while (!context->IsCancelled() && !shutting_down_) {
     if (!queue.Pop(std::chrono::milliseconds(200), &update)) continue;
