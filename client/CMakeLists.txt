@@ -9,7 +9,8 @@ add_executable(fleetslam
   commands/query_commands.cc
   commands/replay_command.cc
   commands/sim_command.cc
-  commands/run_command.cc)
+  commands/run_command.cc
+  commands/eval_command.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_products fleetslam_translate
                                         fleetslam_sim CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")

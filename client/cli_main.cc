@@ -103,6 +103,35 @@ int main(int argc, char** argv) {
   runc->add_flag("--json", g.json, "print the summary as JSON");
   runc->callback([&] { rc = Run(g, run); });
 
+  EvalOptions ev;
+  auto* eval = app.add_subcommand("eval", "score results against ground truth or a reference trajectory");
+  eval->require_subcommand(1);
+  auto* et = eval->add_subcommand("trajectory", "ATE after SE(2) alignment, RPE, drift (TUM / KITTI conventions)");
+  et->add_option("--reference", ev.reference, "truth file (fleetslam sim --truth) or TUM trajectory")->required()->check(CLI::ExistingFile);
+  et->add_option("--estimate", ev.estimate, "estimated trajectory, TUM")->required()->check(CLI::ExistingFile);
+  et->add_option("--vehicle", ev.vehicle, "vehicle of the truth file (default: from trajectory_<vehicle>.tum)");
+  et->add_option("--rpe-delta", ev.rpe_delta_s, "RPE pose-pair spacing, seconds")->capture_default_str();
+  et->add_option("--segment", ev.segment_m, "drift segment length, metres")->capture_default_str();
+  et->add_flag("--json", g.json, "machine-readable output");
+  et->callback([&] { rc = EvalTrajectory(g, ev); });
+  auto* em = eval->add_subcommand("map", "precision / recall / F1 of occupied cells against the true surfaces");
+  em->add_option("--reference", ev.reference, "truth file")->required()->check(CLI::ExistingFile);
+  em->add_option("--map", ev.map_dir, "directory with map.yaml + map.pgm")->required()->check(CLI::ExistingDirectory);
+  em->add_option("--tolerance", ev.tolerance_m, "match tolerance, metres")->capture_default_str();
+  em->add_flag("--json", g.json, "machine-readable output");
+  em->callback([&] { rc = EvalMap(g, ev); });
+  auto* eg = eval->add_subcommand("merge", "error of an estimated inter-vehicle relative pose (seed 001 Table 1)");
+  eg->add_option("--reference", ev.reference, "truth file")->required()->check(CLI::ExistingFile);
+  eg->add_option("--estimate", ev.estimate, "relative pose JSON {vehicle_a, vehicle_b, stamp_ns, T_a_b}")->required()->check(CLI::ExistingFile);
+  eg->add_flag("--json", g.json, "machine-readable output");
+  eg->callback([&] { rc = EvalMerge(g, ev); });
+  auto* eb = eval->add_subcommand("boundaries", "road boundaries: P / R / F within 30 m, seed 002 detection rates");
+  eb->add_option("--reference", ev.reference, "truth file")->required()->check(CLI::ExistingFile);
+  eb->add_option("--run", ev.run_dir, "directory written by fleetslam run")->required()->check(CLI::ExistingDirectory);
+  eb->add_option("--tolerance", ev.tolerance_m, "match tolerance, metres")->capture_default_str();
+  eb->add_flag("--json", g.json, "machine-readable output");
+  eb->callback([&] { rc = EvalBoundaries(g, ev); });
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -19,6 +19,9 @@ fleetslam_library(fleetslam_core
     config/server_config.cc
     config/vehicle_config.cc
     geo/local_enu.cc
+    eval/trajectory_metrics.cc
+    eval/map_metrics.cc
+    eval/boundary_metrics.cc
   DEPS Eigen3::Eigen yaml-cpp PNG::PNG Threads::Threads ${GeographicLib_LIBRARIES})
 target_include_directories(fleetslam_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 
@@ -50,5 +53,9 @@ if(FLEETSLAM_BUILD_TESTS)
       config/server_config_test.cc
       config/vehicle_config_test.cc
       geo/local_enu_test.cc
+      eval/trajectory_metrics_test.cc
+      eval/map_metrics_test.cc
+      eval/boundary_metrics_test.cc
+      eval/merge_metrics_test.cc
     DEPS fleetslam_core)
 endif()

@@ -163,3 +163,36 @@ TEST(ServerLifecycleE2eTest, SigtermDrainsAndExitsZero) {
 
 }  // namespace
 }  // namespace fleetslam
+
+namespace fleetslam {
+namespace {
+
+// The offline runner and the evaluator, as a user runs them on a simulated drive.
+TEST(OfflineRunE2eTest, RunThenEvaluateAgainstTheTruth) {
+  const std::string dir = testing::MakeTempDir();
+  ASSERT_EQ(RunCli({"sim", "--seed", "5", "--duration", "8", "-o", dir + "/d.log", "--truth", dir + "/t.json"}).exit_code, 0);
+  const auto run = RunCli({"run", dir + "/d.log", "--out", dir + "/run", "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const auto summary = nlohmann::json::parse(run.out);
+  for (const char* key : {"wall_s", "data_duration_s", "scans"}) EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_NEAR(summary["data_duration_s"].get<double>(), 8.0, 0.1);
+
+  const auto traj = RunCli({"eval", "trajectory", "--reference", dir + "/t.json", "--estimate",
+                            dir + "/run/trajectory_demo-car.tum", "--json"});
+  ASSERT_EQ(traj.exit_code, 0) << traj.out;
+  const auto t = nlohmann::json::parse(traj.out);
+  for (const char* key : {"ate_rmse_m", "rpe_trans_m", "rpe_rot_deg", "drift_pct"}) EXPECT_TRUE(t.contains(key)) << key;
+  // Dead reckoning with the simulated odometry errors stays within metres over 80 m, but is not perfect.
+  EXPECT_GT(t["ate_rmse_m"].get<double>(), 0.0);
+  EXPECT_LT(t["ate_rmse_m"].get<double>(), 5.0);
+
+  const auto map = RunCli({"eval", "map", "--reference", dir + "/t.json", "--map", dir + "/run", "--json"});
+  ASSERT_EQ(map.exit_code, 0) << map.out;
+  const auto m = nlohmann::json::parse(map.out);
+  EXPECT_GT(m["recall"].get<double>(), 0.2);
+  EXPECT_GT(m["precision"].get<double>(), 0.1);
+  EXPECT_EQ(RunCli({"eval", "boundaries", "--reference", dir + "/t.json", "--run", dir + "/run"}).exit_code, 1);
+}
+
+}  // namespace
+}  // namespace fleetslam

@@ -59,4 +59,19 @@ struct RunOptions {
 };
 int Run(const Global& g, const RunOptions& o);
 
+struct EvalOptions {
+  std::string reference;   // truth file (JSON) or TUM trajectory
+  std::string estimate;    // TUM trajectory, or relative-pose JSON for merge
+  std::string vehicle;     // which vehicle of a truth file
+  std::string map_dir;     // directory with map.yaml + map.pgm
+  std::string run_dir;     // directory written by `fleetslam run`
+  double tolerance_m = 0.5;
+  double rpe_delta_s = 1.0;
+  double segment_m = 100.0;
+};
+int EvalTrajectory(const Global& g, const EvalOptions& o);
+int EvalMap(const Global& g, const EvalOptions& o);
+int EvalMerge(const Global& g, const EvalOptions& o);
+int EvalBoundaries(const Global& g, const EvalOptions& o);
+
 }  // namespace fleetslam::cli

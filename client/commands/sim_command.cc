@@ -7,6 +7,7 @@
 #include "client/products.h"
 #include "server/translate.h"
 #include "tools/sim/simulator.h"
+#include "tools/sim/truth.h"
 
 namespace fleetslam::cli {
 
@@ -37,18 +38,12 @@ int Sim(const Global& g, const SimOptions& o) {
   if (const auto s = (*writer)->Close(); !s.ok()) return Fail("sim", s);
 
   if (!o.truth.empty()) {
-    nlohmann::json truth = {{"scenario", scenario->name}, {"seed", o.seed}, {"vehicles", nlohmann::json::object()},
-                            {"walls", nlohmann::json::array()}, {"poles", nlohmann::json::array()}};
-    for (const auto& [id, poses] : output.truth) {
-      auto& arr = truth["vehicles"][id]["poses"];
-      arr = nlohmann::json::array();
-      for (const auto& p : poses) {
-        arr.push_back({p.stamp_ns, p.T_world_vehicle.x_m(), p.T_world_vehicle.y_m(), p.T_world_vehicle.yaw_rad()});
-      }
-    }
-    for (const auto& w : scenario->world.walls) truth["walls"].push_back({w.a_m.x(), w.a_m.y(), w.b_m.x(), w.b_m.y()});
-    for (const auto& p : scenario->world.poles) truth["poles"].push_back({p.center_m.x(), p.center_m.y(), p.radius_m});
-    if (const auto s = WriteJson(o.truth, truth); !s.ok()) return Fail("sim", s);
+    sim::Truth truth;
+    truth.scenario = scenario->name;
+    truth.seed = o.seed;
+    truth.poses = output.truth;
+    truth.world = scenario->world;
+    if (const auto s = sim::WriteTruth(o.truth, truth); !s.ok()) return Fail("sim", s);
   }
   if (g.json) {
     PrintJson({{"log", o.out}, {"scenario", scenario->name}, {"seed", o.seed}, {"messages", output.records.size()},

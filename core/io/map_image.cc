@@ -1,6 +1,9 @@
 #include "core/io/map_image.h"
 
 #include <png.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
 
 #include <cmath>
 #include <cstdio>
@@ -77,6 +80,58 @@ std::string MapServerYaml(const GridRaster& raster, const std::string& image_fil
     << "occupied_thresh: 0.65\n"
     << "free_thresh: 0.196\n";
   return y.str();
+}
+
+StatusOr<GridRaster> ReadMapServerMap(const std::string& yaml_path) {
+  GridRaster r;
+  std::string image;
+  try {
+    const YAML::Node y = YAML::LoadFile(yaml_path);
+    image = y["image"].as<std::string>();
+    r.resolution_m = y["resolution"].as<double>();
+    r.origin_x_m = y["origin"][0].as<double>();
+    r.origin_y_m = y["origin"][1].as<double>();
+  } catch (const YAML::Exception& e) {
+    return InvalidArgument(yaml_path + ": not a map_server YAML (image, resolution, origin): " + e.what());
+  }
+  const std::filesystem::path pgm = std::filesystem::path(yaml_path).parent_path() / image;
+  std::ifstream f(pgm, std::ios::binary);
+  if (!f) return NotFound("cannot read " + pgm.string() + " named by " + yaml_path);
+  std::string magic;
+  f >> magic;
+  auto skip_comments = [&f] {
+    f >> std::ws;
+    while (f.peek() == '#') {
+      std::string line;
+      std::getline(f, line);
+      f >> std::ws;
+    }
+  };
+  uint32_t w = 0, h = 0, maxval = 0;
+  skip_comments();
+  f >> w;
+  skip_comments();
+  f >> h;
+  skip_comments();
+  f >> maxval;
+  f.get();
+  if (magic != "P5" || !f || w == 0 || h == 0 || maxval != 255) {
+    return InvalidArgument(pgm.string() + ": expected a binary 8-bit PGM (P5, maxval 255)");
+  }
+  std::vector<uint8_t> grey(static_cast<std::size_t>(w) * h);
+  f.read(reinterpret_cast<char*>(grey.data()), static_cast<std::streamsize>(grey.size()));
+  if (f.gcount() != static_cast<std::streamsize>(grey.size())) return InvalidArgument(pgm.string() + ": truncated pixel data");
+  r.width = w;
+  r.height = h;
+  r.cells.resize(grey.size());
+  for (uint32_t row = 0; row < h; ++row) {
+    for (uint32_t col = 0; col < w; ++col) {
+      const uint8_t g = grey[static_cast<std::size_t>(h - 1 - row) * w + col];
+      r.cells[static_cast<std::size_t>(row) * w + col] =
+          g == 205 ? kUnknownCell : static_cast<uint8_t>(std::lround((255.0 - g) * 100.0 / 255.0));
+    }
+  }
+  return r;
 }
 
 Status WriteFile(const std::string& path, const std::vector<uint8_t>& bytes) {

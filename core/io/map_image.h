@@ -19,6 +19,10 @@ std::vector<uint8_t> EncodePgm(const GridRaster& raster);
 // map_server YAML naming `image_file` (relative to the YAML's folder).
 std::string MapServerYaml(const GridRaster& raster, const std::string& image_file);
 
+// Reads a map_server map (the YAML and the binary PGM it names) back into a raster: grey 205 is unknown, any
+// other grey g is occupancy (255 - g) / 255. Errors name the file and what is wrong.
+StatusOr<GridRaster> ReadMapServerMap(const std::string& yaml_path);
+
 Status WriteFile(const std::string& path, const std::vector<uint8_t>& bytes);
 Status WriteFile(const std::string& path, const std::string& text);
 

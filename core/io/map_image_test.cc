@@ -42,6 +42,19 @@ TEST(MapImageTest, YamlGivesResolutionAndOrigin) {
   EXPECT_NE(y.find("origin: [-1, 2, 0.0]"), std::string::npos);
 }
 
+TEST(MapImageTest, MapServerFilesReadBack) {
+  const std::string dir = ::testing::TempDir();
+  const GridRaster r = TwoByTwo();
+  ASSERT_TRUE(WriteFile(dir + "/m.pgm", EncodePgm(r)).ok());
+  ASSERT_TRUE(WriteFile(dir + "/m.yaml", MapServerYaml(r, "m.pgm")).ok());
+  const auto back = ReadMapServerMap(dir + "/m.yaml");
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->width, 2u);
+  EXPECT_DOUBLE_EQ(back->origin_x_m, -1.0);
+  EXPECT_EQ(back->cells, r.cells);  // 0, 50 and 100 % and unknown survive the grey encoding
+  EXPECT_EQ(ReadMapServerMap(dir + "/none.yaml").status().code(), StatusCode::kInvalidArgument);
+}
+
 TEST(MapImageTest, PngDecodesBackToTheSamePixels) {
   const auto png = EncodePng(TwoByTwo());
   ASSERT_TRUE(png.ok());

@@ -1,0 +1,85 @@
+#include "core/eval/boundary_metrics.h"
+
+#include <cmath>
+#include <set>
+
+namespace fleetslam {
+namespace {
+
+using Cell = std::pair<int64_t, int64_t>;
+
+// Cells crossed by the polylines within `radius` of `center`.
+std::set<Cell> Rasterize(const std::vector<Polyline>& lines, const Eigen::Vector2d& center, const BoundaryMetricsOptions& o) {
+  std::set<Cell> cells;
+  const double step = 0.5 * o.cell_m;
+  for (const auto& line : lines) {
+    for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+      const Eigen::Vector2d a = line[i], b = line[i + 1];
+      const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+      for (int k = 0; k <= n; ++k) {
+        const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / n);
+        if ((p - center).norm() > o.radius_m) continue;
+        cells.insert({static_cast<int64_t>(std::floor(p.x() / o.cell_m)), static_cast<int64_t>(std::floor(p.y() / o.cell_m))});
+      }
+    }
+  }
+  return cells;
+}
+
+// How many cells of `a` have a cell of `b` within `r` cells.
+std::size_t Matched(const std::set<Cell>& a, const std::set<Cell>& b, int r) {
+  std::size_t n = 0;
+  for (const auto& c : a) {
+    bool hit = false;
+    for (int dx = -r; dx <= r && !hit; ++dx) {
+      for (int dy = -r; dy <= r && !hit; ++dy) hit = b.count({c.first + dx, c.second + dy}) > 0;
+    }
+    n += hit ? 1 : 0;
+  }
+  return n;
+}
+
+double F(double p, double r) { return p + r > 0 ? 2 * p * r / (p + r) : 0.0; }
+
+}  // namespace
+
+StatusOr<BoundaryMetrics> EvaluateBoundaries(const std::vector<BoundaryFrame>& frames, const BoundaryMetricsOptions& o) {
+  if (frames.empty()) return InvalidArgument("no frames to evaluate");
+  if (!(o.cell_m > 0) || !(o.radius_m > 0) || !(o.tolerance_m >= 0)) {
+    return InvalidArgument("cell_m and radius_m must be > 0, tolerance_m >= 0");
+  }
+  const int r = static_cast<int>(std::ceil(o.tolerance_m / o.cell_m - 1e-9));
+  BoundaryMetrics m;
+  std::size_t est_total = 0, est_matched = 0, ref_total = 0, ref_matched = 0;
+  for (const auto& f : frames) {
+    ++m.frames;
+    const auto est = Rasterize(f.estimated, f.T_world_vehicle.translation(), o);
+    const auto ref = Rasterize(f.reference, f.T_world_vehicle.translation(), o);
+    const std::size_t em = Matched(est, ref, r), rm = Matched(ref, est, r);
+    est_total += est.size();
+    est_matched += em;
+    ref_total += ref.size();
+    ref_matched += rm;
+    if (ref.empty()) {
+      if (!est.empty()) ++m.frames_pseudo;
+      continue;
+    }
+    ++m.frames_with_road;
+    const double p = est.empty() ? 0.0 : static_cast<double>(em) / static_cast<double>(est.size());
+    const double rc = static_cast<double>(rm) / static_cast<double>(ref.size());
+    if (F(p, rc) >= o.frame_correct_f) ++m.frames_correct;
+  }
+  m.precision = est_total ? static_cast<double>(est_matched) / static_cast<double>(est_total) : 0.0;
+  m.recall = ref_total ? static_cast<double>(ref_matched) / static_cast<double>(ref_total) : 0.0;
+  m.f_score = F(m.precision, m.recall);
+  const double denom = static_cast<double>(m.frames_with_road + m.frames_pseudo);
+  m.detection_rate = denom > 0 ? static_cast<double>(m.frames_correct) / denom : 0.0;
+  // Seed 002 eq. 32-33 over cells: T_P = matched true cells, F_P (seed's name) = missed true cells,
+  // F_N (seed's name) = estimated cells with no true cell near.
+  const double tp_plus_fp = static_cast<double>(ref_total);
+  m.tpr = tp_plus_fp > 0 ? static_cast<double>(ref_matched) / tp_plus_fp : 0.0;
+  m.fpr = tp_plus_fp > 0 ? static_cast<double>(est_total - est_matched) / tp_plus_fp : 0.0;
+  return m;
+}
+
+}  // namespace fleetslam

@@ -1,0 +1,129 @@
+#include "core/eval/trajectory_metrics.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+#include "core/common/math.h"
+#include "core/common/time.h"
+
+namespace fleetslam {
+namespace {
+
+double RadToDeg(double r) { return r * 180.0 / kPi; }
+
+// Relative pose error of the pair (i, j): (ref_i^-1 ref_j)^-1 (est_i^-1 est_j).
+Rigid2d RelativeError(const Rigid2d& ref_i, const Rigid2d& ref_j, const Rigid2d& est_i, const Rigid2d& est_j) {
+  return (ref_i.inverse() * ref_j).inverse() * (est_i.inverse() * est_j);
+}
+
+}  // namespace
+
+std::optional<Rigid2d> InterpolatePose(const std::vector<StampedPose2d>& t, int64_t stamp_ns, double max_gap_s) {
+  if (t.empty() || stamp_ns < t.front().stamp_ns || stamp_ns > t.back().stamp_ns) return std::nullopt;
+  const auto it = std::lower_bound(t.begin(), t.end(), stamp_ns,
+                                   [](const StampedPose2d& p, int64_t s) { return p.stamp_ns < s; });
+  if (it->stamp_ns == stamp_ns) return it->T_world_vehicle;
+  const auto& b = *it;
+  const auto& a = *(it - 1);
+  if (NanosToSeconds(b.stamp_ns - a.stamp_ns) > max_gap_s) return std::nullopt;
+  const double f = static_cast<double>(stamp_ns - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
+  const Eigen::Vector2d p = (1.0 - f) * a.T_world_vehicle.translation() + f * b.T_world_vehicle.translation();
+  const double dyaw = NormalizeAngle(b.T_world_vehicle.yaw_rad() - a.T_world_vehicle.yaw_rad());
+  return Rigid2d(p, a.T_world_vehicle.yaw_rad() + f * dyaw);
+}
+
+Rigid2d AlignSe2(const std::vector<Eigen::Vector2d>& ref, const std::vector<Eigen::Vector2d>& est) {
+  Eigen::Vector2d mean_ref = Eigen::Vector2d::Zero(), mean_est = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    mean_ref += ref[i];
+    mean_est += est[i];
+  }
+  mean_ref /= static_cast<double>(ref.size());
+  mean_est /= static_cast<double>(est.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (std::size_t i = 0; i < ref.size(); ++i) cov += (ref[i] - mean_ref) * (est[i] - mean_est).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix2d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix2d s = Eigen::Matrix2d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) s(1, 1) = -1.0;
+  const Eigen::Matrix2d r = svd.matrixU() * s * svd.matrixV().transpose();
+  return Rigid2d(mean_ref - r * mean_est, std::atan2(r(1, 0), r(0, 0)));
+}
+
+StatusOr<TrajectoryMetrics> EvaluateTrajectory(const std::vector<StampedPose2d>& reference,
+                                               const std::vector<StampedPose2d>& estimate,
+                                               const TrajectoryMetricsOptions& options) {
+  std::vector<StampedPose2d> ref_sorted = reference;
+  std::sort(ref_sorted.begin(), ref_sorted.end(), [](const auto& a, const auto& b) { return a.stamp_ns < b.stamp_ns; });
+  std::vector<Rigid2d> ref_at, est_at;
+  std::vector<int64_t> stamps;
+  for (const auto& e : estimate) {
+    if (const auto r = InterpolatePose(ref_sorted, e.stamp_ns, options.max_association_gap_s)) {
+      ref_at.push_back(*r);
+      est_at.push_back(e.T_world_vehicle);
+      stamps.push_back(e.stamp_ns);
+    }
+  }
+  if (ref_at.size() < 2) {
+    return InvalidArgument("only " + std::to_string(ref_at.size()) +
+                           " estimated poses fall within the reference's time span: nothing to compare");
+  }
+  TrajectoryMetrics m;
+  m.matched_poses = ref_at.size();
+  std::vector<Eigen::Vector2d> rp, ep;
+  for (std::size_t i = 0; i < ref_at.size(); ++i) {
+    rp.push_back(ref_at[i].translation());
+    ep.push_back(est_at[i].translation());
+  }
+  m.T_reference_estimate = AlignSe2(rp, ep);
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < rp.size(); ++i) {
+    const double e = (rp[i] - m.T_reference_estimate * ep[i]).norm();
+    sum_sq += e * e;
+    m.ate_max_m = std::max(m.ate_max_m, e);
+  }
+  m.ate_rmse_m = std::sqrt(sum_sq / static_cast<double>(rp.size()));
+
+  // RPE over pairs delta_s apart (TUM): for each i, the first j with stamp >= stamp_i + delta.
+  const int64_t delta_ns = SecondsToNanos(options.rpe_delta_s);
+  double sum_t = 0.0, sum_r = 0.0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < stamps.size(); ++i) {
+    j = std::max(j, i + 1);
+    while (j < stamps.size() && stamps[j] < stamps[i] + delta_ns) ++j;
+    if (j >= stamps.size()) break;
+    const Rigid2d err = RelativeError(ref_at[i], ref_at[j], est_at[i], est_at[j]);
+    sum_t += err.translation().squaredNorm();
+    sum_r += err.yaw_rad() * err.yaw_rad();
+    ++m.rpe_pairs;
+  }
+  if (m.rpe_pairs > 0) {
+    m.rpe_trans_m = std::sqrt(sum_t / static_cast<double>(m.rpe_pairs));
+    m.rpe_rot_deg = RadToDeg(std::sqrt(sum_r / static_cast<double>(m.rpe_pairs)));
+  }
+
+  // Drift over path segments (KITTI): distance along the reference from each start pose.
+  std::vector<double> dist(ref_at.size(), 0.0);
+  for (std::size_t i = 1; i < ref_at.size(); ++i) {
+    dist[i] = dist[i - 1] + (ref_at[i].translation() - ref_at[i - 1].translation()).norm();
+  }
+  m.reference_length_m = dist.back();
+  double sum_drift = 0.0, sum_rot = 0.0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < ref_at.size(); i += 10) {  // every 10th start, as KITTI's devkit
+    k = std::max(k, i);
+    while (k < ref_at.size() && dist[k] < dist[i] + options.segment_m) ++k;
+    if (k >= ref_at.size()) break;
+    const Rigid2d err = RelativeError(ref_at[i], ref_at[k], est_at[i], est_at[k]);
+    sum_drift += err.translation().norm() / options.segment_m;
+    sum_rot += std::abs(err.yaw_rad()) / options.segment_m;
+    ++m.drift_segments;
+  }
+  if (m.drift_segments > 0) {
+    m.drift_pct = 100.0 * sum_drift / static_cast<double>(m.drift_segments);
+    m.drift_rot_deg_per_100m = RadToDeg(sum_rot / static_cast<double>(m.drift_segments)) * 100.0;
+  }
+  return m;
+}
+
+}  // namespace fleetslam

@@ -1,0 +1,47 @@
+// Trajectory accuracy against a reference, in the conventions of the TUM RGB-D benchmark (ATE, RPE over a
+// time step) and KITTI (relative error over path segments, as drift in percent of distance).
+//
+// Poses are associated by time: each estimated pose is compared with the reference interpolated at its stamp
+// (linear in position, shortest-arc in yaw); estimated poses outside the reference's time span are skipped.
+#pragma once
+
+#include <vector>
+
+#include "core/common/status.h"
+#include "core/io/tum_trajectory.h"
+
+namespace fleetslam {
+
+struct TrajectoryMetrics {
+  std::size_t matched_poses = 0;
+  double ate_rmse_m = 0.0;           // after the SE(2) alignment below
+  double ate_max_m = 0.0;
+  Rigid2d T_reference_estimate;      // the least-squares alignment (Umeyama, no scale)
+  double rpe_trans_m = 0.0;          // RMS relative translation error over pose pairs `rpe_delta_s` apart
+  double rpe_rot_deg = 0.0;          // RMS relative rotation error over the same pairs
+  std::size_t rpe_pairs = 0;
+  double drift_pct = 0.0;            // mean relative translation error over `segment_m` path segments, % of length
+  double drift_rot_deg_per_100m = 0.0;
+  std::size_t drift_segments = 0;
+  double reference_length_m = 0.0;
+};
+
+struct TrajectoryMetricsOptions {
+  double rpe_delta_s = 1.0;
+  double segment_m = 100.0;
+  double max_association_gap_s = 0.5;  // no reference pose within this of a stamp: not associated
+};
+
+// INVALID_ARGUMENT if fewer than 2 poses can be associated.
+StatusOr<TrajectoryMetrics> EvaluateTrajectory(const std::vector<StampedPose2d>& reference,
+                                               const std::vector<StampedPose2d>& estimate,
+                                               const TrajectoryMetricsOptions& options);
+
+// SE(2) least-squares alignment of corresponding points (Umeyama 1991 without scale): T with
+// sum |ref_i - T * est_i|^2 minimal.
+Rigid2d AlignSe2(const std::vector<Eigen::Vector2d>& reference, const std::vector<Eigen::Vector2d>& estimate);
+
+// Reference pose at `stamp_ns`, interpolated; nullopt outside its span or across a gap above `max_gap_s`.
+std::optional<Rigid2d> InterpolatePose(const std::vector<StampedPose2d>& trajectory, int64_t stamp_ns, double max_gap_s);
+
+}  // namespace fleetslam

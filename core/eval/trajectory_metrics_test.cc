@@ -1,0 +1,66 @@
+#include "core/eval/trajectory_metrics.h"
+
+#include <gtest/gtest.h>
+
+#include "core/common/math.h"
+#include "core/common/time.h"
+
+namespace fleetslam {
+namespace {
+
+// A straight 200 m drive at 10 m/s sampled at 10 Hz.
+std::vector<StampedPose2d> Straight() {
+  std::vector<StampedPose2d> t;
+  for (int i = 0; i <= 200; ++i) t.push_back({SecondsToNanos(0.1 * i), Rigid2d({1.0 * i, 0.0}, 0.0)});
+  return t;
+}
+
+TEST(TrajectoryMetricsTest, IdenticalTrajectoriesScoreZero) {
+  const auto m = EvaluateTrajectory(Straight(), Straight(), {});
+  ASSERT_TRUE(m.ok());
+  EXPECT_NEAR(m->ate_rmse_m, 0.0, 1e-9);
+  EXPECT_NEAR(m->rpe_trans_m, 0.0, 1e-9);
+  EXPECT_NEAR(m->drift_pct, 0.0, 1e-9);
+  EXPECT_EQ(m->matched_poses, 201u);
+}
+
+TEST(TrajectoryMetricsTest, ARigidlyMovedEstimateAlignsToZeroAte) {
+  auto est = Straight();
+  const Rigid2d T({50.0, -20.0}, 0.7);
+  for (auto& p : est) p.T_world_vehicle = T * p.T_world_vehicle;
+  const auto m = EvaluateTrajectory(Straight(), est, {});
+  ASSERT_TRUE(m.ok());
+  EXPECT_NEAR(m->ate_rmse_m, 0.0, 1e-6);
+  EXPECT_NEAR(m->T_reference_estimate.yaw_rad(), -0.7, 1e-9);
+  EXPECT_NEAR(m->rpe_trans_m, 0.0, 1e-6);
+}
+
+TEST(TrajectoryMetricsTest, ScaleErrorGivesKnownDriftAndRpe) {
+  // Odometry 2 % long: every 100 m segment is 2 m too long, every 1 s step (10 m) 0.2 m too long.
+  auto est = Straight();
+  for (auto& p : est) p.T_world_vehicle = Rigid2d(1.02 * p.T_world_vehicle.translation(), 0.0);
+  const auto m = EvaluateTrajectory(Straight(), est, {});
+  ASSERT_TRUE(m.ok());
+  EXPECT_NEAR(m->drift_pct, 2.0, 1e-6);
+  EXPECT_NEAR(m->rpe_trans_m, 0.2, 1e-6);
+  // After the best alignment the residual is the spread about the centre: 2 % of a uniform 0..200 m
+  // distribution's standard deviation (200 / sqrt(12) m) — about 1.15 m.
+  EXPECT_NEAR(m->ate_rmse_m, 0.02 * 200.0 / std::sqrt(12.0), 0.02);
+}
+
+TEST(TrajectoryMetricsTest, InterpolatesAndRejectsDisjointTrajectories) {
+  const auto ref = Straight();
+  const auto mid = InterpolatePose(ref, SecondsToNanos(0.05), 0.5);
+  ASSERT_TRUE(mid.has_value());
+  EXPECT_NEAR(mid->x_m(), 0.5, 1e-9);
+  std::vector<StampedPose2d> later = {{SecondsToNanos(100.0), Rigid2d()}, {SecondsToNanos(101.0), Rigid2d()}};
+  EXPECT_EQ(EvaluateTrajectory(ref, later, {}).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(TrajectoryMetricsTest, YawInterpolationTakesTheShortArc) {
+  const std::vector<StampedPose2d> t = {{0, Rigid2d({0, 0}, kPi - 0.1)}, {100, Rigid2d({0, 0}, -kPi + 0.1)}};
+  EXPECT_NEAR(std::abs(InterpolatePose(t, 50, 1.0)->yaw_rad()), kPi, 1e-9);
+}
+
+}  // namespace
+}  // namespace fleetslam
