@@ -76,6 +76,10 @@ grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext*, const v1::Get
 
 grpc::Status FleetSlamService::GetMap(grpc::ServerContext*, const v1::GetMapRequest* request,
                                       v1::GetMapResponse* response) {
+  if (request->layer() == v1::MAP_LAYER_LIVE) return NotYet("GetMap with MAP_LAYER_LIVE", "the live grid with forgetting");
+  if (request->layer() != v1::MAP_LAYER_UNSPECIFIED && request->layer() != v1::MAP_LAYER_GLOBAL) {
+    return ToGrpcStatus(InvalidArgument("layer: unknown value " + std::to_string(request->layer())));
+  }
   std::optional<WorldRegion> region;
   if (request->has_region()) region = FromProto(request->region());
   const auto raster = engine_->GetMap(MapIdOrDefault(request->map_id()), region, request->resolution_m());
@@ -165,6 +169,16 @@ grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::
 grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest*,
                                                     v1::RunFinalOptimizationResponse*) {
   return NotYet("RunFinalOptimization", "the pose graph (SLAM core)");
+}
+
+grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::ExportOctoMapRequest*,
+                                             v1::ExportOctoMapResponse*) {
+  return NotYet("ExportOctoMap", "3D mapping (OctoMap)");
+}
+
+grpc::Status FleetSlamService::ExportPoseGraph(grpc::ServerContext*, const v1::ExportPoseGraphRequest*,
+                                               v1::ExportPoseGraphResponse*) {
+  return NotYet("ExportPoseGraph", "the pose graph (SLAM core)");
 }
 
 grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveStateRequest*, v1::SaveStateResponse*) {

@@ -36,6 +36,9 @@ class FleetSlamService final : public v1::FleetSlam::Service {
                                 v1::FinishTrajectoryResponse*) override;
   grpc::Status RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest*,
                                     v1::RunFinalOptimizationResponse*) override;
+  grpc::Status ExportOctoMap(grpc::ServerContext*, const v1::ExportOctoMapRequest*, v1::ExportOctoMapResponse*) override;
+  grpc::Status ExportPoseGraph(grpc::ServerContext*, const v1::ExportPoseGraphRequest*,
+                               v1::ExportPoseGraphResponse*) override;
   grpc::Status SaveState(grpc::ServerContext*, const v1::SaveStateRequest*, v1::SaveStateResponse*) override;
   grpc::Status LoadState(grpc::ServerContext*, const v1::LoadStateRequest*, v1::LoadStateResponse*) override;
 
