@@ -9,8 +9,9 @@
 #      from this machine's Debian mirror, unless buildah's storage already holds it;
 #   3. buildah bud --pull=never -t fleetslam:latest . (FROM debian:bookworm resolves to that local base);
 #   4. runs fleetslam-server in a container from the image on a free loopback port (chroot isolation
-#      shares the host network), and checks `fleetslam --server 127.0.0.1:PORT status --json`
-#      reports "serving": true, and that ldd finds every library of both binaries;
+#      shares the host network), and checks that the grpc.health.v1 check (`fleetslam health`) answers
+#      SERVING, that `fleetslam --server 127.0.0.1:PORT status --json` reports "serving": true, that ldd finds every library of both binaries, that no -dev package
+#      is installed, that it runs as user fleetslam, and that the server drains and exits 0 on SIGTERM;
 #   5. prints the image size and removes its working containers.
 # Re-runnable: the base image is made once, old working containers are removed first.
 #
@@ -83,10 +84,10 @@ cleanup() {
   exit $rc
 }
 
-remove_containers() {  # this script's working containers, from this run or an earlier one
-  local c
+remove_containers() {  # this script's working containers, from this run or an earlier one, and
+  local c              # intermediate ones an interrupted or failed `buildah bud` left (ID-working-container)
   for c in $(bah containers --format '{{.ContainerName}}' 2>/dev/null); do
-    if [[ "$c" == "$CTR_PREFIX"* ]]; then
+    if [[ "$c" == "$CTR_PREFIX"* || "$c" =~ ^[0-9a-f]{12}-working-container$ ]]; then
       bah rm "$c" >/dev/null 2>&1 || true
     fi
   done
@@ -166,6 +167,7 @@ make_base_image() {
     else
       cp "$f" "$rootfs/etc/apt/sources.list.d/"
     fi
+    # shellcheck disable=SC2013  # keyring paths have no spaces
     for key in $(grep -hoE '(signed-by=|Signed-By:[[:space:]]*)[^] ]+' "$f" | sed -E 's/^(signed-by=|Signed-By:[[:space:]]*)//'); do
       if [[ -f "$key" && ! -e "$rootfs$key" ]]; then
         mkdir -p "$rootfs$(dirname "$key")"
@@ -221,8 +223,8 @@ fi
 # run reuses them (the install-deps.sh layer alone saves ~5 minutes); older dangling ones are
 # removed, as with the vfs driver every layer is a full copy of the filesystem (~3 GB each).
 prune_stale_layers() {  # buildah lists as dangling only unnamed images without children: go leaf by leaf
-  local keep=$1 id removed=0 round stale
-  for round in $(seq 1 50); do
+  local keep=$1 id removed=0 stale
+  for _ in $(seq 1 50); do
     stale=()
     for id in $(bah images --all --no-trunc --filter dangling=true --format '{{.ID}}' 2>/dev/null); do
       id=${id#sha256:}
@@ -232,7 +234,7 @@ prune_stale_layers() {  # buildah lists as dangling only unnamed images without 
     bah rmi "${stale[@]}" >/dev/null 2>&1 || break
     removed=$((removed + ${#stale[@]}))
   done
-  [[ $removed -eq 0 ]] || log "removed $removed stale intermediate image(s) of earlier builds"
+  [[ $removed -eq 0 ]] || log "removed stale intermediate images of earlier builds"
 }
 
 if [[ $mode != nobuild ]]; then
@@ -242,12 +244,12 @@ if [[ $mode != nobuild ]]; then
   start=$(date +%s)
   # --format docker: the OCI image format has no HEALTHCHECK; buildah would drop it.
   if ! (cd "$repo_root" && nice -n 10 buildah --storage-driver "$STORAGE_DRIVER" bud --isolation chroot \
-          --pull=never --format docker --layers "${build_args[@]}" -t "$IMAGE" . 2>&1 | tee "$workdir/bud.log"); then
+          --pull=never --format docker --layers --force-rm "${build_args[@]}" -t "$IMAGE" . 2>&1 | tee "$workdir/bud.log"); then
     fail "buildah bud failed (see the output above)"
   fi
   log "image $IMAGE built in $(( $(date +%s) - start )) s"
   if [[ "${CONTAINER_TEST_KEEP_LAYERS:-0}" != 1 ]]; then
-    prune_stale_layers "$(sed -n 's/^--> \([0-9a-f]\{11\}\).*/\1/p' "$workdir/bud.log")"
+    prune_stale_layers "$(sed -En 's/^--> (Using cache )?([0-9a-f]{11}).*/\2/p' "$workdir/bud.log")"
   fi
 fi
 bah inspect --type image "$IMAGE" >/dev/null 2>&1 || fail "image $IMAGE not found in buildah's storage"
@@ -291,7 +293,7 @@ fi
 # no -dev package in the runtime image
 dev_pkgs=$(crun sh -c "dpkg-query -W -f='\${Package}\n' | grep -E -- '-dev(:|\$)' || true")
 [[ -z "$dev_pkgs" ]]
-check $? "no -dev package in the runtime image${dev_pkgs:+ (found: $(echo $dev_pkgs))}"
+check $? "no -dev package in the runtime image${dev_pkgs:+ (found: ${dev_pkgs//$'\n'/ })}"
 
 # runs as the non-root user fleetslam
 user_out=$(crun id -un 2>&1 || true)
@@ -326,7 +328,12 @@ else
   echo "last status output: $status_out" >&2
   sed 's/^/  server| /' "$workdir/server.log" >&2 || true
 fi
-check $serving "gRPC health check SERVING via 'fleetslam --server 127.0.0.1:$port status --json'"
+check $serving "CLI query: 'fleetslam --server 127.0.0.1:$port status --json' reports serving"
+if [[ $serving -eq 0 ]]; then
+  health_out=$(crun fleetslam --server "127.0.0.1:$port" health 2>&1)
+  [[ "$health_out" == SERVING ]]
+  check $? "gRPC health check (grpc.health.v1) answers SERVING via 'fleetslam health' (got: $health_out)"
+fi
 
 # the image's own HEALTHCHECK command (it targets port 50051: run it with the port substituted)
 hc=$(bah inspect --type image --format '{{if .Docker.Config.Healthcheck}}{{range .Docker.Config.Healthcheck.Test}}{{.}}{{"\x1f"}}{{end}}{{end}}' "$IMAGE" 2>/dev/null || true)
@@ -340,10 +347,24 @@ elif [[ $serving -eq 0 ]]; then
   check $? "image HEALTHCHECK command ($kind ${hc_argv[*]}) exits 0"
 fi
 
+# SIGTERM to the server itself (buildah run would pass a SIGTERM it gets on as a kill): it drains
+# and exits 0, and buildah run returns its exit status.
 if [[ -n "$server_pid" ]] && kill -0 "$server_pid" 2>/dev/null; then
-  kill_tree "$server_pid"
-  wait "$server_pid" 2>/dev/null || true
-  server_pid=
+  leaf=$server_pid   # buildah -> buildah-chroot-runtime -> buildah-chroot-exec -> fleetslam-server
+  while child=$(ps -o pid= --ppid "$leaf" 2>/dev/null | head -n1) && [[ -n "${child// /}" ]]; do
+    leaf=${child// /}
+  done
+  kill -TERM "$leaf" 2>/dev/null || true
+  for _ in $(seq 1 400); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.1; done
+  if kill -0 "$server_pid" 2>/dev/null; then
+    check 1 "server exits within 40 s of SIGTERM"
+  else
+    server_rc=0
+    wait "$server_pid" 2>/dev/null || server_rc=$?
+    server_pid=
+    [[ $server_rc -eq 0 ]] && grep -q 'draining' "$workdir/server.log"
+    check $? "server drains and exits 0 on SIGTERM (exit status $server_rc)"
+  fi
 fi
 
 # ---------------------------------------------------------------------------------------------
