@@ -1,5 +1,5 @@
-// The static world the simulator's radars see: wall segments (buildings, guardrails) and round objects
-// (poles, parked cars seen as strong point reflectors).
+// The world the simulator's radars see: static wall segments (buildings, guardrails, curbs, parked trucks),
+// round objects (poles, trees, parked cars seen as strong point reflectors), and moving road users.
 #pragma once
 
 #include <Eigen/Core>
