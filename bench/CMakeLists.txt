@@ -10,3 +10,4 @@ endfunction()
 
 fleetslam_benchmark(mapping_bench SOURCES mapping_bench.cc DEPS fleetslam_core)
 fleetslam_benchmark(engine_bench SOURCES engine_bench.cc DEPS fleetslam_core fleetslam_sim)
+fleetslam_benchmark(frontend_bench SOURCES frontend_bench.cc DEPS fleetslam_dataset fleetslam_ekf fleetslam_radar)

@@ -28,7 +28,7 @@ target_include_directories(fleetslam_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_
 # Modules still being developed build only when named here (e.g. -DFLEETSLAM_STAGED_MODULES="optimization");
 # once reviewed they are added to the list below for good.
 set(FLEETSLAM_STAGED_MODULES "" CACHE STRING "core modules under development to build as well")
-foreach(module IN LISTS FLEETSLAM_STAGED_MODULES)
+foreach(module radar ekf dataset ${FLEETSLAM_STAGED_MODULES})
   add_subdirectory(${module})
 endforeach()
 

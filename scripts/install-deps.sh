@@ -12,7 +12,7 @@ packages=(
   libceres-dev libsuitesparse-dev libeigen3-dev
   liboctomap-dev libpcl-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
-  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
+  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
   libgeographiclib-dev libpng-dev libsqlite3-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 
+#include "core/geo/local_enu.h"
 #include "core/mapping/grid_raster.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/ray_insertion.h"
@@ -11,11 +12,8 @@
 
 namespace fleetslam {
 
-struct GeodeticOrigin {
-  double latitude_deg = 0.0;
-  double longitude_deg = 0.0;
-  double altitude_m = 0.0;
-};
+// The geodetic origin of a map's world frame (core/geo/local_enu.h converts to and from it).
+using GeodeticOrigin = GeodeticPoint;
 
 struct EngineOptions {
   int worker_threads = 2;                         // vehicles processed in parallel

@@ -1,32 +1,42 @@
-// The world frame: a local East-North-Up frame anchored at a map's geodetic origin (docs/frames.md).
-// Conversions use GeographicLib's LocalCartesian (exact on the WGS84 ellipsoid, not a flat-earth shortcut).
+// Geodetic (WGS84) to the local ENU world frame (x east, y north, z up) at a fixed origin, via
+// GeographicLib::LocalCartesian. GeographicLib stays out of this header.
 #pragma once
 
 #include <Eigen/Core>
 #include <memory>
 
-#include "core/engine/engine_options.h"
-
-namespace GeographicLib {
-class LocalCartesian;
-}
+#include "core/common/status.h"
 
 namespace fleetslam {
 
-class LocalEnuFrame {
- public:
-  explicit LocalEnuFrame(const GeodeticOrigin& origin);
-  ~LocalEnuFrame();
-  LocalEnuFrame(const LocalEnuFrame&) = delete;
-  LocalEnuFrame& operator=(const LocalEnuFrame&) = delete;
+struct GeodeticPoint {
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double altitude_m = 0.0;
+};
 
-  // WGS84 -> world frame (x east, y north, z up), metres.
-  Eigen::Vector3d ToWorld(double latitude_deg, double longitude_deg, double altitude_m) const;
-  // World frame -> WGS84 (latitude_deg, longitude_deg, altitude_m).
-  GeodeticOrigin ToGeodetic(const Eigen::Vector3d& p_world_m) const;
+class LocalEnuConverter {
+ public:
+  // INVALID_ARGUMENT for a non-finite origin or latitude outside [-90, 90].
+  static StatusOr<LocalEnuConverter> Create(const GeodeticPoint& origin);
+
+  LocalEnuConverter(const LocalEnuConverter& other);
+  LocalEnuConverter& operator=(const LocalEnuConverter& other);
+  LocalEnuConverter(LocalEnuConverter&&) noexcept;
+  LocalEnuConverter& operator=(LocalEnuConverter&&) noexcept;
+  ~LocalEnuConverter();
+
+  // Position of `point` in the ENU frame of the origin, m.
+  Eigen::Vector3d ToEnu(const GeodeticPoint& point) const;
+  // The inverse: geodetic position of an ENU point.
+  GeodeticPoint FromEnu(const Eigen::Vector3d& enu_m) const;
+  const GeodeticPoint& origin() const { return origin_; }
 
  private:
-  std::unique_ptr<GeographicLib::LocalCartesian> impl_;
+  struct Impl;
+  explicit LocalEnuConverter(const GeodeticPoint& origin);
+  GeodeticPoint origin_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace fleetslam

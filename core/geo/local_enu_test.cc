@@ -5,21 +5,19 @@
 namespace fleetslam {
 namespace {
 
-TEST(LocalEnuFrameTest, OriginMapsToZeroAndRoundTrips) {
-  const LocalEnuFrame frame(GeodeticOrigin{57.7089, 11.9746, 10.0});
-  EXPECT_NEAR(frame.ToWorld(57.7089, 11.9746, 10.0).norm(), 0.0, 1e-6);
-  const Eigen::Vector3d p(1234.5, -678.9, 2.0);
-  const GeodeticOrigin g = frame.ToGeodetic(p);
-  EXPECT_NEAR((frame.ToWorld(g.latitude_deg, g.longitude_deg, g.altitude_m) - p).norm(), 0.0, 1e-6);
-}
-
-TEST(LocalEnuFrameTest, NorthIsPlusYAndEastIsPlusX) {
-  const LocalEnuFrame frame(GeodeticOrigin{0.0, 0.0, 0.0});
-  // One arc-second of latitude at the equator is about 30.7 m.
-  const Eigen::Vector3d north = frame.ToWorld(1.0 / 3600.0, 0.0, 0.0);
-  EXPECT_NEAR(north.y(), 30.7, 0.1);
+TEST(LocalEnuTest, ForwardAndReverseAroundBoston) {
+  const StatusOr<LocalEnuConverter> enu = LocalEnuConverter::Create({42.336849, -71.057853, 10.0});
+  ASSERT_TRUE(enu.ok());
+  EXPECT_NEAR(enu->ToEnu({42.336849, -71.057853, 10.0}).norm(), 0.0, 1e-6);
+  // 0.001 deg of latitude is about 111 m north; of longitude about 111 m * cos(lat) east.
+  const Eigen::Vector3d north = enu->ToEnu({42.337849, -71.057853, 10.0});
+  EXPECT_NEAR(north.y(), 111.08, 0.1);
   EXPECT_NEAR(north.x(), 0.0, 1e-6);
-  EXPECT_GT(frame.ToWorld(0.0, 1.0 / 3600.0, 0.0).x(), 30.0);
+  const Eigen::Vector3d east = enu->ToEnu({42.336849, -71.056853, 10.0});
+  EXPECT_NEAR(east.x(), 82.3, 0.2);
+  const GeodeticPoint back = enu->FromEnu(Eigen::Vector3d(120.0, -45.0, 1.0));
+  EXPECT_NEAR((enu->ToEnu(back) - Eigen::Vector3d(120.0, -45.0, 1.0)).norm(), 0.0, 1e-6);
+  EXPECT_EQ(LocalEnuConverter::Create({91.0, 0.0, 0.0}).status().code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 
 namespace fleetslam {
 
-// Continental ARS 408 cluster attributes, as reported (codes: core/sensor/ars408.h).
+// Continental ARS 408 cluster attributes, as reported (codes: core/radar/ars408.h).
 struct Ars408Cluster {
   uint32_t cluster_id = 0;
   uint32_t dyn_prop = 0;

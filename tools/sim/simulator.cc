@@ -47,7 +47,7 @@ std::optional<Hit> CastMover(const Mover& m, double t_s, const Eigen::Vector2d& 
 class VehicleSimulator {
  public:
   VehicleSimulator(const Scenario& scenario, const SimVehicle& v, uint64_t seed)
-      : scenario_(scenario), v_(v), rng_(seed), frame_(scenario.origin) {
+      : scenario_(scenario), v_(v), rng_(seed), frame_(*LocalEnuConverter::Create(scenario.origin)) {
     errors_.wheel_scale = 1.0 + 0.005 * Noise(1.0);
     errors_.yaw_rate_bias_radps = 0.002 * Noise(1.0);
     errors_.yaw_rate_gain = 1.0 + 0.01 * Noise(1.0);
@@ -112,7 +112,7 @@ class VehicleSimulator {
   GnssFix MakeGnss(int64_t t) {
     const Rigid2d T = PoseAt(t).T_world_vehicle;
     const Eigen::Vector2d antenna = T * v_.vehicle.rig.gnss_antenna_vehicle_m.head<2>();
-    const GeodeticOrigin g = frame_.ToGeodetic(Eigen::Vector3d(antenna.x() + Noise(1.5), antenna.y() + Noise(1.5), Noise(3.0)));
+    const GeodeticPoint g = frame_.FromEnu(Eigen::Vector3d(antenna.x() + Noise(1.5), antenna.y() + Noise(1.5), Noise(3.0)));
     return GnssFix{g.latitude_deg, g.longitude_deg, g.altitude_m, 1.5, 3.0, GnssFixType::kSingle};
   }
 
@@ -219,7 +219,7 @@ class VehicleSimulator {
   const Scenario& scenario_;
   const SimVehicle& v_;
   std::mt19937_64 rng_;
-  LocalEnuFrame frame_;
+  LocalEnuConverter frame_;  // scenario origins are valid by construction
   OdometryErrors errors_;
 };
 

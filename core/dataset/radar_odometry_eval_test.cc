@@ -1,0 +1,75 @@
+// Real-data check of the CTRA EKF with the radar front end's Doppler ego-velocity as its only input (radar
+// odometry), against nuScenes ground truth. Built when core/ekf is staged; prints figures for the report.
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/common/math.h"
+#include "core/dataset/ground_truth.h"
+#include "core/dataset/nuscenes_reader.h"
+#include "core/ekf/ctra_ekf.h"
+#include "core/radar/radar_frontend.h"
+
+namespace fleetslam {
+namespace {
+
+constexpr char kRealScene[] = "../shared/data/nuscenes-radar/scene-0523";
+
+// The CTRA EKF fed only with the front end's Doppler ego-velocity of each sample (2 Hz): radar odometry.
+// Scored per sample pair with RelativeMotion() against the ground-truth relative pose; figures for the report.
+TEST(RadarOdometryEvalTest, RadarOnlyEkfRelativeMotionOnScene0523) {
+  if (!std::filesystem::exists(kRealScene)) GTEST_SKIP() << kRealScene << " not found (run from the repo root)";
+  const StatusOr<NuScenesScene> read = ReadNuScenesScene(kRealScene);
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  const NuScenesScene& scene = *read;
+  const NuScenesSensorData& data = scene.sensor_data;
+  auto frontend = RadarFrontend::Create(data.rig, RadarFrontendOptions{});
+  CtraEkfOptions ekf_options;
+  ekf_options.history_s = 30.0;
+  auto ekf = CtraEkf::Create(ekf_options);
+  ASSERT_TRUE(frontend.ok() && ekf.ok());
+  std::vector<int64_t> stamps;
+  for (const NuScenesSample& s : data.samples) {
+    std::vector<StampedRadarScan> scans;
+    for (int i : s.sweep_indices) scans.push_back({data.sweeps[i].stamp_ns, &data.sweeps[i].scan});
+    const auto result = frontend->ProcessCycle(scans);
+    ASSERT_TRUE(result.ok());
+    if (!result->ego_velocity) continue;
+    ASSERT_TRUE(ekf->AddRadarEgoVelocity(*result->ego_velocity).ok());
+    stamps.push_back(result->stamp_ns);
+  }
+  double sq_t = 0, sq_yaw = 0, nees = 0;
+  int n = 0;
+  for (size_t i = 1; i < stamps.size(); ++i) {
+    const auto rel = ekf->RelativeMotion(stamps[i - 1], stamps[i]);
+    const auto a = InterpolatePose2d(scene.ground_truth.ego_poses, stamps[i - 1]);
+    const auto b = InterpolatePose2d(scene.ground_truth.ego_poses, stamps[i]);
+    if (!rel.ok() || !a.ok() || !b.ok()) continue;
+    const Rigid2d truth = a->inverse() * *b;
+    const Eigen::Vector3d e(rel->T_0_1.x_m() - truth.x_m(), rel->T_0_1.y_m() - truth.y_m(),
+                            NormalizeAngle(rel->T_0_1.yaw_rad() - truth.yaw_rad()));
+    sq_t += e.head<2>().squaredNorm();
+    sq_yaw += e(2) * e(2);
+    nees += e.dot(rel->covariance.inverse() * e);
+    ++n;
+  }
+  ASSERT_GT(n, 30);
+  const auto whole = ekf->RelativeMotion(stamps.front(), stamps.back());
+  const auto a = InterpolatePose2d(scene.ground_truth.ego_poses, stamps.front());
+  const auto b = InterpolatePose2d(scene.ground_truth.ego_poses, stamps.back());
+  ASSERT_TRUE(whole.ok() && a.ok() && b.ok());
+  const Rigid2d truth = a->inverse() * *b;
+  std::printf("[radar-only EKF] %d sample pairs (~0.5 s): translation rmse %.3f m, yaw rmse %.3f deg, mean NEES %.2f |"
+              " whole scene (%.1f m): end-point error %.2f m (sigma %.2f m), yaw error %.2f deg (sigma %.2f deg)\n",
+              n, std::sqrt(sq_t / n), std::sqrt(sq_yaw / n) * 180.0 / kPi, nees / n, truth.translation().norm(),
+              (whole->T_0_1.translation() - truth.translation()).norm(),
+              std::sqrt(whole->covariance(0, 0) + whole->covariance(1, 1)),
+              NormalizeAngle(whole->T_0_1.yaw_rad() - truth.yaw_rad()) * 180.0 / kPi,
+              std::sqrt(whole->covariance(2, 2)) * 180.0 / kPi);
+}
+
+}  // namespace
+}  // namespace fleetslam

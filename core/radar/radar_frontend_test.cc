@@ -1,0 +1,195 @@
+#include "core/radar/radar_frontend.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/common/time.h"
+#include "core/radar/testing/simulated_radar.h"
+
+namespace fleetslam {
+namespace {
+
+// A world of static points and one car (five reflections), seen by the rig driving with `ego` from the origin.
+struct World {
+  std::vector<Eigen::Vector2d> static_world_m;
+  Eigen::Vector2d car_start_world_m{25.0, 4.0};
+  Eigen::Vector2d car_velocity_world_mps{-9.0, 0.0};
+  EgoVelocity ego;
+
+  // Scans of all radars; radar i observes at t_s + offsets_s[i].
+  std::vector<RadarScan> Observe(const SensorRig& rig, double t_s, const std::vector<double>& offsets_s,
+                                 std::mt19937* rng) const {
+    std::vector<RadarScan> scans;
+    for (size_t i = 0; i < rig.radars.size(); ++i) {
+      const double t = t_s + offsets_s[i];
+      const Rigid2d T_vehicle_world = MotionOver(ego, t).inverse();
+      std::vector<testing::SimTarget> targets;
+      for (const Eigen::Vector2d& p : static_world_m) targets.push_back({T_vehicle_world * p});
+      const Eigen::Vector2d car = car_start_world_m + car_velocity_world_mps * t;
+      for (double s : {-2.0, -1.0, 0.0, 1.0, 2.0}) {
+        targets.push_back({T_vehicle_world * (car + Eigen::Vector2d(s, 0.2 * s)),
+                           T_vehicle_world.rotation() * car_velocity_world_mps});
+      }
+      SensorRig one;
+      one.radars = {rig.radars[i]};
+      scans.push_back(testing::Observe(one, ego, targets, 0.08, rng).front());
+    }
+    return scans;
+  }
+};
+
+World MakeWorld(std::mt19937* rng) {
+  World w;
+  w.static_world_m.clear();
+  for (const testing::SimTarget& t : testing::RandomStaticPoints(300, rng)) w.static_world_m.push_back(t.position_vehicle_m);
+  w.ego.velocity_vehicle_mps = Eigen::Vector2d(7.0, 0.0);
+  w.ego.yaw_rate_radps = 0.1;
+  return w;
+}
+
+std::vector<StampedRadarScan> Stamped(const std::vector<RadarScan>& scans, double t_s, const std::vector<double>& off) {
+  std::vector<StampedRadarScan> out;
+  for (size_t i = 0; i < scans.size(); ++i) out.push_back({SecondsToNanos(1.0 + t_s + off[i]), &scans[i]});
+  return out;
+}
+
+TEST(RadarFrontendTest, OneCycleGivesEgoVelocityStaticPointsAndTheMovingCar) {
+  std::mt19937 rng(1);
+  const SensorRig rig = testing::NuScenesLikeRig();
+  const World world = MakeWorld(&rng);
+  const std::vector<double> offsets = {0.0, 0.0, 0.0, 0.0, 0.0};
+  auto frontend = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  ASSERT_TRUE(frontend.ok());
+  const auto scans = world.Observe(rig, 0.0, offsets, &rng);
+  const auto result = frontend->ProcessCycle(Stamped(scans, 0.0, offsets));
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  ASSERT_TRUE(result->ego_velocity.has_value()) << result->ego_velocity_status.ToString();
+  EXPECT_EQ(result->ego_velocity->model, EgoMotionModel::kFull);
+  EXPECT_NEAR(result->ego_velocity->velocity.velocity_vehicle_mps.x(), 7.0, 0.05);
+  EXPECT_NEAR(result->ego_velocity->velocity.yaw_rate_radps, 0.1, 0.01);
+  EXPECT_EQ(result->stamp_ns, SecondsToNanos(1.0));
+  ASSERT_EQ(result->objects.size(), 1u);
+  EXPECT_NEAR(result->objects[0].position_vehicle_m.x(), 25.0, 1.0);
+  EXPECT_NEAR(result->objects[0].position_vehicle_m.y(), 4.0, 1.0);
+  EXPECT_LT(result->objects[0].velocity_vehicle_mps.x(), -6.0);  // radial part observed at once
+  EXPECT_GT(result->static_detections.size(), 100u);
+  // Static points map to where they are: compare with the nearest simulated point.
+  for (const FrontendDetection& d : result->static_detections) {
+    double best = 1e9;
+    for (const Eigen::Vector2d& p : world.static_world_m) best = std::min(best, (p - d.point_vehicle_m).norm());
+    ASSERT_LT(best, 1e-6);
+  }
+  EXPECT_EQ(result->filter_counts.input, result->filter_counts.kept());
+}
+
+TEST(RadarFrontendTest, LoneMoverIsIsolatedAndOdometryUsesTheSeed000Threshold) {
+  std::mt19937 rng(6);
+  const SensorRig rig = testing::NuScenesLikeRig();
+  World world = MakeWorld(&rng);
+  world.car_start_world_m = Eigen::Vector2d(200.0, 200.0);  // out of sight
+  const std::vector<double> offsets(5, 0.0);
+  auto scans = world.Observe(rig, 0.0, offsets, &rng);
+  RadarDetection lone;  // a single reflection of a pedestrian walking away at 1.5 m/s, 12 m ahead of the front radar
+  ASSERT_TRUE(testing::Detect(rig.radars[0], world.ego, {Eigen::Vector2d(15.4, 0.0), Eigen::Vector2d(1.5, 0.0)}, 0.0,
+                              &rng, &lone));
+  scans[0].detections.push_back(lone);
+  auto frontend = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  ASSERT_TRUE(frontend.ok());
+  const auto result = frontend->ProcessCycle(Stamped(scans, 0.0, offsets));
+  ASSERT_TRUE(result.ok() && result->ego_velocity);
+  EXPECT_EQ(result->labels[0].back(), DetectionLabel::kDynamicIsolated);
+  EXPECT_TRUE(result->objects.empty());
+  ASSERT_EQ(result->dynamic_detections.size(), 1u);
+  EXPECT_EQ(result->dynamic_detections[0].object_index, -1);
+  EXPECT_NEAR(result->dynamic_detections[0].radial_speed_mps, 1.5, 0.1);
+  // With odometry, the seed 000 eq. 1 threshold (0.5 m/s by default) decides: 1.5 m/s is dynamic, and an
+  // odometry speed 0.3 m/s too low makes every static detection ahead look like it moves.
+  EgoVelocity odometry = world.ego;
+  auto with_odometry = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  const auto same = with_odometry->ProcessCycle(Stamped(scans, 0.0, offsets), odometry);
+  ASSERT_TRUE(same.ok());
+  EXPECT_EQ(same->labels[0].back(), DetectionLabel::kDynamicIsolated);
+  odometry.velocity_vehicle_mps.x() -= 1.0;
+  auto wrong = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  const auto biased = wrong->ProcessCycle(Stamped(scans, 0.0, offsets), odometry);
+  ASSERT_TRUE(biased.ok());
+  EXPECT_GT(biased->dynamic_detections.size(), result->static_detections.size() / 3);
+}
+
+TEST(RadarFrontendTest, AsynchronousRadarsAreCompensatedToTheCycleTime) {
+  std::mt19937 rng(2);
+  const SensorRig rig = testing::NuScenesLikeRig();
+  const World world = MakeWorld(&rng);
+  const std::vector<double> offsets = {-0.03, -0.01, 0.0, 0.02, 0.035};
+  auto frontend = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  ASSERT_TRUE(frontend.ok());
+  const auto scans = world.Observe(rig, 0.0, offsets, &rng);
+  const auto result = frontend->ProcessCycle(Stamped(scans, 0.0, offsets));
+  ASSERT_TRUE(result.ok() && result->ego_velocity);
+  // Every static point, moved to the cycle time, lies where the world point is seen from the pose then.
+  const Rigid2d T_vehicle_world = MotionOver(world.ego, NanosToSeconds(result->stamp_ns) - 1.0).inverse();
+  for (const FrontendDetection& d : result->static_detections) {
+    double best = 1e9;
+    for (const Eigen::Vector2d& p : world.static_world_m) best = std::min(best, (T_vehicle_world * p - d.point_vehicle_m).norm());
+    ASSERT_LT(best, 0.02) << "scan " << d.scan_index;
+  }
+}
+
+TEST(RadarFrontendTest, ObjectIdIsStableOverCycles) {
+  std::mt19937 rng(3);
+  const SensorRig rig = testing::NuScenesLikeRig();
+  const World world = MakeWorld(&rng);
+  const std::vector<double> offsets = {0.0, 0.01, -0.01, 0.02, -0.02};
+  auto frontend = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  ASSERT_TRUE(frontend.ok());
+  uint64_t id = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double t = 0.1 * k;
+    const auto scans = world.Observe(rig, t, offsets, &rng);
+    const auto result = frontend->ProcessCycle(Stamped(scans, t, offsets));
+    ASSERT_TRUE(result.ok());
+    ASSERT_EQ(result->objects.size(), 1u) << "cycle " << k;
+    if (k == 0) id = result->objects[0].id;
+    EXPECT_EQ(result->objects[0].id, id);
+  }
+}
+
+TEST(RadarFrontendTest, SingleRadarFallsBackToNoSideSlip) {
+  std::mt19937 rng(4);
+  SensorRig rig;
+  rig.radars = {testing::MakeMount("front", 3.4, 0.0, 0.0)};
+  World world = MakeWorld(&rng);
+  auto frontend = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  ASSERT_TRUE(frontend.ok());
+  const auto scans = world.Observe(rig, 0.0, {0.0}, &rng);
+  const auto result = frontend->ProcessCycle(Stamped(scans, 0.0, {0.0}));
+  ASSERT_TRUE(result.ok() && result->ego_velocity) << result->ego_velocity_status.ToString();
+  EXPECT_EQ(result->ego_velocity->model, EgoMotionModel::kNoSideSlip);
+  EXPECT_NEAR(result->ego_velocity->velocity.velocity_vehicle_mps.x(), 7.0, 0.1);
+}
+
+TEST(RadarFrontendTest, RangeOnlySensorIsUnclassifiedAndUnknownSensorIsAnError) {
+  std::mt19937 rng(5);
+  SensorRig rig;
+  rig.radars = {testing::MakeMount("lidar_like", 0.0, 0.0, 0.0, RadarModel::kGenericRange)};
+  const World world = MakeWorld(&rng);
+  auto frontend = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  ASSERT_TRUE(frontend.ok());
+  auto scans = world.Observe(rig, 0.0, {0.0}, &rng);
+  for (RadarDetection& d : scans[0].detections) d.range_rate_mps.reset();
+  const auto result = frontend->ProcessCycle(Stamped(scans, 0.0, {0.0}));
+  ASSERT_TRUE(result.ok());
+  EXPECT_FALSE(result->ego_velocity.has_value());
+  EXPECT_EQ(result->ego_velocity_status.code(), StatusCode::kFailedPrecondition);
+  EXPECT_TRUE(result->static_detections.empty());
+  EXPECT_GT(result->unclassified_detections.size(), 10u);
+  scans[0].sensor_id = "nope";
+  const auto bad = frontend->ProcessCycle(Stamped(scans, 0.0, {0.0}));
+  EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("'nope'"), std::string::npos);
+  EXPECT_EQ(frontend->ProcessCycle({}).status().code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace fleetslam
