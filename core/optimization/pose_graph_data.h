@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <set>
 #include <vector>
@@ -20,6 +21,11 @@
 namespace fleetslam {
 
 using PoseGraphNodeId = int64_t;
+
+// The convention of the benchmark files: an edge (i, i + 1) is odometry, any other edge a loop closure.
+inline bool IsOdometryEdge(PoseGraphNodeId from_id, PoseGraphNodeId to_id) {
+  return from_id < std::numeric_limits<PoseGraphNodeId>::max() && to_id == from_id + 1;
+}
 
 // A rigid transform in space. T_a_b maps points from frame b to frame a: p_a = rotation * p_b + translation_m.
 struct Pose3d {

@@ -1,0 +1,158 @@
+#include "core/optimization/pose_graph_2d.h"
+
+#include <ceres/solver.h>
+
+#include <string>
+
+#include "core/optimization/information_matrix.h"
+#include "core/optimization/position_prior_error_2d.h"
+#include "core/optimization/relative_pose_error_2d.h"
+
+namespace fleetslam {
+namespace {
+
+const char* KindName(RelativePoseKind kind) {
+  switch (kind) {
+    case RelativePoseKind::kOdometry: return "odometry";
+    case RelativePoseKind::kScanMatch: return "scan match";
+    case RelativePoseKind::kLoopClosure: return "loop closure";
+  }
+  return "relative pose";
+}
+
+ceres::Problem::Options ProblemOptions() {
+  ceres::Problem::Options options;
+  options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // one Pose2Manifold owned by PoseGraph2d
+  return options;
+}
+
+}  // namespace
+
+StatusOr<std::unique_ptr<PoseGraph2d>> PoseGraph2d::Create(const PoseGraphSolverOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return InvalidArgument("pose graph options: " + error);
+  return std::unique_ptr<PoseGraph2d>(new PoseGraph2d(options));
+}
+
+PoseGraph2d::PoseGraph2d(const PoseGraphSolverOptions& options)
+    : options_(options), problem_(std::make_unique<ceres::Problem>(ProblemOptions())) {}
+
+Status PoseGraph2d::AddNode(PoseGraphNodeId id, const Rigid2d& T_world_node, PoseGraphNodeKind kind) {
+  if (nodes_.count(id) > 0) return AlreadyExists("pose graph node " + std::to_string(id) + " already exists");
+  if (!T_world_node.translation().allFinite() || !std::isfinite(T_world_node.yaw_rad())) {
+    return InvalidArgument("pose graph node " + std::to_string(id) + ": pose is not finite");
+  }
+  Node& node = nodes_[id];
+  node.pose[0] = T_world_node.x_m();
+  node.pose[1] = T_world_node.y_m();
+  node.pose[2] = T_world_node.yaw_rad();
+  node.kind = kind;
+  problem_->AddParameterBlock(node.pose, 3, &manifold_);
+  insertion_order_.push_back(id);
+  return Status::Ok();
+}
+
+Status PoseGraph2d::AddRelativePose(RelativePoseKind kind, PoseGraphNodeId from_id, PoseGraphNodeId to_id,
+                                    const Rigid2d& T_from_to, const Eigen::Matrix3d& information,
+                                    const RobustLossOptions& loss) {
+  const std::string what = std::string(KindName(kind)) + " " + std::to_string(from_id) + " -> " + std::to_string(to_id);
+  const auto from = nodes_.find(from_id);
+  const auto to = nodes_.find(to_id);
+  if (from == nodes_.end() || to == nodes_.end()) return NotFound(what + ": unknown node");
+  if (from_id == to_id) return InvalidArgument(what + ": a node cannot be related to itself");
+  if (!T_from_to.translation().allFinite() || !std::isfinite(T_from_to.yaw_rad())) {
+    return InvalidArgument(what + ": measurement is not finite");
+  }
+  FLEETSLAM_RETURN_IF_ERROR(ValidateInformation<3>(information, what));
+  std::string error;
+  if (!loss.IsValid(&error)) return InvalidArgument(what + ": " + error);
+  problem_->AddResidualBlock(RelativePoseError2d::Create(T_from_to, SqrtInformation<3>(information)),
+                             MakeLossFunction(loss).release(), from->second.pose, to->second.pose);
+  edges_.push_back({from_id, to_id, T_from_to, information});
+  return Status::Ok();
+}
+
+Status PoseGraph2d::AddPositionPrior(PoseGraphNodeId id, const Eigen::Vector2d& p_world_antenna_m,
+                                     const Eigen::Matrix2d& information, const Eigen::Vector2d& p_node_antenna_m,
+                                     const RobustLossOptions& loss) {
+  const std::string what = "position prior on node " + std::to_string(id);
+  const auto node = nodes_.find(id);
+  if (node == nodes_.end()) return NotFound(what + ": unknown node");
+  if (!p_world_antenna_m.allFinite() || !p_node_antenna_m.allFinite()) {
+    return InvalidArgument(what + ": position is not finite");
+  }
+  FLEETSLAM_RETURN_IF_ERROR(ValidateInformation<2>(information, what));
+  std::string error;
+  if (!loss.IsValid(&error)) return InvalidArgument(what + ": " + error);
+  problem_->AddResidualBlock(
+      PositionPriorError2d::Create(p_world_antenna_m, p_node_antenna_m, SqrtInformation<2>(information)),
+      MakeLossFunction(loss).release(), node->second.pose);
+  ++position_prior_count_[id];
+  ++num_position_priors_;
+  return Status::Ok();
+}
+
+Status PoseGraph2d::SetNodeConstant(PoseGraphNodeId id, bool constant) {
+  const auto node = nodes_.find(id);
+  if (node == nodes_.end()) return NotFound("pose graph node " + std::to_string(id) + " does not exist");
+  node->second.user_constant = constant;
+  return Status::Ok();
+}
+
+StatusOr<PoseGraphSolveReport> PoseGraph2d::OptimizeIncremental() {
+  return Solve(options_.incremental_max_iterations, options_.incremental_window_nodes);
+}
+
+StatusOr<PoseGraphSolveReport> PoseGraph2d::OptimizeFull() { return Solve(options_.full_max_iterations, 0); }
+
+StatusOr<PoseGraphSolveReport> PoseGraph2d::Solve(int max_iterations, int window_nodes) {
+  if (nodes_.empty()) return FailedPrecondition("pose graph is empty");
+  bool any_user_constant = false;
+  for (const auto& [id, node] : nodes_) any_user_constant = any_user_constant || node.user_constant;
+  const bool fix_first = options_.gauge == PoseGraphSolverOptions::Gauge::kFixFirstNode ||
+                         (options_.gauge == PoseGraphSolverOptions::Gauge::kAuto && !any_user_constant &&
+                          position_prior_count_.size() < 2);
+  const std::size_t window_start = window_nodes > 0 && insertion_order_.size() > static_cast<std::size_t>(window_nodes)
+                                       ? insertion_order_.size() - static_cast<std::size_t>(window_nodes)
+                                       : 0;
+  // Gauge and window: held constant for this solve only. Constant blocks are O(1) to set.
+  for (std::size_t k = 0; k < insertion_order_.size(); ++k) {
+    Node& node = nodes_.at(insertion_order_[k]);
+    const bool constant = node.user_constant || (fix_first && k == 0) || k < window_start;
+    if (constant) {
+      problem_->SetParameterBlockConstant(node.pose);
+    } else {
+      problem_->SetParameterBlockVariable(node.pose);
+    }
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(MakeCeresOptions(options_, max_iterations), problem_.get(), &summary);
+  if (!summary.IsSolutionUsable()) return Internal("pose graph optimisation failed: " + summary.message);
+  return ToReport(summary);
+}
+
+StatusOr<Rigid2d> PoseGraph2d::Pose(PoseGraphNodeId id) const {
+  const auto node = nodes_.find(id);
+  if (node == nodes_.end()) return NotFound("pose graph node " + std::to_string(id) + " does not exist");
+  return Rigid2d({node->second.pose[0], node->second.pose[1]}, node->second.pose[2]);
+}
+
+std::map<PoseGraphNodeId, Rigid2d> PoseGraph2d::Poses() const {
+  std::map<PoseGraphNodeId, Rigid2d> poses;
+  for (const auto& [id, node] : nodes_)
+    poses.emplace_hint(poses.end(), id, Rigid2d({node.pose[0], node.pose[1]}, node.pose[2]));
+  return poses;
+}
+
+PoseGraphData PoseGraph2d::ToPoseGraphData() const {
+  PoseGraphData data;
+  data.dimension = 2;
+  data.poses_2d = Poses();
+  data.edges_2d = edges_;
+  for (const auto& [id, node] : nodes_) {
+    if (node.user_constant) data.fixed_ids.insert(id);
+  }
+  return data;
+}
+
+}  // namespace fleetslam

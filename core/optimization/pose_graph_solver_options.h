@@ -1,0 +1,48 @@
+// Solver settings and the report shared by PoseGraph2d and PoseGraph3d.
+//
+// Both solve with Levenberg-Marquardt, SPARSE_NORMAL_CHOLESKY on SuiteSparse (CHOLMOD, AMD ordering).
+// "Incremental" means: the ceres::Problem persists, each Add* appends one residual block in O(1), and
+// OptimizeIncremental warm-starts from the current estimate with at most `incremental_max_iterations`
+// iterations. One iteration is one sparse Cholesky of the normal equations, about linear in the number of
+// nodes and factors for pose graphs, so the cost of one optimisation grows like the graph and not faster.
+// With `incremental_window_nodes` > 0 only the newest nodes move (older ones are held constant and Ceres
+// drops their factors from the linear system), which bounds it. OptimizeFull runs to convergence.
+#pragma once
+
+#include <ceres/solver.h>
+
+#include <string>
+
+namespace fleetslam {
+
+struct PoseGraphSolverOptions {
+  // The gauge freedom (relative measurements do not determine the world frame): kAuto holds the first added
+  // node constant unless some node is already held constant or position priors anchor at least two nodes.
+  enum class Gauge { kAuto, kFixFirstNode, kNone };
+  Gauge gauge = Gauge::kAuto;
+  int incremental_max_iterations = 5;
+  int incremental_window_nodes = 0;  // 0: every node moves in incremental optimisations
+  int full_max_iterations = 200;
+  double function_tolerance = 1e-12;  // relative cost decrease at which LM stops
+  double gradient_tolerance = 1e-14;
+  double parameter_tolerance = 1e-12;
+  int num_threads = 1;
+
+  // False with an explanation in *error for out-of-range values.
+  bool IsValid(std::string* error) const;
+};
+
+struct PoseGraphSolveReport {
+  int iterations = 0;         // LM iterations (successful and rejected steps)
+  double initial_cost = 0.0;  // Ceres cost: 0.5 * sum of robustified squared residuals
+  double final_cost = 0.0;
+  double wall_s = 0.0;
+  bool converged = false;  // a tolerance was met (not the iteration cap)
+  std::string summary;     // ceres::Solver::Summary::BriefReport()
+};
+
+// The Ceres options for one solve with the given iteration cap.
+ceres::Solver::Options MakeCeresOptions(const PoseGraphSolverOptions& options, int max_iterations);
+PoseGraphSolveReport ToReport(const ceres::Solver::Summary& summary);
+
+}  // namespace fleetslam
