@@ -9,5 +9,7 @@ function(fleetslam_benchmark name)
 endfunction()
 
 fleetslam_benchmark(mapping_bench SOURCES mapping_bench.cc DEPS fleetslam_core)
-fleetslam_benchmark(engine_bench SOURCES engine_bench.cc DEPS fleetslam_core fleetslam_sim)
+fleetslam_benchmark(engine_bench SOURCES engine_bench.cc DEPS fleetslam_engine fleetslam_sim)
 fleetslam_benchmark(frontend_bench SOURCES frontend_bench.cc DEPS fleetslam_dataset fleetslam_ekf fleetslam_radar)
+fleetslam_benchmark(optimization_bench SOURCES optimization_bench.cc DEPS fleetslam_optimization)
+fleetslam_benchmark(scan_matching_bench SOURCES scan_matching_bench.cc DEPS fleetslam_scan_matching)

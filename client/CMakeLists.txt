@@ -2,6 +2,9 @@
 fleetslam_library(fleetslam_log SOURCES log_file.cc DEPS fleetslam_core fleetslam_proto)
 fleetslam_library(fleetslam_client SOURCES fleet_client.cc DEPS fleetslam_grpc fleetslam_health_grpc fleetslam_core)
 fleetslam_library(fleetslam_products SOURCES products.cc DEPS fleetslam_core nlohmann_json::nlohmann_json)
+# Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
+fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc
+                  DEPS fleetslam_log fleetslam_translate fleetslam_dataset)
 
 add_executable(fleetslam
   cli_main.cc
@@ -10,12 +13,17 @@ add_executable(fleetslam
   commands/replay_command.cc
   commands/sim_command.cc
   commands/run_command.cc
-  commands/eval_command.cc)
+  commands/eval_command.cc
+  commands/optimize_command.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_products fleetslam_translate
-                                        fleetslam_sim CLI11::CLI11)
+                                        fleetslam_config fleetslam_sim fleetslam_optimization CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)
+# `fleetslam dataset ...` and `fleetslam eval doppler`.
+target_sources(fleetslam PRIVATE commands/dataset_command.cc)
+target_link_libraries(fleetslam PRIVATE fleetslam_dataset_log)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_client_test SOURCES log_file_test.cc DEPS fleetslam_log)
+  fleetslam_test(fleetslam_dataset_log_test SOURCES dataset/nuscenes_log_test.cc DEPS fleetslam_dataset_log)
 endif()

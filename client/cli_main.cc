@@ -55,6 +55,11 @@ int main(int argc, char** argv) {
   pose->add_flag("--json", g.json, "machine-readable output");
   pose->callback([&] { rc = Pose(g, vehicle_id); });
 
+  auto* objects = app.add_subcommand("objects", "the moving objects a vehicle's radars see (latest cycle)");
+  objects->add_option("vehicle", vehicle_id, "vehicle id")->required();
+  objects->add_flag("--json", g.json, "machine-readable output");
+  objects->callback([&] { rc = Objects(g, vehicle_id); });
+
   auto* traj = app.add_subcommand("trajectory", "a vehicle's trajectory");
   traj->add_option("vehicle", vehicle_id, "vehicle id")->required();
   traj->add_option("--format", format, "tum | json")->check(CLI::IsMember({"tum", "json"}))->capture_default_str();
@@ -86,7 +91,8 @@ int main(int argc, char** argv) {
   SimOptions sim;
   auto* simc = app.add_subcommand("sim", "simulate a radar fleet drive into a log (+ ground truth)");
   simc->add_flag("--list", sim.list, "list the scenarios");
-  simc->add_option("--scenario", sim.scenario, "scenario name")->capture_default_str();
+  simc->add_option("--scenario", sim.scenario, "scenario NAME or NAME:key=value,... (e.g. urban-loop:vehicles=4,only=2; "
+                   "see --list)")->capture_default_str();
   simc->add_option("--seed", sim.seed, "random seed (same seed, same log)")->capture_default_str();
   simc->add_option("-o,--out", sim.out, "output log");
   simc->add_option("--truth", sim.truth, "output ground truth (JSON)");
@@ -102,6 +108,19 @@ int main(int argc, char** argv) {
   runc->add_option("--threads", run.threads, "worker threads (default: the config's)");
   runc->add_flag("--json", g.json, "print the summary as JSON");
   runc->callback([&] { rc = Run(g, run); });
+
+  OptimizeOptions opt;
+  auto* og = app.add_subcommand("optimize-g2o", "optimise a g2o / TORO / iSAM pose graph with the service's optimiser");
+  og->add_option("file", opt.file, "pose graph file")->required()->check(CLI::ExistingFile);
+  og->add_option("--init", opt.init, "chordal | file | odometry")->check(CLI::IsMember({"chordal", "file", "odometry"}))->capture_default_str();
+  og->add_option("--objective", opt.objective, "sesync (SE-Sync's isotropic weights, comparable with the published f*) | "
+                 "chi2 (the file's information matrices)")->check(CLI::IsMember({"sesync", "chi2"}))->capture_default_str();
+  og->add_option("--ground-truth", opt.ground_truth, "reference trajectory for the ATE (e.g. an iSAM groundtruth file)")->check(CLI::ExistingFile);
+  og->add_option("-o,--out", opt.out, "write the optimised graph as g2o");
+  og->add_option("--max-iterations", opt.max_iterations, "solver iterations")->capture_default_str();
+  og->add_option("--threads", opt.threads, "solver threads")->capture_default_str();
+  og->add_flag("--json", g.json, "machine-readable output");
+  og->callback([&] { rc = OptimizeG2o(g, opt); });
 
   EvalOptions ev;
   auto* eval = app.add_subcommand("eval", "score results against ground truth or a reference trajectory");
@@ -131,6 +150,26 @@ int main(int argc, char** argv) {
   eb->add_option("--tolerance", ev.tolerance_m, "match tolerance, metres")->capture_default_str();
   eb->add_flag("--json", g.json, "machine-readable output");
   eb->callback([&] { rc = EvalBoundaries(g, ev); });
+  EvalDopplerOptions evd;
+  auto* ed = eval->add_subcommand("doppler", "Doppler ego-velocity and static / dynamic labels vs a dataset log's ground truth");
+  ed->add_option("log", evd.log, "log with ground truth (fleetslam dataset nuscenes)")->required()->check(CLI::ExistingFile);
+  ed->add_option("--eval-range", evd.eval_range_m, "score labels within this range of the vehicle, metres")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  ed->add_flag("--per-radar", evd.per_radar, "one cycle per radar scan (default: all radars of a dataset cycle)");
+  ed->add_flag("--json", g.json, "machine-readable output");
+  ed->callback([&] { rc = EvalDoppler(g, evd); });
+
+  DatasetOptions ds;
+  auto* dataset = app.add_subcommand("dataset", "convert a public dataset to a log (ground truth kept for evaluation only)");
+  dataset->require_subcommand(1);
+  auto* dn = dataset->add_subcommand("nuscenes", "a nuScenes scene extract (radar sweeps, ego poses, boxes); "
+                                                 "exit 3 when a server would reject some records");
+  dn->add_option("dir", ds.dir, "scene folder: samples/RADAR_*/ and a v1.0-* table folder")->required()->check(CLI::ExistingDirectory);
+  dn->add_option("-o,--out", ds.out, "output log")->required();
+  dn->add_option("--reference", ds.reference, "also write the ground-truth ego trajectory (TUM, 3D)");
+  dn->add_option("--scene", ds.scene, "scene name when the tables hold several");
+  dn->add_flag("--json", g.json, "machine-readable summary");
+  dn->callback([&] { rc = DatasetNuScenes(g, ds); });
 
   try {
     app.parse(argc, argv);

@@ -1,6 +1,7 @@
 #include "client/fleet_client.h"
 
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <thread>
 
@@ -74,6 +75,13 @@ StatusOr<v1::GetTrajectoryResponse> FleetClient::GetTrajectory(const std::string
       [&](grpc::ClientContext* c, v1::GetTrajectoryResponse* r) { return stub_->GetTrajectory(c, request, r); });
 }
 
+StatusOr<v1::GetDynamicObjectsResponse> FleetClient::GetDynamicObjects(const std::string& vehicle_id) {
+  v1::GetDynamicObjectsRequest request;
+  request.set_vehicle_id(vehicle_id);
+  return Unary<v1::GetDynamicObjectsResponse>(
+      [&](grpc::ClientContext* c, v1::GetDynamicObjectsResponse* r) { return stub_->GetDynamicObjects(c, request, r); });
+}
+
 StatusOr<v1::GetMapResponse> FleetClient::GetMap(const v1::GetMapRequest& request) {
   return Unary<v1::GetMapResponse>(
       [&](grpc::ClientContext* c, v1::GetMapResponse* r) { return stub_->GetMap(c, request, r); });
@@ -125,6 +133,8 @@ StatusOr<bool> FleetClient::StreamOnce(const std::string& vehicle_id, MessageSou
   std::condition_variable cv;
   uint64_t acked_seq = resume_after;  // highest seq the server has answered for (accepted or rejected)
   bool final_seen = false, reader_done = false;
+  // Written but not yet answered: seq and when it was written (for StreamReport::ack_latency_ms).
+  std::deque<std::pair<uint64_t, std::chrono::steady_clock::time_point>> unanswered;
   std::thread reader([&] {
     v1::IngestResponse response;
     while (stream->Read(&response)) {
@@ -135,6 +145,12 @@ StatusOr<bool> FleetClient::StreamOnce(const std::string& vehicle_id, MessageSou
         acked_seq = std::max(acked_seq, r.seq());
         report->rejections.push_back(r);
         ++progress->rejected;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      while (!unanswered.empty() && unanswered.front().first <= acked_seq) {
+        report->ack_latency_ms.push_back(
+            std::chrono::duration<float, std::milli>(now - unanswered.front().second).count());
+        unanswered.pop_front();
       }
       report->duplicates += ack.duplicates();
       progress->duplicates += ack.duplicates();
@@ -171,6 +187,7 @@ StatusOr<bool> FleetClient::StreamOnce(const std::string& vehicle_id, MessageSou
       std::unique_lock<std::mutex> lock(mutex);
       cv.wait(lock, [&] { return reader_done || m.seq() <= acked_seq + options.max_in_flight; });
       if (reader_done) break;
+      unanswered.emplace_back(m.seq(), std::chrono::steady_clock::now());
     }
     if (!stream->Write(request)) {
       write_failed = true;

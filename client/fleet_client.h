@@ -50,6 +50,10 @@ struct StreamReport {
   uint64_t duplicates = 0;
   int reconnects = 0;
   std::vector<v1::Rejection> rejections;
+  // Acknowledgement latency of every message answered on the stream: from just before it was written to the
+  // arrival of the first ack covering its seq (accepted or rejected), milliseconds, in seq order. The server
+  // acknowledges every server.ack_every messages, so this includes the wait for the batch to fill.
+  std::vector<float> ack_latency_ms;
 };
 
 class FleetClient {
@@ -62,6 +66,7 @@ class FleetClient {
   StatusOr<v1::GetStatusResponse> GetStatus();
   StatusOr<v1::GetPoseResponse> GetPose(const std::string& vehicle_id);
   StatusOr<v1::GetTrajectoryResponse> GetTrajectory(const std::string& vehicle_id);
+  StatusOr<v1::GetDynamicObjectsResponse> GetDynamicObjects(const std::string& vehicle_id);
   StatusOr<v1::GetMapResponse> GetMap(const v1::GetMapRequest& request);
   StatusOr<v1::FinishTrajectoryResponse> FinishTrajectory(const std::string& vehicle_id);
   // The standard grpc.health.v1 check of the whole server: true when SERVING.

@@ -58,6 +58,113 @@ engine:
     # Largest map answer, in cells; larger requests get RESOURCE_EXHAUSTED (ask for a coarser resolution).
     max_cells: 67108864
 
+  frontend:
+    # Radar front end (core/radar/radar_frontend.h; seed 000 section 3.1, seed 003 sections 3.1 and 4.4).
+    # Scans of different radars within this span of a cycle's first scan are one cycle (ARS 408: ~72 ms,
+    # SRR: 50-75 ms); a second scan of a radar already in the cycle closes it as well.
+    max_cycle_span_s: 0.08
+    # doppler: static = inliers of the cycle's Doppler ego-velocity fit; odometry: seed 000 eq. 1 with the
+    # EKF's velocity and yaw rate and odometry_dynamic_threshold_mps.
+    static_dynamic_split: doppler
+    odometry_dynamic_threshold_mps: 0.5
+    # Map the detections that cannot be labelled (no range rate, or no ego motion in that cycle).
+    insert_unclassified: true
+    # Fuse each cycle's Doppler ego-velocity (with its covariance) into the EKF.
+    fuse_radar_ego_velocity: true
+    # Range-rate sigma when neither the detection nor its mount gives one.
+    default_range_rate_stddev_mps: 0.1
+    # Move every detection to the cycle time with the cycle's ego motion (radars are not synchronous).
+    compensate_scan_times: true
+    filter:
+      # ARS 408: highest false-alarm probability code (pdh0) kept; 7 keeps all. The ambiguity and invalid
+      # states kept are seed 000's (core/radar/ars408.h lists the codes).
+      ars408_max_pdh0: 7
+      # Double bounces (seed 003 section 3.1.1): a ghost at n x a true range (n = 2..max), same bearing.
+      double_bounce_max_multiple: 3
+      double_bounce_range_tolerance_m: 0.4
+      double_bounce_azimuth_tolerance_rad: 0.03
+      double_bounce_range_rate_tolerance_mps: 0.4
+      # Plausibility: |range rate| above max_ego + max_target is impossible; after the ego-velocity fit a
+      # range rate further than max_target from the static prediction is interference.
+      max_ego_speed_mps: 70.0
+      max_target_speed_mps: 50.0
+    ego_velocity:
+      # Consensus scoring: msac | ransac, then least squares on the inliers.
+      scoring: msac
+      # With one radar (or when the full model is not observable) assume no side slip at the rear axle.
+      fall_back_to_no_side_slip: true
+      # Residual up to which a detection supports a hypothesis; floor of the static threshold.
+      inlier_threshold_mps: 0.3
+      # Static threshold = clamp(sigmas x robust residual scale, inlier_threshold, max_static_threshold).
+      static_threshold_sigmas: 3.0
+      max_static_threshold_mps: 1.0
+      max_iterations: 200
+      confidence: 0.999
+      min_inliers: 8
+      min_inlier_fraction: 0.25
+      refinement_passes: 2
+      # Added to the covariance: mount calibration, radar time offsets, constant velocity over the cycle.
+      systematic_velocity_stddev_mps: 0.05
+      systematic_yaw_rate_stddev_radps: 0.01
+      # Estimates less certain than this are reported as not observable.
+      max_velocity_stddev_mps: 0.5
+      max_yaw_rate_stddev_radps: 0.05
+    dbscan:
+      # Seed 000 Algorithm 1 on a KD-tree: neighbourhood radius and neighbours needed (without the point).
+      epsilon_m: 2.0
+      min_neighbours: 1
+    tracker:
+      # Constant-velocity tracks of the clusters (stable object ids).
+      initial_velocity_stddev_mps: 10.0
+      acceleration_stddev_mps2: 3.0
+      position_stddev_m: 0.8
+      gate_chi2: 9.21
+      max_coast_s: 1.5
+
+  ekf:
+    # 12-state CTRA EKF (core/ekf/ctra_ekf.h; seed 003 section 4.3, Table 4.1). Measurement noise (1 sigma):
+    wheel_speed_stddev_mps: 0.1
+    # No-side-slip pseudo-measurement with each wheel speed (vehicle origin on the rear axle); 0 turns it off.
+    zero_lateral_speed_stddev_mps: 0.1
+    imu_accel_stddev_mps2: 0.3
+    imu_gyro_stddev_radps: 0.005
+    gnss_default_stddev_m: 3.0
+    # Multiplies the front end's ego-velocity covariance.
+    radar_covariance_scale: 1.0
+    # Innovation gating at the 99.9 % chi-square quantile; after max_consecutive_gated rejections of one
+    # sensor the next message is applied ungated with the covariance inflated (0: never).
+    gate_innovations: true
+    max_consecutive_gated: 20
+    # Messages up to replay_window_s older than the newest are inserted in time order and the later ones
+    # re-filtered; older ones are refused (counted). history_s: how far back relative motion reaches.
+    replay_window_s: 1.0
+    history_s: 10.0
+    max_predict_step_s: 0.01
+    max_extrapolation_s: 0.5
+    process_noise:
+      jerk_x_mps3: 2.0
+      jerk_y_mps3: 2.0
+      yaw_acceleration_radps2: 0.5
+      accel_bias_mps2_per_sqrt_s: 0.002
+      yaw_rate_bias_radps_per_sqrt_s: 0.0001
+      yaw_rate_gain_per_sqrt_s: 0.0001
+      position_m_per_sqrt_s: 0.02
+      heading_rad_per_sqrt_s: 0.001
+      velocity_mps_per_sqrt_s: 0.05
+
+  world_alignment:
+    # Places each vehicle's odometry frame in the map's world frame from its GNSS fixes (core/engine/
+    # gnss_alignment.h): once min_fixes usable fixes span min_baseline_m, a weighted rigid fit, then frozen.
+    # Until then the vehicle's map insertions are held back. No fix within max_first_fix_wait_s, or no
+    # acceptable fit within max_wait_s: the vehicle maps in its odometry frame (its first pose at the origin).
+    enabled: true
+    min_fixes: 5
+    min_baseline_m: 80.0
+    max_fix_stddev_m: 10.0
+    max_wait_s: 60.0
+    max_first_fix_wait_s: 10.0
+    max_rms_residual_m: 10.0
+
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.
     geodetic_origin:

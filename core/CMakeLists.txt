@@ -11,13 +11,7 @@ fleetslam_library(fleetslam_core
     mapping/grid_raster.cc
     io/map_image.cc
     io/tum_trajectory.cc
-    odometry/dead_reckoning.cc
     runtime/thread_pool.cc
-    engine/trajectory_builder.cc
-    engine/fleet_engine.cc
-    config/yaml_section.cc
-    config/server_config.cc
-    config/vehicle_config.cc
     geo/local_enu.cc
     eval/trajectory_metrics.cc
     eval/map_metrics.cc
@@ -28,7 +22,7 @@ target_include_directories(fleetslam_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_
 # Modules still being developed build only when named here (e.g. -DFLEETSLAM_STAGED_MODULES="optimization");
 # once reviewed they are added to the list below for good.
 set(FLEETSLAM_STAGED_MODULES "" CACHE STRING "core modules under development to build as well")
-foreach(module radar ekf dataset ${FLEETSLAM_STAGED_MODULES})
+foreach(module radar ekf engine config dataset optimization scan_matching ${FLEETSLAM_STAGED_MODULES})
   add_subdirectory(${module})
 endforeach()
 
@@ -46,12 +40,7 @@ if(FLEETSLAM_BUILD_TESTS)
       mapping/grid_raster_test.cc
       io/map_image_test.cc
       io/tum_trajectory_test.cc
-      odometry/dead_reckoning_test.cc
       runtime/thread_pool_test.cc
-      engine/trajectory_builder_test.cc
-      engine/fleet_engine_test.cc
-      config/server_config_test.cc
-      config/vehicle_config_test.cc
       geo/local_enu_test.cc
       eval/trajectory_metrics_test.cc
       eval/map_metrics_test.cc

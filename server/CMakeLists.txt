@@ -1,9 +1,9 @@
 # server: the gRPC layer. translate (protobuf only) is shared with the CLI's offline runner and tools.
-fleetslam_library(fleetslam_translate SOURCES translate.cc DEPS fleetslam_core fleetslam_proto)
+fleetslam_library(fleetslam_translate SOURCES translate.cc DEPS fleetslam_engine fleetslam_proto)
 
 fleetslam_library(fleetslam_service
   SOURCES fleetslam_service.cc ingest_handler.cc subscribe_handler.cc
-  DEPS fleetslam_translate fleetslam_grpc spdlog::spdlog)
+  DEPS fleetslam_translate fleetslam_config fleetslam_grpc spdlog::spdlog)
 target_compile_definitions(fleetslam_service PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 
 add_executable(fleetslam-server server_main.cc)

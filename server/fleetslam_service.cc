@@ -56,7 +56,7 @@ grpc::Status FleetSlamService::GetPose(grpc::ServerContext*, const v1::GetPoseRe
   if (!pose.ok()) return ToGrpcStatus(pose.status());
   response->set_stamp_ns(pose->stamp_ns);
   *response->mutable_t_world_vehicle() = ToProto(pose->T_world_vehicle);
-  response->set_source(v1::POSE_SOURCE_DEAD_RECKONING);
+  response->set_source(v1::POSE_SOURCE_EKF);
   response->set_last_processed_seq(last_processed_seq);
   return grpc::Status::OK;
 }
@@ -70,7 +70,7 @@ grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext*, const v1::Get
     n->set_stamp_ns(node.stamp_ns);
     *n->mutable_t_world_vehicle() = ToProto(node.T_world_vehicle);
   }
-  response->set_source(v1::POSE_SOURCE_DEAD_RECKONING);
+  response->set_source(v1::POSE_SOURCE_EKF);
   return grpc::Status::OK;
 }
 
@@ -114,9 +114,12 @@ grpc::Status FleetSlamService::GetRoadBoundaries(grpc::ServerContext*, const v1:
   return NotYet("GetRoadBoundaries", "road-boundary detection");
 }
 
-grpc::Status FleetSlamService::GetDynamicObjects(grpc::ServerContext*, const v1::GetDynamicObjectsRequest*,
-                                                 v1::GetDynamicObjectsResponse*) {
-  return NotYet("GetDynamicObjects", "the radar front end (Doppler static/dynamic split and clustering)");
+grpc::Status FleetSlamService::GetDynamicObjects(grpc::ServerContext*, const v1::GetDynamicObjectsRequest* request,
+                                                 v1::GetDynamicObjectsResponse* response) {
+  const auto objects = engine_->GetDynamicObjects(request->vehicle_id());
+  if (!objects.ok()) return ToGrpcStatus(objects.status());
+  for (const auto& o : *objects) *response->add_objects() = ToProto(o);
+  return grpc::Status::OK;
 }
 
 grpc::Status FleetSlamService::GetMergedView(grpc::ServerContext*, const v1::GetMergedViewRequest*,
@@ -145,6 +148,8 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
     v->set_last_processed_seq(info.counters.last_processed_seq);
     v->set_queue_depth(static_cast<uint32_t>(info.queue_depth));
     v->set_distance_travelled_m(info.distance_travelled_m);
+    *v->mutable_frontend() = ToProto(info.builder);
+    v->set_world_alignment(info.world_alignment);
   }
   for (const auto& info : engine_->GetMapStatus()) {
     auto* m = response->add_maps();

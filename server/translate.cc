@@ -378,4 +378,32 @@ GridRaster FromProto(const v1::OccupancyGrid& g) {
   return r;
 }
 
+v1::DynamicObject ToProto(const WorldObject& object) {
+  v1::DynamicObject o;
+  o.set_object_id(object.id);
+  o.set_stamp_ns(object.stamp_ns);
+  *o.mutable_t_world_object() = ToProto(object.T_world_object);
+  o.set_length_m(object.length_m);
+  o.set_width_m(object.width_m);
+  o.set_velocity_x_mps(object.velocity_world_mps.x());
+  o.set_velocity_y_mps(object.velocity_world_mps.y());
+  o.set_detections(static_cast<uint32_t>(object.num_detections));
+  return o;
+}
+
+v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& c) {
+  v1::RadarFrontendCounters o;
+  o.set_radar_cycles(c.cycles);
+  o.set_cycles_with_ego_velocity(c.cycles_with_ego_velocity);
+  o.set_detections_in(c.detections_in);
+  o.set_detections_rejected(c.detections_rejected);
+  o.set_detections_static(c.detections_static);
+  o.set_detections_dynamic(c.detections_dynamic);
+  o.set_detections_unclassified(c.detections_unclassified);
+  o.set_ekf_gated(c.ekf_gated);
+  o.set_ekf_refused(c.ekf_refused);
+  o.set_detections_held_back(c.detections_held_back);
+  return o;
+}
+
 }  // namespace fleetslam

@@ -8,12 +8,14 @@
 
 #include "core/common/status.h"
 #include "core/engine/engine_options.h"
+#include "core/engine/trajectory_builder.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/grid_raster.h"
 #include "core/sensor/rig.h"
 #include "core/sensor/sensor_data.h"
 #include "fleetslam/v1/geometry.pb.h"
 #include "fleetslam/v1/map.pb.h"
+#include "fleetslam/v1/service.pb.h"
 #include "fleetslam/v1/sensors.pb.h"
 #include "fleetslam/v1/vehicle.pb.h"
 
@@ -36,5 +38,8 @@ v1::Region2D ToProto(const WorldRegion& region);
 
 v1::OccupancyGrid ToProto(const GridRaster& raster, bool with_cells);
 GridRaster FromProto(const v1::OccupancyGrid& grid);
+
+v1::DynamicObject ToProto(const WorldObject& object);
+v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& counters);
 
 }  // namespace fleetslam

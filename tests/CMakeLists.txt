@@ -8,7 +8,15 @@ fleetslam_warnings(fleetslam_test_support)
 
 fleetslam_test(fleetslam_e2e_test
   SOURCES e2e_replay_test.cc e2e_malformed_test.cc e2e_subscribe_test.cc
-  DEPS fleetslam_test_support fleetslam_client fleetslam_log fleetslam_translate fleetslam_sim
+  DEPS fleetslam_test_support fleetslam_client fleetslam_log fleetslam_translate fleetslam_config fleetslam_sim
        nlohmann_json::nlohmann_json PNG::PNG
   LABELS e2e)
 add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)
+
+# The real nuScenes extract (../shared/data) through dataset nuscenes, eval doppler, replay and run; skips
+# when the data are absent.
+fleetslam_test(fleetslam_e2e_nuscenes_test
+  SOURCES e2e_nuscenes_test.cc
+  DEPS fleetslam_test_support fleetslam_dataset nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(fleetslam_e2e_nuscenes_test fleetslam-server fleetslam)

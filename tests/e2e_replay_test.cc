@@ -43,10 +43,20 @@ class ReplayE2eTest : public ::testing::Test {
   static std::map<std::string, TrajectoryBuilder> Expected() {
     auto reader = LogReader::Open(*log_);
     std::map<std::string, TrajectoryBuilder> builders;
-    for (const auto& v : (*reader)->header().vehicles()) builders.emplace(v.vehicle_id(), TrajectoryBuilder(*FromProto(v)));
+    for (const auto& v : (*reader)->header().vehicles()) builders.emplace(v.vehicle_id(), *TrajectoryBuilder::Create(*FromProto(v), TrajectoryBuilderOptions{},
+                                                                   FromProto((*reader)->header().geodetic_origin())));
     v1::LogRecord record;
     while ((*reader)->Next(&record)) builders.at(record.vehicle_id()).AddMessage(*FromProto(record.message()));
     return builders;
+  }
+
+  // Ends every trajectory (the builders' open radar cycles are processed; a short drive's map insertions,
+  // held back while its GNSS alignment needs more distance, are released).
+  static void FinishAll() {
+    for (const char* id : {"demo-car", "demo-car-2"}) {
+      const auto r = RunCli({"--server", server_->address(), "finish", id});
+      ASSERT_EQ(r.exit_code, 0) << r.out;
+    }
   }
 
   static nlohmann::json CliJson(std::vector<std::string> args) {
@@ -98,6 +108,7 @@ TEST_F(ReplayE2eTest, PoseAndTrajectoryAreWhatTheSentOdometryGives) {
 }
 
 TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
+  FinishAll();
   const std::string cells_file = *dir_ + "/cells.json";
   CliJson({"map", "--format", "cells", "-o", cells_file, "--json"});
   std::ifstream in(cells_file);
@@ -106,10 +117,13 @@ TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
   // where their updates interleave differently; nearly every cell must agree.
   FleetEngine engine{EngineOptions{}};
   auto reader = LogReader::Open(*log_);
-  for (const auto& v : (*reader)->header().vehicles()) ASSERT_TRUE(engine.RegisterVehicle(*FromProto(v), std::nullopt).ok());
+  const GeodeticOrigin origin = FromProto((*reader)->header().geodetic_origin());
+  for (const auto& v : (*reader)->header().vehicles()) ASSERT_TRUE(engine.RegisterVehicle(*FromProto(v), origin).ok());
   v1::LogRecord record;
   while ((*reader)->Next(&record)) engine.Accept(record.vehicle_id(), *FromProto(record.message()));
-  for (const auto& v : (*reader)->header().vehicles()) ASSERT_TRUE(engine.WaitProcessed(v.vehicle_id(), std::chrono::seconds(60)).ok());
+  for (const auto& v : (*reader)->header().vehicles()) {
+    ASSERT_TRUE(engine.FinishTrajectory(v.vehicle_id(), std::chrono::seconds(60)).ok());
+  }
   const auto offline = engine.GetMap("default", std::nullopt, 0.0);
   ASSERT_TRUE(offline.ok());
   ASSERT_EQ(served["width"].get<uint32_t>(), offline->width);
@@ -125,6 +139,7 @@ TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
 }
 
 TEST_F(ReplayE2eTest, PngAndExportProducts) {
+  FinishAll();
   const std::string png_file = *dir_ + "/map.png";
   const auto meta = CliJson({"map", "--format", "png", "--resolution", "0.4", "-o", png_file, "--json"});
   png_image image{};
@@ -138,7 +153,9 @@ TEST_F(ReplayE2eTest, PngAndExportProducts) {
   const auto summary = CliJson({"export", "--out", out, "--json"});
   EXPECT_EQ(summary["vehicles"], 2);
   EXPECT_GT(summary["scans_ingested"].get<uint64_t>(), 0u);
-  EXPECT_EQ(summary["poses"], summary["scans_ingested"]);
+  // One pose per radar cycle (the five radars of a car scan within one cycle span).
+  EXPECT_GT(summary["poses"].get<uint64_t>(), 0u);
+  EXPECT_LT(summary["poses"].get<uint64_t>(), summary["scans_ingested"].get<uint64_t>());
   for (const char* f : {"/map.png", "/map.pgm", "/map.yaml", "/summary.json", "/trajectory_demo-car.tum",
                         "/trajectory_demo-car-2.tum"}) {
     EXPECT_TRUE(std::ifstream(out + f).good()) << f;

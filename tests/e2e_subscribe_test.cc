@@ -58,8 +58,8 @@ TEST(SubscribeE2eTest, PoseUpdatesFollowIngestedOdometry) {
     last_seq = update.pose().last_processed_seq();
   }
   EXPECT_EQ(last_seq, 20u);
-  // 10 m/s for 1.9 s (stamps 0.1 s .. 2.0 s).
-  EXPECT_NEAR(update.pose().t_world_vehicle().x_m(), 19.0, 1e-6);
+  // 10 m/s for 1.9 s (stamps 0.1 s .. 2.0 s), as the EKF fuses it from the first message on.
+  EXPECT_NEAR(update.pose().t_world_vehicle().x_m(), 19.0, 0.05);
   sub_context.TryCancel();
   updates->Finish();
 }

@@ -20,6 +20,7 @@ int Health(const Global& g);
 int Vehicles(const Global& g, const std::string& map_id);
 int Register(const Global& g, const std::string& vehicle_file, const std::string& from_log);
 int Pose(const Global& g, const std::string& vehicle_id);
+int Objects(const Global& g, const std::string& vehicle_id);
 int Trajectory(const Global& g, const std::string& vehicle_id, const std::string& format, const std::string& out);
 struct MapOptions {
   std::string map_id;
@@ -73,5 +74,35 @@ int EvalTrajectory(const Global& g, const EvalOptions& o);
 int EvalMap(const Global& g, const EvalOptions& o);
 int EvalMerge(const Global& g, const EvalOptions& o);
 int EvalBoundaries(const Global& g, const EvalOptions& o);
+
+// `eval doppler`: Doppler ego-velocity and static / dynamic labels of a converted dataset log against the
+// ground truth it carries (core/dataset/doppler_eval.h).
+struct EvalDopplerOptions {
+  std::string log;
+  double eval_range_m = 50.0;  // labels scored within this range of the vehicle
+  bool per_radar = false;      // one cycle per radar scan instead of all radars of a dataset cycle
+};
+int EvalDoppler(const Global& g, const EvalDopplerOptions& o);
+
+// `dataset <format>`: converters from public datasets to logs (exit 3: written, but some records would be
+// rejected by a server with the default limits).
+struct DatasetOptions {
+  std::string dir;        // the dataset extract
+  std::string scene;      // which scene when the tables hold several
+  std::string out;        // the log to write
+  std::string reference;  // ground-truth trajectory (TUM) to write; empty = none
+};
+int DatasetNuScenes(const Global& g, const DatasetOptions& o);
+
+struct OptimizeOptions {
+  std::string file;
+  std::string init = "chordal";     // chordal | file | odometry
+  std::string objective = "sesync";  // sesync | chi2
+  std::string ground_truth;          // reference trajectory for the ATE
+  std::string out;                   // write the optimised graph (g2o)
+  int max_iterations = 200;
+  int threads = 1;
+};
+int OptimizeG2o(const Global& g, const OptimizeOptions& o);
 
 }  // namespace fleetslam::cli

@@ -1,10 +1,13 @@
-// `fleetslam eval ...`: scores results against ground truth (simulator truth files) or a reference trajectory.
+// `fleetslam eval ...`: scores results against ground truth (simulator truth files, the ground truth of converted
+// dataset logs) or a reference trajectory.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
+#include "client/dataset/nuscenes_log.h"
+#include "core/dataset/doppler_eval.h"
 #include "core/eval/boundary_metrics.h"
 #include "core/eval/map_metrics.h"
 #include "core/eval/merge_metrics.h"
@@ -43,6 +46,61 @@ StatusOr<std::vector<StampedPose2d>> ReadReference(const std::string& path, std:
     return InvalidArgument("--vehicle: \"" + vehicle + "\" is not in " + path + " (vehicles: " + known + ")");
   }
   return it->second;
+}
+
+nlohmann::json LabelScoreJson(const LabelScore& s) {
+  return {{"precision", s.precision()}, {"recall", s.recall()}, {"true_positives", s.true_positives},
+          {"false_positives", s.false_positives}, {"false_negatives", s.false_negatives},
+          {"true_negatives", s.true_negatives}};
+}
+
+nlohmann::json FilterCountsJson(const FilterCounts& c) {
+  nlohmann::json j = {{"input", c.input}};
+  for (int i = 0; i < kNumRejectReasons; ++i) j[RejectReasonName(static_cast<RejectReason>(i))] = c.by_reason[i];
+  return j;
+}
+
+// The targets for `eval doppler`.
+constexpr double kSpeedRmseTargetMps = 0.15, kYawRateRmseTargetDps = 1.5, kLabelTarget = 0.8;
+
+// "Dynamic" in the headline figures is what the front end outputs as moving objects: detections of a
+// DBSCAN cluster (seed 000 Algorithm 1 clusters the moving detections and discards the noise). Moving by
+// Doppler alone (clustered or isolated) is reported under doppler_*.
+nlohmann::json DopplerReportJson(const DopplerEvalReport& r, double eval_range_m) {
+  const LabelScore& dynamic = r.clustered_labels;
+  nlohmann::json invalid_cycles = nlohmann::json::array();
+  for (const DopplerCycleRecord& c : r.cycles) {
+    if (!c.valid) invalid_cycles.push_back({{"stamp_ns", c.stamp_ns}, {"scans", c.num_scans}, {"failure", c.failure}});
+  }
+  return {
+      {"scene", r.scene_name}, {"cycle_mode", DopplerCycleModeName(r.cycle_mode)},
+      {"num_cycles", r.num_cycles}, {"num_valid_cycles", r.num_valid_cycles},
+      {"valid_cycle_fraction", r.valid_cycle_fraction}, {"invalid_cycles", invalid_cycles},
+      {"speed_rmse_mps", r.speed_rmse_mps}, {"longitudinal_rmse_mps", r.longitudinal_rmse_mps},
+      {"lateral_rmse_mps", r.lateral_rmse_mps}, {"yaw_rate_rmse_dps", r.yaw_rate_rmse_dps},
+      {"speed_max_abs_error_mps", r.speed_max_abs_error_mps},
+      {"yaw_rate_max_abs_error_dps", r.yaw_rate_max_abs_error_dps},
+      {"speed_error_over_sigma_rms", r.speed_error_over_sigma_rms},
+      {"yaw_rate_error_over_sigma_rms", r.yaw_rate_error_over_sigma_rms},
+      {"distance_radar_m", r.distance_radar_m}, {"distance_truth_m", r.distance_truth_m},
+      {"eval_range_m", eval_range_m},
+      {"dynamic_definition", "clustered: moving by Doppler and in a DBSCAN cluster (seed 000 Algorithm 1, noise "
+                             "discarded), within eval_range_m"},
+      {"dynamic_precision", r.dynamic_precision}, {"dynamic_recall", r.dynamic_recall},
+      {"doppler_dynamic_precision", r.doppler_labels.precision()},
+      {"doppler_dynamic_recall", r.doppler_labels.recall()},
+      {"labels", {{"clustered", LabelScoreJson(r.clustered_labels)},
+                  {"doppler", LabelScoreJson(r.doppler_labels)},
+                  {"doppler_all_ranges", LabelScoreJson(r.doppler_labels_all_ranges)}}},
+      {"radially_observable_moving", r.radially_observable_moving},
+      {"doppler_recall_radially_observable", r.dynamic_recall_radially_observable},
+      {"detections_unknown_truth", r.detections_unknown_truth},
+      {"detections_unlabelled", r.detections_unlabelled},
+      {"filter_counts", FilterCountsJson(r.filter_counts)},
+      {"targets_met", {{"speed_rmse_mps", r.speed_rmse_mps < kSpeedRmseTargetMps},
+                       {"yaw_rate_rmse_dps", r.yaw_rate_rmse_dps < kYawRateRmseTargetDps},
+                       {"dynamic_precision", dynamic.precision() > kLabelTarget},
+                       {"dynamic_recall", dynamic.recall() > kLabelTarget}}}};
 }
 
 }  // namespace
@@ -159,6 +217,40 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
   } catch (const nlohmann::json::exception& ex) {
     return Fail("eval boundaries", InvalidArgument(frames_path + ": " + ex.what()));
   }
+}
+
+int EvalDoppler(const Global& g, const EvalDopplerOptions& o) {
+  auto scene = ReadNuScenesSceneFromLog(o.log);
+  if (!scene.ok()) return Fail("eval doppler", scene.status());
+  DopplerEvalOptions options;
+  options.eval_range_m = o.eval_range_m;
+  options.cycle_mode = o.per_radar ? DopplerCycleMode::kPerRadarScan : DopplerCycleMode::kSampleAllRadars;
+  const auto r = EvaluateDoppler(*scene, options);
+  if (!r.ok()) return Fail("eval doppler", r.status());
+  nlohmann::json j = DopplerReportJson(*r, options.eval_range_m);
+  j["log"] = o.log;
+  if (g.json) {
+    PrintJson(j);
+    return 0;
+  }
+  const auto met = [&](const char* key) { return j["targets_met"][key].get<bool>() ? "" : "  (target missed)"; };
+  std::printf("%s, %s: %d of %d cycles valid (%.3f)\n", r->scene_name.c_str(), DopplerCycleModeName(r->cycle_mode),
+              r->num_valid_cycles, r->num_cycles, r->valid_cycle_fraction);
+  std::printf("  speed RMSE     %.3f m/s (longitudinal %.3f, lateral %.3f, max %.3f)   target < %.2f%s\n",
+              r->speed_rmse_mps, r->longitudinal_rmse_mps, r->lateral_rmse_mps, r->speed_max_abs_error_mps,
+              kSpeedRmseTargetMps, met("speed_rmse_mps"));
+  std::printf("  yaw-rate RMSE  %.3f deg/s (max %.3f)   target < %.1f%s\n", r->yaw_rate_rmse_dps,
+              r->yaw_rate_max_abs_error_dps, kYawRateRmseTargetDps, met("yaw_rate_rmse_dps"));
+  std::printf("  distance       radar %.2f m, truth %.2f m\n", r->distance_radar_m, r->distance_truth_m);
+  std::printf("  dynamic (clustered, within %.0f m)  precision %.3f, recall %.3f   targets > %.1f%s%s\n",
+              options.eval_range_m, r->clustered_labels.precision(), r->clustered_labels.recall(), kLabelTarget,
+              met("dynamic_precision"), met("dynamic_recall"));
+  std::printf("  moving by Doppler (clustered or isolated): precision %.3f, recall %.3f; all ranges %.3f / %.3f\n",
+              r->doppler_labels.precision(), r->doppler_labels.recall(), r->doppler_labels_all_ranges.precision(),
+              r->doppler_labels_all_ranges.recall());
+  std::printf("  detections: %d in, %d kept; %d in boxes without a velocity (not scored), %d unlabelled\n",
+              r->filter_counts.input, r->filter_counts.kept(), r->detections_unknown_truth, r->detections_unlabelled);
+  return 0;
 }
 
 }  // namespace fleetslam::cli

@@ -33,6 +33,14 @@ StatusOr<v1::Region2D> ParseRegion(const std::string& text) {
   return ToProto(WorldRegion{v[0], v[1], v[2], v[3]});
 }
 
+nlohmann::json FrontendJson(const v1::RadarFrontendCounters& f) {
+  return {{"radar_cycles", f.radar_cycles()}, {"cycles_with_ego_velocity", f.cycles_with_ego_velocity()},
+          {"detections_in", f.detections_in()}, {"detections_rejected", f.detections_rejected()},
+          {"detections_static", f.detections_static()}, {"detections_dynamic", f.detections_dynamic()},
+          {"detections_unclassified", f.detections_unclassified()}, {"ekf_gated", f.ekf_gated()},
+          {"ekf_refused", f.ekf_refused()}, {"detections_held_back", f.detections_held_back()}};
+}
+
 }  // namespace
 
 int ShowStatus(const Global& g) {
@@ -52,7 +60,8 @@ int ShowStatus(const Global& g) {
                                {"detections_inserted", v.detections_inserted()},
                                {"last_accepted_seq", v.last_accepted_seq()},
                                {"last_processed_seq", v.last_processed_seq()}, {"queue_depth", v.queue_depth()},
-                               {"distance_travelled_m", v.distance_travelled_m()}});
+                               {"distance_travelled_m", v.distance_travelled_m()},
+                               {"world_alignment", v.world_alignment()}, {"frontend", FrontendJson(v.frontend())}});
     }
     for (const auto& m : s->maps()) {
       nlohmann::json mj = {{"map_id", m.map_id()}, {"resolution_m", m.resolution_m()}, {"tiles", m.tiles()},
@@ -126,6 +135,31 @@ int Pose(const Global& g, const std::string& vehicle_id) {
     std::printf("%s at %.3f s: x %.3f m, y %.3f m, yaw %.4f rad (%s)\n", vehicle_id.c_str(), static_cast<double>(p->stamp_ns()) * 1e-9,
                 p->t_world_vehicle().x_m(), p->t_world_vehicle().y_m(), p->t_world_vehicle().yaw_rad(),
                 v1::PoseSource_Name(p->source()).c_str());
+  }
+  return 0;
+}
+
+int Objects(const Global& g, const std::string& vehicle_id) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto r = client->GetDynamicObjects(vehicle_id);
+  if (!r.ok()) return Fail("objects " + vehicle_id, r.status());
+  if (g.json) {
+    nlohmann::json j = {{"vehicle_id", vehicle_id}, {"objects", nlohmann::json::array()}};
+    for (const auto& o : r->objects()) {
+      j["objects"].push_back({{"object_id", o.object_id()}, {"stamp_ns", o.stamp_ns()},
+                              {"T_world_object", PoseJson(o.t_world_object())}, {"length_m", o.length_m()},
+                              {"width_m", o.width_m()}, {"velocity_x_mps", o.velocity_x_mps()},
+                              {"velocity_y_mps", o.velocity_y_mps()}, {"detections", o.detections()}});
+    }
+    PrintJson(j);
+    return 0;
+  }
+  std::printf("%s: %d moving objects\n", vehicle_id.c_str(), r->objects_size());
+  for (const auto& o : r->objects()) {
+    std::printf("  object %llu at x %.1f m, y %.1f m, %.1f x %.1f m, velocity (%.1f, %.1f) m/s, %u detections\n",
+                static_cast<unsigned long long>(o.object_id()), o.t_world_object().x_m(), o.t_world_object().y_m(),
+                o.length_m(), o.width_m(), o.velocity_x_mps(), o.velocity_y_mps(), o.detections());
   }
   return 0;
 }
@@ -248,7 +282,7 @@ int Export(const Global& g, const std::string& map_id_in, const std::string& out
       {"detections_inserted", detections}, {"distance_travelled_m", distance_m},
       {"map", {{"width", raster.width}, {"height", raster.height}, {"resolution_m", raster.resolution_m},
                {"origin_x_m", raster.origin_x_m}, {"origin_y_m", raster.origin_y_m}}},
-      {"per_vehicle", per_vehicle}, {"server_version", status->version()}, {"pose_source", "DEAD_RECKONING"}};
+      {"per_vehicle", per_vehicle}, {"server_version", status->version()}, {"pose_source", "EKF"}};
   w = WriteJson(out_dir + "/summary.json", summary);
   if (!w.ok()) return Fail("export", w);
   if (g.json) PrintJson(summary);

@@ -61,7 +61,8 @@ int Run(const Global& g, const RunOptions& o) {
   Trajectories trajectories;
   uint64_t scans = 0;
   for (const auto& id : vehicle_ids) {
-    const auto c = engine.WaitProcessed(id, std::chrono::hours(1));
+    // The end of the log ends each trajectory (as `replay --finish` does): the open radar cycle is processed.
+    const auto c = engine.FinishTrajectory(id, std::chrono::hours(1));
     if (!c.ok()) return Fail("run", c.status());
     trajectories[id] = *engine.GetTrajectory(id);
   }
@@ -79,7 +80,7 @@ int Run(const Global& g, const RunOptions& o) {
                                   {"rejected", rejected}, {"scans", scans}, {"scans_ingested", scans}, {"poses", poses},
                                   {"wall_s", wall_s}, {"data_duration_s", data_duration_s},
                                   {"realtime_factor", wall_s > 0 ? data_duration_s / wall_s : 0.0},
-                                  {"worker_threads", config.engine.worker_threads}, {"pose_source", "DEAD_RECKONING"}};
+                                  {"worker_threads", config.engine.worker_threads}, {"pose_source", "EKF"}};
   if (auto s = WriteJson(o.out + "/summary.json", summary); !s.ok()) return Fail("run", s);
   if (g.json) PrintJson(summary);
   else std::printf("processed %llu messages (%llu scans) of %.1f s of data in %.2f s; products in %s/\n",

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/config/trajectory_config.h"
 #include "core/config/yaml_section.h"
 
 namespace fleetslam {
@@ -71,6 +72,7 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(origin->Get("altitude_m", &o->default_origin.altitude_m, -1e4, 1e5));
   FLEETSLAM_RETURN_IF_ERROR(origin->CheckNoUnknownKeys());
   FLEETSLAM_RETURN_IF_ERROR(world->CheckNoUnknownKeys());
+  FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));
   return s.CheckNoUnknownKeys();
 }
 

@@ -62,3 +62,66 @@ TEST(ServerConfigTest, TypeAndRangeErrorsNameTheKey) {
 
 }  // namespace
 }  // namespace fleetslam
+
+namespace fleetslam {
+namespace {
+
+TEST(ServerConfigTest, FrontendAndEkfSectionsAreReadAndChecked) {
+  const auto config = ParseServerConfig(
+      "engine:\n  frontend:\n    max_cycle_span_s: 0.05\n    static_dynamic_split: odometry\n"
+      "    dbscan: {epsilon_m: 3.0}\n    ego_velocity: {scoring: ransac, min_inliers: 5}\n"
+      "  ekf:\n    wheel_speed_stddev_mps: 0.2\n    process_noise: {jerk_x_mps3: 1.5}\n",
+      "f.yaml");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  const TrajectoryBuilderOptions& t = config->engine.trajectory;
+  EXPECT_DOUBLE_EQ(t.max_cycle_span_s, 0.05);
+  EXPECT_EQ(t.split, StaticDynamicSplit::kOdometry);
+  EXPECT_DOUBLE_EQ(t.frontend.dbscan.epsilon_m, 3.0);
+  EXPECT_EQ(t.frontend.ego_velocity.scoring, EgoVelocityOptions::Scoring::kRansac);
+  EXPECT_EQ(t.frontend.ego_velocity.min_inliers, 5);
+  EXPECT_DOUBLE_EQ(t.ekf.wheel_speed_stddev_mps, 0.2);
+  EXPECT_DOUBLE_EQ(t.ekf.process_noise.jerk_x_mps3, 1.5);
+
+  const auto bad_choice = ParseServerConfig("engine:\n  frontend:\n    static_dynamic_split: magic\n", "b.yaml");
+  ASSERT_FALSE(bad_choice.ok());
+  EXPECT_NE(bad_choice.status().message().find("b.yaml:3: engine.frontend.static_dynamic_split"), std::string::npos)
+      << bad_choice.status().ToString();
+  const auto unknown = ParseServerConfig("engine:\n  ekf:\n    process_noise: {jerk_z_mps3: 1}\n", "u.yaml");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.status().message().find("jerk_z_mps3"), std::string::npos) << unknown.status().ToString();
+  // Consistency between options: a cycle longer than the EKF's replay window.
+  const auto inconsistent =
+      ParseServerConfig("engine:\n  frontend: {max_cycle_span_s: 0.5}\n  ekf: {replay_window_s: 0.1}\n", "i.yaml");
+  ASSERT_FALSE(inconsistent.ok());
+  EXPECT_NE(inconsistent.status().message().find("max_cycle_span_s"), std::string::npos);
+}
+
+// The shipped file documents the defaults: loading it must give exactly the option structs' defaults, so the
+// documentation cannot drift from the code (and `fleetslam run` without --config matches the server).
+TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
+  const auto shipped = LoadServerConfig("config/server.yaml");
+  ASSERT_TRUE(shipped.ok()) << shipped.status().ToString();
+  const TrajectoryBuilderOptions& s = shipped->engine.trajectory;
+  const TrajectoryBuilderOptions d;
+  EXPECT_EQ(s.max_cycle_span_s, d.max_cycle_span_s);
+  EXPECT_EQ(s.split, d.split);
+  EXPECT_EQ(s.insert_unclassified, d.insert_unclassified);
+  EXPECT_EQ(s.frontend.odometry_dynamic_threshold_mps, d.frontend.odometry_dynamic_threshold_mps);
+  EXPECT_EQ(s.frontend.filter.max_target_speed_mps, d.frontend.filter.max_target_speed_mps);
+  EXPECT_EQ(s.frontend.filter.double_bounce_range_tolerance_m, d.frontend.filter.double_bounce_range_tolerance_m);
+  EXPECT_EQ(s.frontend.ego_velocity.inlier_threshold_mps, d.frontend.ego_velocity.inlier_threshold_mps);
+  EXPECT_EQ(s.frontend.ego_velocity.max_yaw_rate_stddev_radps, d.frontend.ego_velocity.max_yaw_rate_stddev_radps);
+  EXPECT_EQ(s.frontend.dbscan.epsilon_m, d.frontend.dbscan.epsilon_m);
+  EXPECT_EQ(s.frontend.tracker.gate_chi2, d.frontend.tracker.gate_chi2);
+  EXPECT_EQ(s.ekf.imu_gyro_stddev_radps, d.ekf.imu_gyro_stddev_radps);
+  EXPECT_EQ(s.ekf.replay_window_s, d.ekf.replay_window_s);
+  EXPECT_EQ(s.ekf.process_noise.yaw_rate_bias_radps_per_sqrt_s, d.ekf.process_noise.yaw_rate_bias_radps_per_sqrt_s);
+  EXPECT_EQ(s.ekf.process_noise.velocity_mps_per_sqrt_s, d.ekf.process_noise.velocity_mps_per_sqrt_s);
+  EXPECT_EQ(s.alignment.min_baseline_m, d.alignment.min_baseline_m);
+  EXPECT_EQ(s.alignment.max_first_fix_wait_s, d.alignment.max_first_fix_wait_s);
+  EXPECT_EQ(shipped->engine.grid.resolution_m, EngineOptions{}.grid.resolution_m);
+  EXPECT_EQ(shipped->engine.insertion.p_hit, EngineOptions{}.insertion.p_hit);
+}
+
+}  // namespace
+}  // namespace fleetslam

@@ -16,6 +16,10 @@ std::string YamlSection::Where(const YAML::Node& n, const std::string& key) cons
   return s.str();
 }
 
+std::string YamlSection::Where(const std::string& key) const {
+  return Where(node_.IsMap() ? node_[key] : YAML::Node(), key);
+}
+
 Status YamlSection::CheckIsMap() const {
   if (!node_.IsDefined() || node_.IsNull() || node_.IsMap()) return Status::Ok();
   return InvalidArgument(Where(node_, "") + ": expected a mapping of keys to values");

@@ -30,6 +30,8 @@ class YamlSection {
   Status CheckNoUnknownKeys() const;
   // OK if the node itself is a map (or absent).
   Status CheckIsMap() const;
+  // "file:line: path.key" for error messages about `key` (the line of the key's value when present).
+  std::string Where(const std::string& key) const;
 
  private:
   std::string Where(const YAML::Node& n, const std::string& key) const;

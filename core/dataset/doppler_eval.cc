@@ -230,8 +230,8 @@ StatusOr<DopplerEvalReport> EvaluateDoppler(const NuScenesScene& scene, const Do
   report.yaw_rate_rmse_dps = Rms(sq_yaw, n) * kRadToDeg;
   report.speed_error_over_sigma_rms = Rms(sq_speed_n, n);
   report.yaw_rate_error_over_sigma_rms = Rms(sq_yaw_n, n);
-  report.dynamic_precision = report.doppler_labels.precision();
-  report.dynamic_recall = report.doppler_labels.recall();
+  report.dynamic_precision = report.clustered_labels.precision();
+  report.dynamic_recall = report.clustered_labels.recall();
   report.dynamic_recall_radially_observable =
       report.radially_observable_moving > 0 ? static_cast<double>(observable_hits) / report.radially_observable_moving : 0.0;
   return report;

@@ -98,10 +98,12 @@ struct DopplerEvalReport {
   double distance_radar_m = 0.0;
   double distance_truth_m = 0.0;
   double yaw_rate_error_over_sigma_rms = 0.0;
-  // Static / dynamic labels of kept detections within eval_range_m (positive = dynamic, clustered or
-  // isolated): dynamic_precision / dynamic_recall are doppler_labels' figures.
+  // Static / dynamic labels of kept detections within eval_range_m. doppler_labels: positive = moving by its
+  // Doppler, clustered or isolated. clustered_labels: positive = kDynamic only, a detection of a moving object
+  // (DBSCAN noise discarded, seed 000 Algorithm 1), which is what the front end reports as moving; the
+  // headline dynamic_precision / dynamic_recall are clustered_labels' figures.
   LabelScore doppler_labels;
-  LabelScore clustered_labels;           // positive = kDynamic only (DBSCAN noise discarded, seed 000)
+  LabelScore clustered_labels;
   LabelScore doppler_labels_all_ranges;  // no range limit
   double dynamic_precision = 0.0;
   double dynamic_recall = 0.0;

@@ -211,9 +211,13 @@ RadarMount NuScenesRadarMount(const std::string& channel, const Eigen::Vector3d&
   m.T_vehicle_sensor = Eigen::Isometry3d::Identity();
   m.T_vehicle_sensor.linear() = rotation.normalized().toRotationMatrix();
   m.T_vehicle_sensor.translation() = translation_m;
-  m.azimuth_fov_rad = 2.0 * 60.0 * kPi / 180.0;
+  // What the sensor reports, not the datasheet's coverage (near range +-60 deg, far range 250 m): the
+  // ARS 408 also reports clusters beyond both (scene-0523: 459 of 19277 beyond +-60 deg, up to 86 deg; 34
+  // beyond 250 m, up to 258 m), and the API rejects a whole scan for one detection outside the mount. Most of
+  // them carry an ambiguous Doppler state and are filtered by the front end's cluster-state rules anyway.
+  m.azimuth_fov_rad = kPi;  // the front half-plane
   m.min_range_m = 0.2;
-  m.max_range_m = 250.0;
+  m.max_range_m = 300.0;
   m.cycle_time_s = 0.072;
   m.range_rms_m = 0.2;
   m.azimuth_rms_rad = 0.5 * kPi / 180.0;

@@ -76,8 +76,9 @@ struct NuScenesScene {
 };
 
 // Ars 408-21 mount of a nuScenes radar channel: extrinsics from calibrated_sensor, the rest from the
-// sensor datasheet (near-range field of view +-60 deg, 0.2-250 m, 72 ms cycle, range rms 0.2 m, azimuth
-// rms 0.5 deg, range-rate rms 0.1 m/s).
+// sensor datasheet (72 ms cycle, range rms 0.2 m, azimuth rms 0.5 deg, range-rate rms 0.1 m/s), except the
+// gates, which cover what the sensor reports (+-90 deg, 0.2-300 m) rather than the datasheet's +-60 deg and
+// 250 m: the sensor reports clusters beyond those, and a mount must admit every detection it is sent.
 RadarMount NuScenesRadarMount(const std::string& channel, const Eigen::Vector3d& translation_m,
                               const Eigen::Quaterniond& rotation);
 

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 
+#include "core/engine/trajectory_builder.h"
 #include "core/geo/local_enu.h"
 #include "core/mapping/grid_raster.h"
 #include "core/mapping/probability_grid.h"
@@ -24,6 +25,7 @@ struct EngineOptions {
   ProbabilityGridOptions grid;
   RayInsertionOptions insertion;
   RasterLimits raster;
+  TrajectoryBuilderOptions trajectory;           // radar front end, EKF, cycle grouping (section `engine.frontend`, `engine.ekf`)
   GeodeticOrigin default_origin;                  // world-frame origin of maps created without one
 };
 

@@ -61,9 +61,14 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
     std::lock_guard<std::mutex> session_lock(it->second->mutex);
     return RegisterOutcome{false, it->second->counters.last_accepted_seq};
   }
+  const auto existing = maps_.find(vehicle.map_id);
+  const GeodeticOrigin origin =
+      existing != maps_.end() ? existing->second->origin : map_origin.value_or(options_.default_origin);
+  auto builder = TrajectoryBuilder::Create(vehicle, options_.trajectory, origin);
+  if (!builder.ok()) return builder.status().WithContext("vehicle \"" + vehicle.vehicle_id + "\"");
   auto& map = maps_[vehicle.map_id];
-  if (!map) map = std::make_shared<MapState>(vehicle.map_id, map_origin.value_or(options_.default_origin), options_.grid);
-  sessions_[vehicle.vehicle_id] = std::make_shared<VehicleSession>(vehicle, map);
+  if (!map) map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid);
+  sessions_[vehicle.vehicle_id] = std::make_shared<VehicleSession>(vehicle, map, std::move(*builder));
   return RegisterOutcome{true, 0};
 }
 
@@ -158,6 +163,14 @@ void FleetEngine::CountRejected(const std::string& vehicle_id) {
   }
 }
 
+std::optional<MapEvent> FleetEngine::InsertIntoMap(VehicleSession& s, const std::vector<Ray>& rays) {
+  if (rays.empty()) return std::nullopt;
+  std::unique_lock<std::shared_mutex> lock(s.map->mutex);
+  const auto touched = InsertRays(rays, options_.insertion, &s.map->grid);
+  if (!touched) return std::nullopt;
+  return MapEvent{s.map->map_id, CellsToRegion(*touched, s.map->grid.resolution_m()), ++s.map->version};
+}
+
 void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
   for (int n = 0; n < options_.max_batch_per_task; ++n) {
     SensorMessage message;
@@ -175,13 +188,7 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
       rays = s->builder.AddMessage(message);
       pose_event = {s->vehicle.vehicle_id, s->builder.CurrentPose(), message.seq};
     }
-    std::optional<MapEvent> map_event;
-    if (!rays.empty()) {
-      std::unique_lock<std::shared_mutex> lock(s->map->mutex);
-      if (const auto touched = InsertRays(rays, options_.insertion, &s->map->grid)) {
-        map_event = MapEvent{s->map->map_id, CellsToRegion(*touched, s->map->grid.resolution_m()), ++s->map->version};
-      }
-    }
+    const std::optional<MapEvent> map_event = InsertIntoMap(*s, rays);
     {
       std::lock_guard<std::mutex> lock(s->mutex);
       s->counters.last_processed_seq = message.seq;
@@ -242,6 +249,13 @@ StatusOr<std::vector<StampedPose2d>> FleetEngine::GetTrajectory(const std::strin
   return s->builder.trajectory();
 }
 
+StatusOr<std::vector<WorldObject>> FleetEngine::GetDynamicObjects(const std::string& vehicle_id) const {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  std::lock_guard<std::mutex> lock(s->state_mutex);
+  return s->builder.objects();
+}
+
 StatusOr<GridRaster> FleetEngine::GetMap(const std::string& map_id, const std::optional<WorldRegion>& region,
                                          double resolution_m) const {
   auto m = FindMap(map_id);
@@ -268,8 +282,10 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
       info.queue_depth = s->queue.size();
     }
     std::lock_guard<std::mutex> lock(s->state_mutex);
-    info.scans_processed = s->builder.counters().scans;
-    info.detections_inserted = s->builder.counters().detections_inserted;
+    info.builder = s->builder.counters();
+    info.world_alignment = AlignmentStateName(s->builder.alignment().state());
+    info.scans_processed = info.builder.scans;
+    info.detections_inserted = info.builder.detections_inserted;
     info.distance_travelled_m = s->builder.distance_travelled_m();
     out.push_back(std::move(info));
   }
@@ -299,7 +315,19 @@ StatusOr<SessionCounters> FleetEngine::FinishTrajectory(const std::string& vehic
     std::lock_guard<std::mutex> lock(s->mutex);
     s->finished = true;
   }
-  return WaitProcessed(vehicle_id, timeout);
+  auto counters = WaitProcessed(vehicle_id, timeout);
+  if (!counters.ok()) return counters;
+  // Nothing more arrives: process the radar cycle still open in the builder.
+  std::vector<Ray> rays;
+  {
+    std::lock_guard<std::mutex> lock(s->state_mutex);
+    rays = s->builder.Flush();
+  }
+  if (const auto map_event = InsertIntoMap(*s, rays)) {
+    std::lock_guard<std::mutex> lock(listeners_mutex_);
+    for (auto* l : listeners_) l->OnMap(*map_event);
+  }
+  return counters;
 }
 
 void FleetEngine::BeginShutdown() {

@@ -19,6 +19,7 @@
 
 #include "core/common/status.h"
 #include "core/engine/engine_options.h"
+#include "core/engine/trajectory_builder.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/grid_raster.h"
 #include "core/runtime/thread_pool.h"
@@ -64,6 +65,8 @@ struct VehicleStatusInfo {
   uint64_t detections_inserted = 0;
   std::size_t queue_depth = 0;
   double distance_travelled_m = 0.0;
+  TrajectoryBuilderCounters builder;  // front end and EKF counts
+  std::string world_alignment;        // how the trajectory is placed in the map: AlignmentStateName()
 };
 
 struct MapStatusInfo {
@@ -118,6 +121,8 @@ class FleetEngine {
 
   StatusOr<StampedPose2d> GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq) const;
   StatusOr<std::vector<StampedPose2d>> GetTrajectory(const std::string& vehicle_id) const;
+  // The moving objects of the vehicle's latest radar cycle, in the world frame.
+  StatusOr<std::vector<WorldObject>> GetDynamicObjects(const std::string& vehicle_id) const;
   StatusOr<GridRaster> GetMap(const std::string& map_id, const std::optional<WorldRegion>& region,
                               double resolution_m) const;
   std::vector<VehicleStatusInfo> GetVehicleStatus() const;
@@ -138,6 +143,7 @@ class FleetEngine {
  private:
   std::shared_ptr<VehicleSession> FindSession(const std::string& vehicle_id) const;
   std::shared_ptr<MapState> FindMap(const std::string& map_id) const;
+  std::optional<MapEvent> InsertIntoMap(VehicleSession& s, const std::vector<Ray>& rays);
   void ProcessSome(const std::shared_ptr<VehicleSession>& session);
 
   const EngineOptions options_;

@@ -45,15 +45,20 @@ TEST_F(FleetEngineTest, RegistrationIsIdempotentAndConflictsAreAlreadyExists) {
 TEST_F(FleetEngineTest, AcceptsProcessesAndAnswersQueries) {
   EXPECT_EQ(engine_.GetPose("car-1", nullptr).status().code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(engine_.Accept("car-1", Msg(1, 1.0, WheelSpeed{5.0})).kind, Kind::kAccepted);
-  EXPECT_EQ(engine_.Accept("car-1", Msg(2, 2.0, OneDetection(10.0))).kind, Kind::kAccepted);
+  EXPECT_EQ(engine_.Accept("car-1", Msg(2, 1.5, WheelSpeed{5.0})).kind, Kind::kAccepted);
+  EXPECT_EQ(engine_.Accept("car-1", Msg(3, 2.0, WheelSpeed{5.0})).kind, Kind::kAccepted);
+  EXPECT_EQ(engine_.Accept("car-1", Msg(4, 2.0, OneDetection(10.0))).kind, Kind::kAccepted);
   const auto counters = engine_.WaitProcessed("car-1", 5s);
   ASSERT_TRUE(counters.ok());
-  EXPECT_EQ(counters->last_processed_seq, 2u);
+  EXPECT_EQ(counters->last_processed_seq, 4u);
   uint64_t seq = 0;
   const auto pose = engine_.GetPose("car-1", &seq);
   ASSERT_TRUE(pose.ok());
-  EXPECT_NEAR(pose->T_world_vehicle.x_m(), 5.0, 1e-9);
-  EXPECT_EQ(seq, 2u);
+  EXPECT_NEAR(pose->T_world_vehicle.x_m(), 5.0, 0.05);  // the EKF's fused wheel speed, from the first message
+  EXPECT_EQ(seq, 4u);
+  // The scan's radar cycle is still open; finishing the trajectory processes it.
+  EXPECT_TRUE(engine_.GetTrajectory("car-1")->empty());
+  ASSERT_TRUE(engine_.FinishTrajectory("car-1", 5s).ok());
   const auto map = engine_.GetMap("default", std::nullopt, 0.0);
   ASSERT_TRUE(map.ok()) << map.status().ToString();
   EXPECT_GT(map->width, 0u);

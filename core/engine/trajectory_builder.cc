@@ -1,57 +1,259 @@
 #include "core/engine/trajectory_builder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <type_traits>
+#include <utility>
+
+#include "core/common/time.h"
 
 namespace fleetslam {
 
-TrajectoryBuilder::TrajectoryBuilder(const VehicleDescription& vehicle) : vehicle_(vehicle) {}
+bool TrajectoryBuilderOptions::IsValid(std::string* error) const {
+  std::string e;
+  if (!frontend.IsValid(&e)) {
+    *error = "frontend: " + e;
+    return false;
+  }
+  if (!ekf.IsValid(&e)) {
+    *error = "ekf: " + e;
+    return false;
+  }
+  if (!(max_cycle_span_s > 0.0 && max_cycle_span_s <= 1.0)) {
+    *error = "max_cycle_span_s: must be in (0, 1]";
+    return false;
+  }
+  if (!alignment.IsValid(&e)) {
+    *error = "alignment: " + e;
+    return false;
+  }
+  if (max_cycle_span_s > ekf.replay_window_s) {
+    *error = "max_cycle_span_s: must not exceed ekf.replay_window_s (a cycle's ego-velocity arrives that late)";
+    return false;
+  }
+  return true;
+}
+
+StatusOr<TrajectoryBuilder> TrajectoryBuilder::Create(const VehicleDescription& vehicle,
+                                                      const TrajectoryBuilderOptions& options,
+                                                      const std::optional<GeodeticPoint>& world_origin) {
+  std::string error;
+  if (!options.IsValid(&error)) return InvalidArgument("trajectory builder options: " + error);
+  auto frontend = RadarFrontend::Create(vehicle.rig, options.frontend);
+  FLEETSLAM_RETURN_IF_ERROR(frontend.status());
+  auto ekf = CtraEkf::Create(options.ekf, vehicle.rig.gnss_antenna_vehicle_m.head<2>());
+  FLEETSLAM_RETURN_IF_ERROR(ekf.status());
+  std::optional<LocalEnuConverter> enu;
+  if (world_origin) {
+    auto converter = LocalEnuConverter::Create(*world_origin);
+    FLEETSLAM_RETURN_IF_ERROR(converter.status());
+    enu = std::move(*converter);
+  }
+  return TrajectoryBuilder(vehicle, options, std::move(*frontend), std::move(*ekf), std::move(enu));
+}
+
+TrajectoryBuilder::TrajectoryBuilder(const VehicleDescription& vehicle, const TrajectoryBuilderOptions& options,
+                                     RadarFrontend frontend, CtraEkf ekf, std::optional<LocalEnuConverter> enu)
+    : vehicle_(vehicle),
+      options_(options),
+      frontend_(std::move(frontend)),
+      ekf_(std::move(ekf)),
+      enu_(std::move(enu)),
+      alignment_([&] {
+        GnssAlignmentOptions a = options.alignment;
+        a.enabled = a.enabled && enu_.has_value();
+        return a;
+      }()) {}
+
+void TrajectoryBuilder::CountEkf(const StatusOr<UpdateOutcome>& outcome) {
+  if (!outcome.ok()) {
+    ++counters_.ekf_refused;
+  } else if (*outcome == UpdateOutcome::kRejectedByGate) {
+    ++counters_.ekf_gated;
+  }
+}
 
 std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
   latest_stamp_ns_ = std::max(latest_stamp_ns_, message.stamp_ns);
-  return std::visit(
+  const AlignmentState before = alignment_.state();
+  alignment_.Observe(message.stamp_ns);
+  std::vector<Ray> rays = std::visit(
       [&](const auto& payload) -> std::vector<Ray> {
         using T = std::decay_t<decltype(payload)>;
         if constexpr (std::is_same_v<T, RadarScan>) {
-          return AddRadarScan(message.stamp_ns, payload);
+          ++counters_.scans;
+          std::vector<Ray> rays;
+          const bool same_radar =
+              std::any_of(open_cycle_.begin(), open_cycle_.end(),
+                          [&](const RadarScan& s) { return s.sensor_id == payload.sensor_id; });
+          if (!open_cycle_.empty() &&
+              (same_radar || NanosToSeconds(message.stamp_ns - open_cycle_stamps_ns_.front()) > options_.max_cycle_span_s)) {
+            rays = ProcessCycle();
+          }
+          open_cycle_.push_back(payload);
+          open_cycle_stamps_ns_.push_back(message.stamp_ns);
+          return rays;
         } else if constexpr (std::is_same_v<T, WheelSpeed>) {
           ++counters_.wheel_speeds;
-          dead_reckoning_.AddWheelSpeed(message.stamp_ns, payload.speed_mps);
+          CountEkf(ekf_.AddWheelSpeed(message.stamp_ns, payload));
         } else if constexpr (std::is_same_v<T, Imu>) {
           ++counters_.imus;
-          dead_reckoning_.AddYawRate(message.stamp_ns, payload.angular_velocity_radps.z());
+          CountEkf(ekf_.AddImu(message.stamp_ns, payload));
         } else if constexpr (std::is_same_v<T, GnssFix>) {
           ++counters_.gnss_fixes;
+          AddGnss(message.stamp_ns, payload);
         } else {
           ++counters_.point_clouds;
         }
         return {};
       },
       message.payload);
+  if (before == AlignmentState::kWaiting && alignment_.state() != AlignmentState::kWaiting) ReleasePending(&rays);
+  return rays;
 }
 
-std::vector<Ray> TrajectoryBuilder::AddRadarScan(int64_t stamp_ns, const RadarScan& scan) {
-  const RadarMount* mount = vehicle_.rig.FindRadar(scan.sensor_id);
-  if (mount == nullptr) return {};  // validation guarantees a mount; nothing to do otherwise
-  ++counters_.scans;
-  const Rigid2d T_world_vehicle = dead_reckoning_.PoseAt(stamp_ns);
-  trajectory_.push_back({stamp_ns, T_world_vehicle});
-  const Rigid2d T_world_sensor = T_world_vehicle * mount->T_vehicle_sensor_2d();
+std::vector<Ray> TrajectoryBuilder::Flush() {
+  std::vector<Ray> rays = open_cycle_.empty() ? std::vector<Ray>{} : ProcessCycle();
+  if (alignment_.state() == AlignmentState::kWaiting) {
+    alignment_.GiveUp();
+    ReleasePending(&rays);
+  }
+  return rays;
+}
+
+void TrajectoryBuilder::AddGnss(int64_t stamp_ns, const GnssFix& fix) {
+  if (!enu_ || alignment_.state() != AlignmentState::kWaiting) return;
+  if (fix.fix_type == GnssFixType::kNone) return;
+  const auto estimate = ekf_.EstimateAt(stamp_ns);
+  if (!estimate.ok()) return;  // no odometry yet at the fix time
+  const Eigen::Vector2d antenna_odom_m = estimate->T_world_vehicle() * vehicle_.rig.gnss_antenna_vehicle_m.head<2>();
+  const Eigen::Vector2d antenna_world_m =
+      enu_->ToEnu(GeodeticPoint{fix.latitude_deg, fix.longitude_deg, fix.altitude_m}).head<2>();
+  const double stddev_m =
+      fix.horizontal_accuracy_m > 0.0 ? fix.horizontal_accuracy_m : options_.ekf.gnss_default_stddev_m;
+  alignment_.AddFix(stamp_ns, antenna_world_m, stddev_m, antenna_odom_m);
+}
+
+void TrajectoryBuilder::ReleasePending(std::vector<Ray>* rays) {
+  const Rigid2d& T = alignment_.T_world_odom();
+  for (Ray r : pending_rays_odom_) {
+    r.origin_world_m = T * r.origin_world_m;
+    r.hit_world_m = T * r.hit_world_m;
+    rays->push_back(r);
+  }
+  counters_.detections_inserted += pending_rays_odom_.size();
+  pending_rays_odom_.clear();
+  pending_rays_odom_.shrink_to_fit();
+}
+
+std::optional<EgoVelocity> TrajectoryBuilder::EkfVelocityAt(int64_t stamp_ns) const {
+  const auto estimate = ekf_.EstimateAt(stamp_ns);
+  if (!estimate.ok()) return std::nullopt;
+  EgoVelocity v;
+  v.velocity_vehicle_mps = Eigen::Vector2d(estimate->x(ctra::kVx), estimate->x(ctra::kVy));
+  v.yaw_rate_radps = estimate->x(ctra::kW);
+  return v;
+}
+
+StampedPose2d TrajectoryBuilder::EkfPoseAt(int64_t stamp_ns) const {
+  if (const auto estimate = ekf_.EstimateAt(stamp_ns); estimate.ok()) return {stamp_ns, estimate->T_world_vehicle()};
+  // Outside the filter's reach (no motion message yet, or beyond its extrapolation limit): its latest state.
+  if (const auto latest = ekf_.latest_stamp_ns()) {
+    if (const auto estimate = ekf_.EstimateAt(*latest); estimate.ok()) return {*latest, estimate->T_world_vehicle()};
+  }
+  return trajectory_odom_.empty() ? StampedPose2d{stamp_ns, Rigid2d::Identity()} : trajectory_odom_.back();
+}
+
+std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
+  std::vector<StampedRadarScan> scans;
+  scans.reserve(open_cycle_.size());
+  for (size_t i = 0; i < open_cycle_.size(); ++i) scans.push_back({open_cycle_stamps_ns_[i], &open_cycle_[i]});
+  std::optional<EgoVelocity> odometry;
+  if (options_.split == StaticDynamicSplit::kOdometry) odometry = EkfVelocityAt(open_cycle_stamps_ns_.front());
+  auto result = frontend_.ProcessCycle(scans, odometry);
   std::vector<Ray> rays;
-  rays.reserve(scan.detections.size());
-  for (const auto& d : scan.detections) {
-    Ray ray;
-    ray.origin_world_m = T_world_sensor.translation();
-    ray.hit_world_m = T_world_sensor * d.PointInSensorPlane();
-    ray.range_sigma_m = d.range_rms_m > 0.0 ? d.range_rms_m : mount->range_rms_m;
-    rays.push_back(ray);
+  if (!result.ok()) {  // validation guarantees mounts and non-empty cycles; nothing to insert otherwise
+    open_cycle_.clear();
+    open_cycle_stamps_ns_.clear();
+    return rays;
+  }
+  ++counters_.cycles;
+  for (const RadarScan& s : open_cycle_) counters_.detections_in += s.detections.size();
+  counters_.detections_rejected += static_cast<uint64_t>(result->filter_counts.rejected());
+  counters_.detections_static += result->static_detections.size();
+  counters_.detections_dynamic += result->dynamic_detections.size();
+  counters_.detections_unclassified += result->unclassified_detections.size();
+  if (result->ego_velocity) {
+    ++counters_.cycles_with_ego_velocity;
+    if (options_.fuse_radar_ego_velocity) CountEkf(ekf_.AddRadarEgoVelocity(*result->ego_velocity));
+  }
+
+  const Rigid2d T_odom_vehicle = EkfPoseAt(result->stamp_ns).T_world_vehicle;
+  if (!trajectory_odom_.empty()) {
+    distance_travelled_m_ += (T_odom_vehicle.translation() - trajectory_odom_.back().T_world_vehicle.translation()).norm();
+  }
+  trajectory_odom_.push_back({result->stamp_ns, T_odom_vehicle});
+  const bool hold_back = alignment_.state() == AlignmentState::kWaiting;
+  const Rigid2d T_world_vehicle = alignment_.T_world_odom() * T_odom_vehicle;  // odometry frame while held back
+
+  auto add_rays = [&](const std::vector<FrontendDetection>& detections) {
+    for (const FrontendDetection& d : detections) {
+      const RadarMount& mount = *vehicle_.rig.FindRadar(open_cycle_[d.scan_index].sensor_id);
+      const RadarDetection& raw = open_cycle_[d.scan_index].detections[d.detection_index];
+      Ray ray;
+      ray.origin_world_m = T_world_vehicle * mount.T_vehicle_sensor_2d().translation();
+      ray.hit_world_m = T_world_vehicle * d.point_vehicle_m;
+      ray.range_sigma_m = raw.range_rms_m > 0.0 ? raw.range_rms_m : mount.range_rms_m;
+      rays.push_back(ray);
+    }
+  };
+  rays.reserve(result->static_detections.size() + result->unclassified_detections.size());
+  add_rays(result->static_detections);
+  if (options_.insert_unclassified) add_rays(result->unclassified_detections);
+  if (hold_back) {
+    counters_.detections_held_back += rays.size();
+    pending_rays_odom_.insert(pending_rays_odom_.end(), rays.begin(), rays.end());
+    rays.clear();
   }
   counters_.detections_inserted += rays.size();
+
+  objects_odom_.clear();
+  for (const DynamicObject& o : result->objects) {
+    WorldObject w;
+    w.stamp_ns = result->stamp_ns;
+    w.id = o.id;
+    w.T_world_object = T_odom_vehicle * Rigid2d(o.position_vehicle_m, o.heading_vehicle_rad);
+    w.length_m = o.extent_m.x();
+    w.width_m = o.extent_m.y();
+    w.velocity_world_mps = T_odom_vehicle.rotation() * o.velocity_vehicle_mps;
+    w.num_detections = o.num_detections;
+    objects_odom_.push_back(w);
+  }
+  open_cycle_.clear();
+  open_cycle_stamps_ns_.clear();
   return rays;
 }
 
 StampedPose2d TrajectoryBuilder::CurrentPose() const {
-  return {latest_stamp_ns_, dead_reckoning_.PoseAt(latest_stamp_ns_)};
+  StampedPose2d p = EkfPoseAt(latest_stamp_ns_);
+  p.T_world_vehicle = alignment_.T_world_odom() * p.T_world_vehicle;
+  return p;
+}
+
+std::vector<StampedPose2d> TrajectoryBuilder::trajectory() const {
+  std::vector<StampedPose2d> out = trajectory_odom_;
+  for (StampedPose2d& p : out) p.T_world_vehicle = alignment_.T_world_odom() * p.T_world_vehicle;
+  return out;
+}
+
+std::vector<WorldObject> TrajectoryBuilder::objects() const {
+  std::vector<WorldObject> out = objects_odom_;
+  const Rigid2d& T = alignment_.T_world_odom();
+  for (WorldObject& o : out) {
+    o.T_world_object = T * o.T_world_object;
+    o.velocity_world_mps = T.rotation() * o.velocity_world_mps;
+  }
+  return out;
 }
 
 }  // namespace fleetslam

@@ -1,52 +1,143 @@
-// Turns one vehicle's ordered sensor messages into trajectory nodes and the rays to insert into its map.
-// Single-threaded: the engine runs each vehicle's builder on one worker at a time.
+// Turns one vehicle's ordered sensor messages into trajectory nodes, the rays to insert into its map and the
+// moving objects around it. Single-threaded: the engine runs each vehicle's builder on one worker at a time.
 //
-// What it does today: dead reckoning from wheel speed and IMU yaw rate (core/odometry/dead_reckoning.h), and
-// every radar detection inserted at the dead-reckoned pose. The radar front end (validity states, Doppler
-// static/dynamic split), the EKF and scan matching are later capabilities that slot in here.
+// Pipeline per message:
+// - wheel speed and IMU go to the CTRA EKF (core/ekf/ctra_ekf.h, seed 003 section 4.3);
+// - radar scans are grouped into cycles: scans of different radars of the rig whose stamps lie within
+//   max_cycle_span_s of the cycle's first scan. A scan of a radar already in the open cycle, or one beyond the
+//   span, closes the cycle, which then runs through the radar front end (core/radar/radar_frontend.h:
+//   validity filtering, Doppler ego-velocity of all radars together, static / dynamic split, DBSCAN, tracking);
+// - the cycle's Doppler ego-velocity is fused into the EKF at the cycle time; the node pose is the EKF's
+//   estimate there; static detections (and, if insert_unclassified, those the front end cannot label) become
+//   rays from their radar to the detection at that pose; dynamic ones never enter the map.
+// The EKF integrates in the vehicle's odometry frame (its first pose). GNSS fixes are not fused into it (they
+// become position priors of the pose graph, and fusing them in the EKF as well would count them twice in its
+// relative-motion factors, ctra_ekf.h); they place the odometry frame in the map's world frame instead
+// (gnss_alignment.h). Until that alignment is known, the builder holds its rays back; every pose, ray and
+// object it returns is in the world frame.
+//
+// A cycle is processed when the next one starts, so its rays come out one cycle late; Flush() processes
+// the open cycle at the end of a trajectory.
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "core/common/status.h"
+#include "core/ekf/ctra_ekf.h"
+#include "core/ekf/ekf_options.h"
+#include "core/engine/gnss_alignment.h"
+#include "core/geo/local_enu.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/ray_insertion.h"
-#include "core/odometry/dead_reckoning.h"
+#include "core/radar/radar_frontend.h"
 #include "core/sensor/rig.h"
 #include "core/sensor/sensor_data.h"
 
 namespace fleetslam {
 
+// Which motion labels detections static or dynamic.
+enum class StaticDynamicSplit : uint8_t {
+  kDoppler,   // the cycle's Doppler ego-velocity inliers (the front end's default)
+  kOdometry,  // seed 000 eq. 1 with the EKF's velocity and yaw rate (rigs without Doppler, or for comparison)
+};
+
+struct TrajectoryBuilderOptions {
+  RadarFrontendOptions frontend;
+  CtraEkfOptions ekf;
+  GnssAlignmentOptions alignment;
+  // Radars of one rig are not synchronous; the ARS 408 cycles in ~72 ms, SRRs in 50-75 ms.
+  double max_cycle_span_s = 0.08;
+  StaticDynamicSplit split = StaticDynamicSplit::kDoppler;
+  // Detections the front end cannot label (sensors without range rate; cycles without ego motion) are
+  // inserted when true: a generic range sensor's returns are then mapped, at the risk of mapping movers.
+  bool insert_unclassified = true;
+  bool fuse_radar_ego_velocity = true;
+
+  bool IsValid(std::string* error) const;
+};
+
 struct TrajectoryBuilderCounters {
   uint64_t scans = 0;
+  uint64_t cycles = 0;
+  uint64_t cycles_with_ego_velocity = 0;
+  uint64_t detections_in = 0;
+  uint64_t detections_rejected = 0;  // by the validity filter (incl. ghosts and interference)
+  uint64_t detections_static = 0;
+  uint64_t detections_dynamic = 0;
+  uint64_t detections_unclassified = 0;
   uint64_t detections_inserted = 0;
   uint64_t wheel_speeds = 0;
   uint64_t imus = 0;
   uint64_t gnss_fixes = 0;
-  uint64_t point_clouds = 0;  // accepted; 3D mapping is not built yet, so they are not inserted
+  uint64_t point_clouds = 0;       // accepted; 3D mapping is not built yet, so they are not inserted
+  uint64_t ekf_refused = 0;        // messages the EKF refused (older than its replay window)
+  uint64_t ekf_gated = 0;          // measurements the EKF rejected by innovation gating
+  uint64_t detections_held_back = 0;  // rays waiting for the GNSS alignment (inserted once it is decided)
+};
+
+// A moving object of the latest cycle, in the world frame.
+struct WorldObject {
+  int64_t stamp_ns = 0;
+  uint64_t id = 0;
+  Rigid2d T_world_object;  // heading = direction of motion (or principal axis when slow)
+  double length_m = 0.0, width_m = 0.0;
+  Eigen::Vector2d velocity_world_mps = Eigen::Vector2d::Zero();
+  int num_detections = 0;
 };
 
 class TrajectoryBuilder {
  public:
-  explicit TrajectoryBuilder(const VehicleDescription& vehicle);
+  // INVALID_ARGUMENT for invalid options or a rig the front end cannot use.
+  // `world_origin`: the geodetic origin of the map's world frame (GNSS fixes are converted to it); without
+  // it, the odometry frame is the world frame.
+  static StatusOr<TrajectoryBuilder> Create(const VehicleDescription& vehicle, const TrajectoryBuilderOptions& options,
+                                            const std::optional<GeodeticPoint>& world_origin = std::nullopt);
 
-  // Applies one message (already validated); returns the rays a radar scan produces (empty otherwise).
+  // Applies one message (already validated); returns the rays a closed radar cycle produces (empty otherwise).
   std::vector<Ray> AddMessage(const SensorMessage& message);
+  // Processes the open radar cycle, if any (end of the trajectory).
+  std::vector<Ray> Flush();
 
-  // One node per radar scan, at the scan's time.
-  const std::vector<StampedPose2d>& trajectory() const { return trajectory_; }
-  // The latest pose: at the newest message time seen.
+  // One node per radar cycle, at the cycle time, in the world frame.
+  std::vector<StampedPose2d> trajectory() const;
+  std::size_t trajectory_size() const { return trajectory_odom_.size(); }
+  const GnssAlignment& alignment() const { return alignment_; }
+  // The latest pose: the EKF at the newest message time seen, or at its own latest time when that is beyond
+  // its extrapolation limit (identity before any motion message).
   StampedPose2d CurrentPose() const;
+  std::vector<WorldObject> objects() const;
   const TrajectoryBuilderCounters& counters() const { return counters_; }
-  double distance_travelled_m() const { return dead_reckoning_.distance_travelled_m(); }
+  double distance_travelled_m() const { return distance_travelled_m_; }
 
  private:
-  std::vector<Ray> AddRadarScan(int64_t stamp_ns, const RadarScan& scan);
+  TrajectoryBuilder(const VehicleDescription& vehicle, const TrajectoryBuilderOptions& options, RadarFrontend frontend,
+                    CtraEkf ekf, std::optional<LocalEnuConverter> enu);
+
+  void CountEkf(const StatusOr<UpdateOutcome>& outcome);
+  std::vector<Ray> ProcessCycle();
+  std::optional<EgoVelocity> EkfVelocityAt(int64_t stamp_ns) const;
+  void AddGnss(int64_t stamp_ns, const GnssFix& fix);
+  // Rays held back while the alignment was unknown, moved to the world frame, once it is decided.
+  void ReleasePending(std::vector<Ray>* rays);
+  // The EKF's pose (odometry frame) at `stamp_ns`, or at the nearest time it can answer for (the stamp says which).
+  StampedPose2d EkfPoseAt(int64_t stamp_ns) const;
 
   VehicleDescription vehicle_;
-  DeadReckoning dead_reckoning_;
-  std::vector<StampedPose2d> trajectory_;
+  TrajectoryBuilderOptions options_;
+  RadarFrontend frontend_;
+  CtraEkf ekf_;
+  std::optional<LocalEnuConverter> enu_;
+  GnssAlignment alignment_;
+  std::vector<Ray> pending_rays_odom_;  // while the alignment is unknown
+  std::vector<RadarScan> open_cycle_;
+  std::vector<int64_t> open_cycle_stamps_ns_;
+  std::vector<StampedPose2d> trajectory_odom_;
+  std::vector<WorldObject> objects_odom_;
   int64_t latest_stamp_ns_ = 0;
+  double distance_travelled_m_ = 0.0;
   TrajectoryBuilderCounters counters_;
 };
 

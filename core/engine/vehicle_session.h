@@ -27,8 +27,8 @@ struct MapState {
 };
 
 struct VehicleSession {
-  VehicleSession(const VehicleDescription& v, std::shared_ptr<MapState> m)
-      : vehicle(v), map(std::move(m)), builder(v) {}
+  VehicleSession(const VehicleDescription& v, std::shared_ptr<MapState> m, TrajectoryBuilder b)
+      : vehicle(v), map(std::move(m)), builder(std::move(b)) {}
 
   const VehicleDescription vehicle;
   const std::shared_ptr<MapState> map;

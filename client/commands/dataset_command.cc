@@ -1,0 +1,68 @@
+// `fleetslam dataset <format>`: converters from public datasets to the fleetslam log format. Ground truth
+// goes into the log's evaluation-only header field (never sent to a server) and, optionally, a TUM file.
+#include <cstdio>
+#include <fstream>
+
+#include "client/commands/cli_util.h"
+#include "client/commands/commands.h"
+#include "client/dataset/nuscenes_log.h"
+#include "client/log_file.h"
+#include "core/common/time.h"
+#include "core/dataset/nuscenes_reader.h"
+
+namespace fleetslam::cli {
+namespace {
+
+Status WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::trunc);
+  if (!out) return Unavailable("cannot create " + path);
+  out << text;
+  out.close();
+  return out ? Status::Ok() : Unavailable("writing " + path + " failed");
+}
+
+}  // namespace
+
+int DatasetNuScenes(const Global& g, const DatasetOptions& o) {
+  const char* what = "dataset nuscenes";
+  if (o.out.empty()) return Fail(what, InvalidArgument("-o/--out LOG is required")) + 1;
+  StatusOr<NuScenesScene> scene = ReadNuScenesScene(o.dir, o.scene);
+  if (!scene.ok()) return Fail(what, scene.status());
+  StatusOr<NuScenesLog> log = NuScenesSceneToLog(*scene);
+  if (!log.ok()) return Fail(what, log.status());
+  for (const std::string& m : log->invalid_record_messages) {
+    std::fprintf(stderr, "fleetslam: %s: warning: a server would reject %s\n", what, m.c_str());
+  }
+  log->header.set_created_by(std::string("fleetslam dataset nuscenes ") + FLEETSLAM_VERSION);
+  StatusOr<std::unique_ptr<LogWriter>> writer = LogWriter::Create(o.out, log->header);
+  if (!writer.ok()) return Fail(what, writer.status());
+  for (const v1::LogRecord& record : log->records) {
+    if (const Status s = (*writer)->Append(record); !s.ok()) return Fail(what, s);
+  }
+  if (const Status s = (*writer)->Close(); !s.ok()) return Fail(what, s);
+  if (!o.reference.empty()) {
+    if (const Status s = WriteText(o.reference, FormatTum3d(scene->ground_truth.ego_poses)); !s.ok()) return Fail(what, s);
+  }
+
+  const NuScenesSensorData& data = scene->sensor_data;
+  size_t detections = 0;
+  for (const NuScenesRadarSweep& s : data.sweeps) detections += s.scan.detections.size();
+  const double duration_s = NanosToSeconds(data.sweeps.back().stamp_ns - data.sweeps.front().stamp_ns);
+  const std::string& vehicle_id = log->header.vehicles(0).vehicle_id();
+  if (g.json) {
+    PrintJson({{"log", o.out}, {"reference", o.reference}, {"scene", data.scene_name}, {"vehicle_id", vehicle_id},
+               {"radars", data.rig.radars.size()}, {"scans", data.sweeps.size()}, {"cycles", data.samples.size()},
+               {"detections", detections}, {"duration_s", duration_s},
+               {"ego_poses", scene->ground_truth.ego_poses.size()}, {"boxes", scene->ground_truth.boxes.size()},
+               {"records_failing_validation", log->invalid_records}});
+  } else {
+    std::printf("wrote %zu scans (%zu detections, %zu cycles, %.1f s) of vehicle %s to %s; ground truth: %zu ego "
+                "poses, %zu boxes%s%s\n", data.sweeps.size(), detections, data.samples.size(), duration_s,
+                vehicle_id.c_str(), o.out.c_str(), scene->ground_truth.ego_poses.size(),
+                scene->ground_truth.boxes.size(), o.reference.empty() ? "" : "; reference trajectory in ",
+                o.reference.c_str());
+  }
+  return log->invalid_records > 0 ? 3 : 0;
+}
+
+}  // namespace fleetslam::cli

@@ -1,0 +1,16 @@
+# The fleet engine: per-vehicle sessions and queues, the trajectory builder (radar front end + CTRA EKF), maps.
+fleetslam_library(fleetslam_engine
+  SOURCES
+    gnss_alignment.cc
+    trajectory_builder.cc
+    fleet_engine.cc
+  DEPS fleetslam_core fleetslam_radar fleetslam_ekf)
+
+if(FLEETSLAM_BUILD_TESTS)
+  fleetslam_test(fleetslam_engine_test
+    SOURCES
+      gnss_alignment_test.cc
+      trajectory_builder_test.cc
+      fleet_engine_test.cc
+    DEPS fleetslam_engine)
+endif()
