@@ -3,7 +3,6 @@
 #include <cmath>
 
 namespace fleetslam {
-namespace {
 
 StatusOr<Eigen::Isometry3d> PoseFromProto(const std::string& field, const v1::Pose3D& p) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -37,6 +36,8 @@ v1::Pose3D PoseToProto(const Eigen::Isometry3d& T) {
   p.mutable_rotation()->set_z(q.z());
   return p;
 }
+
+namespace {
 
 RadarModel ModelFromProto(v1::RadarModel m) {
   switch (m) {

@@ -4,7 +4,9 @@
 // Uses protobuf only (no gRPC), so the offline runner and tools share it with the server.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <optional>
+#include <string>
 
 #include "core/common/status.h"
 #include "core/engine/engine_options.h"
@@ -29,6 +31,11 @@ v1::SensorMessage ToProto(const SensorMessage& message);
 
 GeodeticOrigin FromProto(const v1::GeodeticPoint& point);
 v1::GeodeticPoint ToProto(const GeodeticOrigin& origin);
+
+// 3D poses. An all-zero rotation reads as the identity; otherwise it must be a unit quaternion (within 1e-3).
+// `field` names the pose in error messages.
+StatusOr<Eigen::Isometry3d> PoseFromProto(const std::string& field, const v1::Pose3D& pose);
+v1::Pose3D PoseToProto(const Eigen::Isometry3d& pose);
 
 v1::Pose2D ToProto(const Rigid2d& pose);
 Rigid2d FromProto(const v1::Pose2D& pose);

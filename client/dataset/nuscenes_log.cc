@@ -14,32 +14,6 @@ namespace {
 
 constexpr int kMaxListedInvalidRecords = 5;
 
-v1::Pose3D PoseToProto(const Eigen::Isometry3d& T) {
-  v1::Pose3D p;
-  p.mutable_translation_m()->set_x(T.translation().x());
-  p.mutable_translation_m()->set_y(T.translation().y());
-  p.mutable_translation_m()->set_z(T.translation().z());
-  const Eigen::Quaterniond q(T.rotation());
-  p.mutable_rotation()->set_w(q.w());
-  p.mutable_rotation()->set_x(q.x());
-  p.mutable_rotation()->set_y(q.y());
-  p.mutable_rotation()->set_z(q.z());
-  return p;
-}
-
-StatusOr<Eigen::Isometry3d> PoseFromProto(const std::string& field, const v1::Pose3D& p) {
-  const v1::Quaternion& r = p.rotation();
-  Eigen::Quaterniond q(r.w(), r.x(), r.y(), r.z());
-  if (q.coeffs().isZero()) q = Eigen::Quaterniond::Identity();  // an unset rotation is the identity
-  if (!std::isfinite(q.norm()) || std::abs(q.norm() - 1.0) > 1e-3) {
-    return InvalidArgument(field + ".rotation: not a unit quaternion");
-  }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = q.normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.translation_m().x(), p.translation_m().y(), p.translation_m().z());
-  return T;
-}
-
 v1::TruthPose TruthPoseToProto(const NuScenesEgoPose& pose) {
   v1::TruthPose p;
   p.set_stamp_ns(pose.stamp_ns);
