@@ -1,8 +1,11 @@
 // `fleetslam register` and `fleetslam replay`: vehicles and their recorded data into a server.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -43,6 +46,39 @@ class LogVehicleSource final : public MessageSource {
   std::string vehicle_id_;
   std::unique_ptr<LogReader> reader_;
 };
+
+// Acknowledgement latencies: exact percentiles, and a histogram with fixed log-spaced buckets (20 per
+// decade from 1 us) that summaries of several replays can be merged with (bench/run.sh does).
+constexpr double kHistogramFirstMs = 0.001;
+constexpr int kHistogramBucketsPerDecade = 20;
+
+nlohmann::json LatencySummary(std::vector<float> ms) {
+  nlohmann::json j = {{"count", ms.size()}};
+  if (ms.empty()) return j;
+  std::sort(ms.begin(), ms.end());
+  auto pct = [&](double q) {  // nearest rank
+    const std::size_t rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(ms.size())));
+    return static_cast<double>(ms[std::min(ms.size() - 1, rank == 0 ? 0 : rank - 1)]);
+  };
+  double sum = 0.0;
+  for (float v : ms) sum += v;
+  j["mean"] = sum / static_cast<double>(ms.size());
+  j["p50"] = pct(0.50);
+  j["p90"] = pct(0.90);
+  j["p99"] = pct(0.99);
+  j["max"] = static_cast<double>(ms.back());
+  std::map<int, uint64_t> buckets;
+  for (float v : ms) {
+    const double x = std::max(static_cast<double>(v), kHistogramFirstMs);
+    ++buckets[static_cast<int>(std::floor(std::log10(x / kHistogramFirstMs) * kHistogramBucketsPerDecade))];
+  }
+  nlohmann::json hist = nlohmann::json::array();  // [[upper edge ms, count], ...] for non-empty buckets
+  for (const auto& [b, n] : buckets) {
+    hist.push_back({kHistogramFirstMs * std::pow(10.0, static_cast<double>(b + 1) / kHistogramBucketsPerDecade), n});
+  }
+  j["histogram"] = std::move(hist);
+  return j;
+}
 
 int RegisterAll(FleetClient* client, const v1::LogHeader& header, bool quiet) {
   for (const auto& v : header.vehicles()) {
@@ -139,6 +175,7 @@ int Replay(const Global& g, const ReplayOptions& o) {
   int rc = 0;
   uint64_t sent = 0, rejected = 0, skipped = 0;
   nlohmann::json per_vehicle = nlohmann::json::object();
+  std::vector<float> all_latencies_ms;
   for (std::size_t i = 0; i < n; ++i) {
     const std::string& id = header.vehicles(static_cast<int>(i)).vehicle_id();
     if (!reports[i].ok()) {
@@ -151,7 +188,10 @@ int Replay(const Global& g, const ReplayOptions& o) {
     skipped += r.skipped_already_accepted;
     per_vehicle[id] = {{"sent", r.sent}, {"rejected", r.rejections.size()}, {"duplicates", r.duplicates},
                        {"skipped_already_accepted", r.skipped_already_accepted},
-                       {"last_processed_seq", r.last_processed_seq}, {"reconnects", r.reconnects}};
+                       {"last_processed_seq", r.last_processed_seq}, {"reconnects", r.reconnects},
+                       {"ack_latency_ms", LatencySummary(r.ack_latency_ms)}};
+    per_vehicle[id]["ack_latency_ms"].erase("histogram");
+    all_latencies_ms.insert(all_latencies_ms.end(), r.ack_latency_ms.begin(), r.ack_latency_ms.end());
     for (std::size_t k = 0; k < r.rejections.size() && k < 5; ++k) {
       std::fprintf(stderr, "fleetslam: replay %s: rejected seq %llu: %s\n", id.c_str(),
                    static_cast<unsigned long long>(r.rejections[k].seq()), r.rejections[k].message().c_str());
@@ -162,13 +202,19 @@ int Replay(const Global& g, const ReplayOptions& o) {
     }
   }
   if (rc == 0 && rejected > 0) rc = 3;
+  const nlohmann::json latency = LatencySummary(all_latencies_ms);
   if (g.json) {
     PrintJson({{"log", o.log}, {"messages", total}, {"sent", sent}, {"rejected", rejected},
-               {"skipped_already_accepted", skipped}, {"wall_s", wall_s}, {"vehicles", per_vehicle}});
+               {"skipped_already_accepted", skipped}, {"wall_s", wall_s}, {"vehicles", per_vehicle},
+               {"ack_latency_ms", latency}});
   } else {
     std::printf("replayed %llu of %llu messages for %zu vehicles in %.2f s (%llu rejected, %llu already accepted)\n",
                 static_cast<unsigned long long>(sent), static_cast<unsigned long long>(total), n, wall_s,
                 static_cast<unsigned long long>(rejected), static_cast<unsigned long long>(skipped));
+    if (!all_latencies_ms.empty()) {
+      std::printf("acknowledgement latency: p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", latency["p50"].get<double>(),
+                  latency["p99"].get<double>(), latency["max"].get<double>());
+    }
   }
   return rc;
 }

@@ -13,7 +13,20 @@ namespace fleetslam::cli {
 
 int Sim(const Global& g, const SimOptions& o) {
   if (o.list) {
-    for (const auto& s : sim::ListScenarios()) std::printf("%-12s %s\n", s.name.c_str(), s.description.c_str());
+    if (g.json) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& s : sim::ListScenarios()) {
+        list.push_back({{"name", s.name}, {"description", s.description}, {"parameters", s.parameters}});
+      }
+      PrintJson(list);
+      return 0;
+    }
+    for (const auto& s : sim::ListScenarios()) {
+      std::printf("%-12s %s\n", s.name.c_str(), s.description.c_str());
+      if (!s.parameters.empty()) std::printf("%-12s   parameters: %s\n", "", s.parameters.c_str());
+    }
+    std::printf("\nEvery scenario also takes only=VEHICLE (id or 1-based index): log only that vehicle, the others\n"
+                "still drive as road users. Parameters follow the name: --scenario urban-loop:vehicles=4,only=2\n");
     return 0;
   }
   if (o.out.empty()) return Fail("sim", InvalidArgument("-o/--out LOG is required")) + 1;
@@ -24,7 +37,7 @@ int Sim(const Global& g, const SimOptions& o) {
 
   v1::LogHeader header;
   header.set_created_by("fleetslam sim");
-  header.set_description("scenario " + scenario->name + ", seed " + std::to_string(o.seed) + ": " + scenario->description);
+  header.set_description("scenario " + o.scenario + ", seed " + std::to_string(o.seed) + ": " + scenario->description);
   for (const auto& v : scenario->vehicles) *header.add_vehicles() = ToProto(v.vehicle);
   *header.mutable_geodetic_origin() = ToProto(scenario->origin);
   auto writer = LogWriter::Create(o.out, header);
@@ -38,16 +51,19 @@ int Sim(const Global& g, const SimOptions& o) {
   if (const auto s = (*writer)->Close(); !s.ok()) return Fail("sim", s);
 
   if (!o.truth.empty()) {
-    sim::Truth truth;
-    truth.scenario = scenario->name;
-    truth.seed = o.seed;
-    truth.poses = output.truth;
-    truth.world = scenario->world;
-    if (const auto s = sim::WriteTruth(o.truth, truth); !s.ok()) return Fail("sim", s);
+    if (const auto s = sim::WriteTruth(o.truth, sim::MakeTruth(*scenario, output, o.seed)); !s.ok()) return Fail("sim", s);
   }
   if (g.json) {
-    PrintJson({{"log", o.out}, {"scenario", scenario->name}, {"seed", o.seed}, {"messages", output.records.size()},
-               {"vehicles", scenario->vehicles.size()}, {"duration_s", scenario->duration_s}});
+    nlohmann::json ids = nlohmann::json::array(), distance = nlohmann::json::object();
+    for (const auto& v : scenario->vehicles) ids.push_back(v.vehicle.vehicle_id);
+    for (const auto& [id, poses] : output.truth) {  // true distance driven, metres
+      double d = 0.0;
+      for (std::size_t i = 1; i < poses.size(); ++i) d += (poses[i].T_world_vehicle.translation() - poses[i - 1].T_world_vehicle.translation()).norm();
+      distance[id] = d;
+    }
+    PrintJson({{"log", o.out}, {"scenario", scenario->name}, {"spec", o.scenario}, {"seed", o.seed},
+               {"messages", output.records.size()}, {"vehicles", scenario->vehicles.size()}, {"vehicle_ids", ids},
+               {"duration_s", scenario->duration_s}, {"distance_m", distance}, {"truth", o.truth}});
   } else {
     std::printf("wrote %zu messages of %zu vehicles (%s, %.0f s, seed %llu) to %s\n", output.records.size(),
                 scenario->vehicles.size(), scenario->name.c_str(), scenario->duration_s,

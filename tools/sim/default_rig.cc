@@ -38,4 +38,20 @@ VehicleDescription DefaultCarRig(const std::string& vehicle_id) {
   return v;
 }
 
+VehicleDescription SeedTruckRig(const std::string& vehicle_id) {
+  VehicleDescription v;
+  v.vehicle_id = vehicle_id;
+  // Origin between the rear axles (seed 003 section 3.2); a tractor unit with the cab front 5.6 m ahead.
+  v.rig.gnss_antenna_vehicle_m = Eigen::Vector3d(3.5, 0.0, 3.2);
+  const auto srr = RadarModel::kDelphiSrr;
+  const double fov = 150.0 * 3.14159265358979323846 / 180.0;
+  v.rig.radars = {
+      Mount("front_left", srr, 5.4, 1.2, 1.571, fov, 0.5, 80.0, 0.05, 0.2, 0.01, 0.15),
+      Mount("front_right", srr, 5.4, -1.2, -1.571, fov, 0.5, 80.0, 0.05, 0.2, 0.01, 0.15),
+      Mount("rear_left", srr, -1.3, 1.2, 2.443, fov, 0.5, 80.0, 0.05, 0.2, 0.01, 0.15),
+      Mount("rear_right", srr, -1.3, -1.2, -2.443, fov, 0.5, 80.0, 0.05, 0.2, 0.01, 0.15),
+  };
+  return v;
+}
+
 }  // namespace fleetslam::sim

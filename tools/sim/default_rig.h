@@ -1,6 +1,8 @@
-// The simulator's default car rig: one long-range front radar (ARS 408 like) and four short-range corner
-// radars (Delphi SRR like), as in seed 003. config/vehicles/demo-car.yaml describes the same rig (a test
-// keeps them equal).
+// The simulator's rigs. The default car: one long-range front radar (ARS 408 like) and four short-range
+// corner radars (Delphi SRR like); config/vehicles/demo-car.yaml describes the same rig (a test keeps them
+// equal). The seed truck: seed 003's Scania test truck (section 3.1.1, Fig. 3.2), four Delphi SRRs covering
+// both sides and the rear (up to 64 detections within 80 m over 150 degrees); the two front ones face the
+// sides, so nothing straight ahead is seen.
 #pragma once
 
 #include <string>
@@ -10,5 +12,6 @@
 namespace fleetslam::sim {
 
 VehicleDescription DefaultCarRig(const std::string& vehicle_id);
+VehicleDescription SeedTruckRig(const std::string& vehicle_id);
 
 }  // namespace fleetslam::sim

@@ -1,6 +1,10 @@
 #include "tools/sim/path.h"
 
+#include <algorithm>
+#include <cassert>
 #include <cmath>
+
+#include "core/common/math.h"
 
 namespace fleetslam::sim {
 namespace {
@@ -22,7 +26,7 @@ Rigid2d Path::End() const {
 }
 
 Path& Path::Straight(double length_m) {
-  pieces_.push_back({End(), length_m, 0.0});
+  pieces_.push_back({End(), length_m_, length_m, 0.0});
   length_m_ += length_m;
   return *this;
 }
@@ -30,20 +34,61 @@ Path& Path::Straight(double length_m) {
 Path& Path::Arc(double radius_m, double angle_rad) {
   const double k = (angle_rad >= 0 ? 1.0 : -1.0) / radius_m;
   const double length = radius_m * std::abs(angle_rad);
-  pieces_.push_back({End(), length, k});
+  pieces_.push_back({End(), length_m_, length, k});
   length_m_ += length;
   return *this;
 }
 
+Path& Path::SetOpen(bool open) {
+  open_ = open;
+  return *this;
+}
+
 PathPoint Path::At(double s_m) const {
-  double s = std::fmod(s_m, length_m_);
-  if (s < 0) s += length_m_;
-  for (const Piece& p : pieces_) {
-    if (s <= p.length_m) return {Advance(p.start, s, p.curvature_1pm), p.curvature_1pm};
-    s -= p.length_m;
+  if (pieces_.empty()) return {start_, 0.0};
+  double s = s_m;
+  if (open_) {
+    s = std::clamp(s, 0.0, length_m_);
+  } else {
+    s = std::fmod(s, length_m_);
+    if (s < 0) s += length_m_;
   }
-  const Piece& last = pieces_.back();
-  return {Advance(last.start, last.length_m, last.curvature_1pm), last.curvature_1pm};
+  // The last piece starting at or before s.
+  auto it = std::upper_bound(pieces_.begin(), pieces_.end(), s, [](double v, const Piece& p) { return v < p.start_s_m; });
+  const Piece& p = it == pieces_.begin() ? pieces_.front() : *std::prev(it);
+  const double along = std::clamp(s - p.start_s_m, 0.0, p.length_m);
+  return {Advance(p.start, along, p.curvature_1pm), p.curvature_1pm};
+}
+
+Path Path::Offset(double left_m) const {
+  Path out(start_ * Rigid2d({0.0, left_m}, 0.0));
+  out.open_ = open_;
+  for (const Piece& p : pieces_) {
+    if (std::abs(p.curvature_1pm) < 1e-12) {
+      out.Straight(p.length_m);
+      continue;
+    }
+    const double radius = 1.0 / std::abs(p.curvature_1pm);
+    const double angle = p.curvature_1pm * p.length_m;
+    const double new_radius = p.curvature_1pm > 0 ? radius - left_m : radius + left_m;
+    assert(new_radius > 0.0 && "Path::Offset: the offset is larger than an arc's radius");
+    out.Arc(new_radius, angle);
+  }
+  return out;
+}
+
+Path Path::Reversed() const {
+  Path out(End() * Rigid2d({0.0, 0.0}, kPi));
+  out.open_ = open_;
+  for (auto it = pieces_.rbegin(); it != pieces_.rend(); ++it) {
+    if (std::abs(it->curvature_1pm) < 1e-12) {
+      out.Straight(it->length_m);
+    } else {
+      // Driven backwards, a left turn is a right turn of the same radius.
+      out.Arc(1.0 / std::abs(it->curvature_1pm), -it->curvature_1pm * it->length_m);
+    }
+  }
+  return out;
 }
 
 }  // namespace fleetslam::sim

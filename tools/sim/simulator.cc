@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "core/common/math.h"
 #include "core/common/time.h"
 #include "core/geo/local_enu.h"
+#include "tools/sim/radar_model.h"
+#include "tools/sim/random.h"
 
 namespace fleetslam::sim {
 namespace {
@@ -20,37 +21,44 @@ struct OdometryErrors {
   double yaw_rate_gain = 1.0;
 };
 
-struct Hit {
-  double range_m = 0.0;
-  double rcs_dbsm = 0.0;
-  double incidence_cos = 1.0;
-  Eigen::Vector2d target_velocity_world = Eigen::Vector2d::Zero();
-  bool moving = false;
-};
+Mover AsMover(const SimVehicle& v) {
+  Mover m;
+  m.kind = "vehicle:" + v.vehicle.vehicle_id;
+  m.path = v.path;
+  m.start_s_m = v.start_s_m;
+  m.speed_mps = v.speed_mps;
+  m.profile = v.profile;
+  m.length_m = v.length_m;
+  m.width_m = v.width_m;
+  m.rcs_dbsm = v.rcs_dbsm;
+  m.center_offset_m = v.center_offset_m;
+  return m;
+}
 
-// Ray against an oriented box (the four sides of a mover at time t).
-std::optional<Hit> CastMover(const Mover& m, double t_s, const Eigen::Vector2d& o, const Eigen::Vector2d& d,
-                             double max_range_m) {
-  const PathPoint p = m.At(t_s);
-  World box;
-  const Rigid2d& T = p.T_world_vehicle;
-  const double hl = 0.5 * m.length_m, hw = 0.5 * m.width_m;
-  const Eigen::Vector2d c[4] = {T * Eigen::Vector2d(hl, hw), T * Eigen::Vector2d(-hl, hw), T * Eigen::Vector2d(-hl, -hw),
-                                T * Eigen::Vector2d(hl, -hw)};
-  for (int i = 0; i < 4; ++i) box.walls.push_back({c[i], c[(i + 1) % 4], m.rcs_dbsm});
-  const auto h = box.Cast(o, d, max_range_m);
-  if (!h) return std::nullopt;
-  const Eigen::Vector2d heading(std::cos(T.yaw_rad()), std::sin(T.yaw_rad()));
-  return Hit{h->range_m, h->rcs_dbsm, h->incidence_cos, m.speed_mps * heading, m.speed_mps > 0.05};
+MovingBox BoxAt(const Mover& m, double t_s) {
+  const Rigid2d T = m.At(t_s).T_world_vehicle;
+  const double c = m.center_offset_m, hl = 0.5 * m.length_m, hw = 0.5 * m.width_m;
+  MovingBox box;
+  box.corners_m[0] = T * Eigen::Vector2d(c + hl, hw);
+  box.corners_m[1] = T * Eigen::Vector2d(c - hl, hw);
+  box.corners_m[2] = T * Eigen::Vector2d(c - hl, -hw);
+  box.corners_m[3] = T * Eigen::Vector2d(c + hl, -hw);
+  box.velocity_mps = m.SpeedAt(t_s) * Eigen::Vector2d(std::cos(T.yaw_rad()), std::sin(T.yaw_rad()));
+  box.rcs_dbsm = m.rcs_dbsm;
+  return box;
 }
 
 class VehicleSimulator {
  public:
-  VehicleSimulator(const Scenario& scenario, const SimVehicle& v, uint64_t seed)
-      : scenario_(scenario), v_(v), rng_(seed), frame_(*LocalEnuConverter::Create(scenario.origin)) {
-    errors_.wheel_scale = 1.0 + 0.005 * Noise(1.0);
-    errors_.yaw_rate_bias_radps = 0.002 * Noise(1.0);
-    errors_.yaw_rate_gain = 1.0 + 0.01 * Noise(1.0);
+  VehicleSimulator(const Scenario& scenario, const SimVehicle& v, std::vector<Mover> movers, uint64_t seed)
+      : scenario_(scenario), v_(v), movers_(std::move(movers)), random_(seed),
+        frame_(*LocalEnuConverter::Create(scenario.origin)) {
+    errors_.wheel_scale = 1.0 + 0.005 * random_.Normal(1.0);
+    errors_.yaw_rate_bias_radps = 0.002 * random_.Normal(1.0);
+    errors_.yaw_rate_gain = 1.0 + 0.01 * random_.Normal(1.0);
+    for (const auto& m : v.vehicle.rig.radars) {
+      reach_m_ = std::max(reach_m_, m.max_range_m + m.T_vehicle_sensor_2d().translation().norm());
+    }
   }
 
   void Run(std::vector<std::pair<int64_t, SensorMessage>>* out, std::vector<StampedPose2d>* truth) {
@@ -62,7 +70,7 @@ class VehicleSimulator {
       int radar;  // -1 wheel, -2 imu, -3 gnss, -4 truth
     };
     std::vector<Stream> streams = {{20'000'000, 0, -1}, {10'000'000, 3'000'000, -2}, {10'000'000, 0, -4}};
-    if (scenario_.gnss) streams.push_back({1'000'000'000, 500'000'000, -3});
+    if (scenario_.gnss && v_.gnss) streams.push_back({1'000'000'000, 500'000'000, -3});
     for (std::size_t i = 0; i < v_.vehicle.rig.radars.size(); ++i) {
       const auto& m = v_.vehicle.rig.radars[i];
       streams.push_back({SecondsToNanos(m.cycle_time_s), SecondsToNanos(0.011 * static_cast<double>(i)), static_cast<int>(i)});
@@ -76,7 +84,7 @@ class VehicleSimulator {
       SensorMessage m;
       m.stamp_ns = kStartNs + t;
       switch (it->radar) {
-        case -1: m.payload = WheelSpeed{v_.speed_mps * errors_.wheel_scale + Noise(0.02)}; break;
+        case -1: m.payload = MakeWheelSpeed(t); break;
         case -2: m.payload = MakeImu(t); break;
         case -3:
           if (InDropout(NanosToSeconds(t))) continue;
@@ -90,9 +98,8 @@ class VehicleSimulator {
   }
 
  private:
-  double Noise(double sigma) { return std::normal_distribution<double>(0.0, sigma)(rng_); }
-  double Uniform() { return std::uniform_real_distribution<double>(0.0, 1.0)(rng_); }
-  PathPoint PoseAt(int64_t t_ns) const { return v_.path.At(v_.start_s_m + v_.speed_mps * NanosToSeconds(t_ns)); }
+  PathPoint PoseAt(int64_t t_ns) const { return v_.At(NanosToSeconds(t_ns)); }
+  double SpeedAt(int64_t t_ns) const { return v_.SpeedAt(NanosToSeconds(t_ns)); }
   bool InDropout(double t_s) const {
     for (const auto& [a, b] : scenario_.gnss_dropouts_s) {
       if (t_s >= a && t_s < b) return true;
@@ -100,127 +107,75 @@ class VehicleSimulator {
     return false;
   }
 
+  WheelSpeed MakeWheelSpeed(int64_t t) {
+    const double v = SpeedAt(t);
+    // A standing wheel reads zero; a turning one has scale error and noise.
+    return WheelSpeed{v < 0.01 ? 0.0 : std::max(0.0, v * errors_.wheel_scale + random_.Normal(0.02))};
+  }
+
   Imu MakeImu(int64_t t) {
     const PathPoint p = PoseAt(t);
-    const double yaw_rate = v_.speed_mps * p.curvature_1pm;
+    const double v = SpeedAt(t);
+    const double yaw_rate = v * p.curvature_1pm;
     Imu imu;
-    imu.angular_velocity_radps.z() = yaw_rate * errors_.yaw_rate_gain + errors_.yaw_rate_bias_radps + Noise(0.003);
-    imu.linear_acceleration_mps2 = Eigen::Vector3d(Noise(0.05), v_.speed_mps * yaw_rate + Noise(0.05), 9.81 + Noise(0.05));
+    imu.angular_velocity_radps.z() = yaw_rate * errors_.yaw_rate_gain + errors_.yaw_rate_bias_radps + random_.Normal(0.003);
+    imu.linear_acceleration_mps2 = Eigen::Vector3d(v_.AccelerationAt(NanosToSeconds(t)) + random_.Normal(0.05),
+                                                   v * yaw_rate + random_.Normal(0.05), 9.81 + random_.Normal(0.05));
     return imu;
   }
 
   GnssFix MakeGnss(int64_t t) {
     const Rigid2d T = PoseAt(t).T_world_vehicle;
     const Eigen::Vector2d antenna = T * v_.vehicle.rig.gnss_antenna_vehicle_m.head<2>();
-    const GeodeticPoint g = frame_.FromEnu(Eigen::Vector3d(antenna.x() + Noise(1.5), antenna.y() + Noise(1.5), Noise(3.0)));
+    const GeodeticPoint g = frame_.FromEnu(
+        Eigen::Vector3d(antenna.x() + random_.Normal(1.5), antenna.y() + random_.Normal(1.5), random_.Normal(3.0)));
     return GnssFix{g.latitude_deg, g.longitude_deg, g.altitude_m, 1.5, 3.0, GnssFixType::kSingle};
   }
 
-  std::optional<Hit> Cast(double t_s, const Eigen::Vector2d& o, const Eigen::Vector2d& d, double max_range_m) const {
-    std::optional<Hit> best;
-    if (const auto h = scenario_.world.Cast(o, d, max_range_m)) best = Hit{h->range_m, h->rcs_dbsm, h->incidence_cos, Eigen::Vector2d::Zero(), false};
-    for (const Mover& m : scenario_.movers) {
-      const auto h = CastMover(m, t_s, o, d, best ? best->range_m : max_range_m);
-      if (h && (!best || h->range_m < best->range_m)) best = h;
+  // The static objects within reach of the rig, re-cut when the vehicle has moved on.
+  const World& NearWorld(const Eigen::Vector2d& position) {
+    constexpr double kRecutM = 20.0;
+    if (!near_valid_ || (position - near_center_).norm() > kRecutM) {
+      near_world_ = scenario_.world.Near(position, reach_m_ + kRecutM);
+      near_center_ = position;
+      near_valid_ = true;
     }
-    return best;
+    return near_world_;
   }
 
   RadarScan MakeScan(int64_t t, const RadarMount& mount) {
     const double t_s = NanosToSeconds(t);
     const PathPoint p = PoseAt(t);
+    const double v = SpeedAt(t);
     const Rigid2d T_world_sensor = p.T_world_vehicle * mount.T_vehicle_sensor_2d();
-    // Sensor velocity from the rigid-body relation v_P = v_O + w x r_P (seed 003 eq. 4.14).
-    const double w = v_.speed_mps * p.curvature_1pm;
+    // Sensor velocity from the rigid-body relation v_P = v_O + w x r_P (seed 003 eqs. 3.13-3.15).
+    const double w = v * p.curvature_1pm;
     const Eigen::Vector2d r = mount.T_vehicle_sensor_2d().translation();
-    const Eigen::Vector2d v_vehicle(v_.speed_mps - w * r.y(), w * r.x());
+    const Eigen::Vector2d v_vehicle(v - w * r.y(), w * r.x());
     const Eigen::Vector2d v_sensor_world = p.T_world_vehicle.rotation() * v_vehicle;
-    const bool is_ars = mount.model == RadarModel::kContinentalArs408;
-    const std::size_t max_detections = is_ars ? 250 : 64;
-    const double beam_step_rad = is_ars ? 0.25 * kPi / 180.0 : 1.0 * kPi / 180.0;
 
-    RadarScan scan;
-    scan.sensor_id = mount.sensor_id;
-    const double half = 0.5 * mount.azimuth_fov_rad;
-    auto room = [&] { return scan.detections.size() < max_detections; };
-    for (double az = -half; az <= half && room(); az += beam_step_rad) {
-      const Eigen::Vector2d dir_world = T_world_sensor.rotation() * Eigen::Vector2d(std::cos(az), std::sin(az));
-      const auto hit = Cast(t_s, T_world_sensor.translation(), dir_world, mount.max_range_m);
-      if (!hit || hit->range_m < mount.min_range_m) continue;
-      // Detection probability falls with range and with grazing incidence (flat walls return sparsely).
-      const double pd = (hit->moving ? 0.6 : 0.35) * (1.0 - hit->range_m / mount.max_range_m) * std::pow(hit->incidence_cos, 0.5);
-      if (Uniform() > pd) continue;
-      // Range rate of a target moving with v_t seen from a sensor moving with v_s: -(v_s - v_t) . u (seed 003 eq. 4.15).
-      const double range_rate = -(v_sensor_world - hit->target_velocity_world).dot(dir_world);
-      scan.detections.push_back(MakeDetection(mount, hit->range_m, az, hit->rcs_dbsm, range_rate, Kind::kReal, hit->moving));
-      // Double bounce (target -> own vehicle -> target): a ghost at twice the range and range rate.
-      if (hit->rcs_dbsm >= 10.0 && 2.0 * hit->range_m < mount.max_range_m && Uniform() < 0.03 && room()) {
-        scan.detections.push_back(MakeDetection(mount, 2.0 * hit->range_m, az, hit->rcs_dbsm - 10.0, 2.0 * range_rate,
-                                                Kind::kGhost, hit->moving));
-      }
+    const World& near = NearWorld(p.T_world_vehicle.translation());
+    const World in_range = near.Near(T_world_sensor.translation(), mount.max_range_m);
+    RadarView view;
+    view.world = &in_range;
+    for (const Mover& m : movers_) {
+      MovingBox box = BoxAt(m, t_s);
+      const double reach = mount.max_range_m + m.length_m + std::abs(m.center_offset_m);
+      if ((box.corners_m[0] - T_world_sensor.translation()).norm() <= reach) view.movers.push_back(box);
     }
-    // Clutter: a few false detections anywhere in the field of view, with unrelated range rates.
-    const int clutter = static_cast<int>(std::floor(Uniform() * 3.0));
-    for (int i = 0; i < clutter && room(); ++i) {
-      const double range = mount.min_range_m + Uniform() * (mount.max_range_m - mount.min_range_m);
-      scan.detections.push_back(MakeDetection(mount, range, (2.0 * Uniform() - 1.0) * half, -5.0 + Noise(5.0), Noise(8.0),
-                                              Kind::kClutter, false));
-    }
-    // Interference from another radar: now and then a burst of detections with implausible range rates.
-    if (Uniform() < 0.01) {
-      const int burst = 5 + static_cast<int>(Uniform() * 10.0);
-      for (int i = 0; i < burst && room(); ++i) {
-        const double range = mount.min_range_m + Uniform() * (mount.max_range_m - mount.min_range_m);
-        scan.detections.push_back(MakeDetection(mount, range, (2.0 * Uniform() - 1.0) * half, 0.0,
-                                                (Uniform() < 0.5 ? -1.0 : 1.0) * (40.0 + 40.0 * Uniform()),
-                                                Kind::kInterference, false));
-      }
-    }
-    return scan;
-  }
-
-  enum class Kind { kReal, kGhost, kClutter, kInterference };
-
-  RadarDetection MakeDetection(const RadarMount& mount, double range_m, double az, double rcs, double range_rate,
-                               Kind kind, bool moving) {
-    RadarDetection d;
-    d.range_m = std::clamp(range_m + Noise(mount.range_rms_m), mount.min_range_m, mount.max_range_m);
-    d.azimuth_rad = std::clamp(az + Noise(mount.azimuth_rms_rad), -0.5 * mount.azimuth_fov_rad, 0.5 * mount.azimuth_fov_rad);
-    d.range_rate_mps = std::clamp(range_rate + Noise(mount.range_rate_rms_mps), -199.0, 199.0);
-    d.rcs_dbsm = std::clamp(rcs + Noise(2.0), -99.0, 99.0);
-    if (mount.model == RadarModel::kContinentalArs408) {
-      // ClusterAmbigState: 1 ambiguous, 3 unambiguous, 4 stationary candidate; ClusterInvalidState: 0 valid,
-      // 1 low RCS, 4 valid with low RCS, 6 high mirror probability, 14 high multi-target probability.
-      Ars408Cluster a;
-      switch (kind) {
-        case Kind::kReal:
-          a.ambig_state = moving ? 3u : (Uniform() < 0.9 ? 4u : 3u);
-          a.invalid_state = Uniform() < 0.93 ? 0u : (Uniform() < 0.5 ? 4u : 14u);
-          break;
-        case Kind::kGhost:
-          a.ambig_state = 3u;
-          a.invalid_state = Uniform() < 0.5 ? 6u : 0u;
-          break;
-        case Kind::kClutter:
-        case Kind::kInterference:
-          a.ambig_state = Uniform() < 0.7 ? 1u : 3u;
-          a.invalid_state = Uniform() < 0.7 ? 1u : 0u;
-          break;
-      }
-      a.dyn_prop = moving ? 0u : 1u;
-      a.is_quality_valid = 1;
-      a.x_rms_m = mount.range_rms_m;
-      a.y_rms_m = mount.range_rms_m;
-      d.ars408 = a;
-    }
-    return d;
+    return SimulateRadarScan(mount, T_world_sensor, v_sensor_world, view, &random_);
   }
 
   const Scenario& scenario_;
   const SimVehicle& v_;
-  std::mt19937_64 rng_;
+  const std::vector<Mover> movers_;  // the scenario's road users and the other simulated vehicles
+  Random random_;
   LocalEnuConverter frame_;  // scenario origins are valid by construction
   OdometryErrors errors_;
+  double reach_m_ = 0.0;
+  World near_world_;
+  Eigen::Vector2d near_center_ = Eigen::Vector2d::Zero();
+  bool near_valid_ = false;
 };
 
 }  // namespace
@@ -243,8 +198,13 @@ SimOutput Simulate(const Scenario& scenario, uint64_t seed) {
   std::vector<std::pair<int64_t, SimRecord>> all;
   for (std::size_t i = 0; i < scenario.vehicles.size(); ++i) {
     const SimVehicle& v = scenario.vehicles[i];
+    // Each vehicle's radars see the scenario's road users and the other vehicles.
+    std::vector<Mover> movers = scenario.movers;
+    for (std::size_t j = 0; j < scenario.vehicles.size(); ++j) {
+      if (j != i) movers.push_back(AsMover(scenario.vehicles[j]));
+    }
     std::vector<std::pair<int64_t, SensorMessage>> messages;
-    VehicleSimulator sim(scenario, v, seed * 7919 + i);
+    VehicleSimulator sim(scenario, v, std::move(movers), seed * 7919 + i);
     sim.Run(&messages, &out.truth[v.vehicle.vehicle_id]);
     uint64_t seq = 0;
     for (auto& [t, m] : messages) {
@@ -255,11 +215,16 @@ SimOutput Simulate(const Scenario& scenario, uint64_t seed) {
   std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   out.records.reserve(all.size());
   for (auto& [t, r] : all) out.records.push_back(std::move(r));
+  const int n_steps = static_cast<int>(std::floor(scenario.duration_s * 10.0 + 1e-9));
   for (const Mover& m : scenario.movers) {
-    auto& track = out.mover_tracks.emplace_back();
-    for (double t = 0.0; t <= scenario.duration_s; t += 0.1) {
-      track.push_back({kStartNs + SecondsToNanos(t), m.At(t).T_world_vehicle});
+    MoverTrack track{m.kind, m.length_m, m.width_m, {}, {}, m.center_offset_m};
+    for (int k = 0; k <= n_steps; ++k) {
+      const double t = 0.1 * k;
+      track.poses.push_back({kStartNs + int64_t{100'000'000} * k, m.At(t).T_world_vehicle});
+      track.speeds_mps.push_back(m.SpeedAt(t));
     }
+    out.mover_tracks.push_back(track.poses);
+    out.movers.push_back(std::move(track));
   }
   return out;
 }

@@ -1,0 +1,220 @@
+// Every scenario builds, simulates valid messages for its rigs and has a complete truth; the scenario-specific
+// promises (convoy gaps, no GNSS when crossing, realistic dimensions) hold; same seed, same log bytes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "client/log_file.h"
+#include "core/common/math.h"
+#include "core/sensor/message_validation.h"
+#include "server/translate.h"
+#include "tools/sim/radar_model.h"
+#include "tools/sim/simulator.h"
+#include "tools/sim/truth.h"
+
+namespace fleetslam::sim {
+namespace {
+
+Scenario Make(const std::string& spec, double duration_s) {
+  auto s = MakeScenario(spec);
+  EXPECT_TRUE(s.ok()) << s.status().ToString();
+  Scenario out = *s;
+  if (duration_s > 0.0) out.duration_s = duration_s;
+  return out;
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("fleetslam_sim_test_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+// The log `fleetslam sim` writes (same header and records).
+std::string WriteLog(const Scenario& s, const SimOutput& out, const std::string& path) {
+  v1::LogHeader header;
+  header.set_created_by("fleetslam sim");
+  for (const auto& v : s.vehicles) *header.add_vehicles() = ToProto(v.vehicle);
+  *header.mutable_geodetic_origin() = ToProto(s.origin);
+  auto writer = LogWriter::Create(path, header);
+  EXPECT_TRUE(writer.ok());
+  v1::LogRecord record;
+  for (const auto& r : out.records) {
+    record.set_vehicle_id(r.vehicle_id);
+    *record.mutable_message() = ToProto(r.message);
+    EXPECT_TRUE((*writer)->Append(record).ok());
+  }
+  EXPECT_TRUE((*writer)->Close().ok());
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << f.rdbuf();
+  std::remove(path.c_str());
+  return bytes.str();
+}
+
+class EveryScenarioTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryScenarioTest, BuildsRunsAndHasACompleteTruth) {
+  const Scenario s = Make(GetParam(), 3.0);
+  ASSERT_FALSE(s.vehicles.empty());
+  ASSERT_FALSE(s.roads.empty()) << "every scenario has roads, so its truth has boundaries";
+  const SimOutput out = Simulate(s, 1);
+  std::map<std::string, const SensorRig*> rigs;
+  for (const auto& v : s.vehicles) rigs[v.vehicle.vehicle_id] = &v.vehicle.rig;
+  int64_t last = 0;
+  std::map<std::string, std::size_t> scans;
+  for (const auto& r : out.records) {
+    const Status valid = ValidateSensorMessage(*rigs.at(r.vehicle_id), r.message, MessageLimits{});
+    ASSERT_TRUE(valid.ok()) << r.vehicle_id << ": " << valid.ToString();
+    EXPECT_GE(r.message.stamp_ns, last);
+    last = r.message.stamp_ns;
+    if (const auto* scan = std::get_if<RadarScan>(&r.message.payload)) {
+      ++scans[r.vehicle_id];
+      EXPECT_LE(scan->detections.size(), MaxDetectionsPerCycle(rigs.at(r.vehicle_id)->FindRadar(scan->sensor_id)->model));
+    }
+  }
+  for (const auto& v : s.vehicles) EXPECT_GT(scans[v.vehicle.vehicle_id], 40u) << v.vehicle.vehicle_id;
+
+  const Truth truth = MakeTruth(s, out, 1);
+  EXPECT_GE(truth.road_boundaries.size(), 2u);
+  EXPECT_EQ(truth.poses.size(), s.vehicles.size());
+  for (const auto& [id, poses] : truth.poses) EXPECT_EQ(poses.size(), 301u) << id;  // 100 Hz for 3 s
+  EXPECT_EQ(truth.relative_poses.size(), s.vehicles.size() * (s.vehicles.size() - 1) / 2);
+  EXPECT_EQ(truth.movers.size(), s.movers.size());
+  const std::string path = TempPath(s.name + ".json");
+  ASSERT_TRUE(WriteTruth(path, truth).ok());
+  const auto back = ReadTruth(path);
+  std::remove(path.c_str());
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->road_boundaries.size(), truth.road_boundaries.size());
+  EXPECT_EQ(back->world.walls.size(), s.world.walls.size());
+  EXPECT_EQ(back->movers.size(), truth.movers.size());
+  EXPECT_EQ(back->relative_poses.size(), truth.relative_poses.size());
+}
+
+std::vector<std::string> ScenarioNames() {
+  std::vector<std::string> names;
+  for (const auto& s : ListScenarios()) names.push_back(s.name);
+  return names;
+}
+INSTANTIATE_TEST_SUITE_P(AllScenarios, EveryScenarioTest, ::testing::ValuesIn(ScenarioNames()),
+                         [](const ::testing::TestParamInfo<std::string>& param_info) {
+                           std::string n = param_info.param;
+                           for (char& c : n) c = c == '-' ? '_' : c;
+                           return n;
+                         });
+
+TEST(ScenarioListTest, HasEveryScenarioOfTheIssue) {
+  const auto names = ScenarioNames();
+  for (const char* n : {"demo-loop", "parking-lot", "urban-loop", "highway", "rural-bends", "convoy", "crossing"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  }
+}
+
+TEST(ScenarioDeterminismTest, SameSeedSameLogBytesOtherSeedOtherBytes) {
+  const Scenario s = Make("urban-loop", 3.0);
+  const std::string a = WriteLog(s, Simulate(s, 5), TempPath("a.log"));
+  const std::string b = WriteLog(s, Simulate(s, 5), TempPath("b.log"));
+  const std::string c = WriteLog(s, Simulate(s, 6), TempPath("c.log"));
+  ASSERT_GT(a.size(), 100000u);
+  EXPECT_TRUE(a == b) << "same seed, different bytes";
+  EXPECT_FALSE(a == c);
+  EXPECT_EQ(a.size() > 0, true);
+}
+
+TEST(ScenarioParamsTest, VehiclesAndOnly) {
+  EXPECT_EQ(Make("urban-loop:vehicles=5", 0).vehicles.size(), 5u);
+  const Scenario only = Make("urban-loop:vehicles=4,only=3", 0);
+  ASSERT_EQ(only.vehicles.size(), 1u);
+  EXPECT_EQ(only.vehicles[0].vehicle.vehicle_id, "urban-car-3");
+  EXPECT_EQ(only.movers.size(), Make("urban-loop:vehicles=4", 0).movers.size() + 3);
+  EXPECT_EQ(Make("convoy:only=convoy-2", 0).vehicles[0].vehicle.vehicle_id, "convoy-2");
+  for (const char* bad : {"urban-loop:vehicles=0", "urban-loop:vehicles=x", "highway:vehicles=2", "urban-loop:only=9",
+                          "urban-loop:vehicles", "nowhere"}) {
+    EXPECT_FALSE(MakeScenario(bad).ok()) << bad;
+  }
+}
+
+double Gap(const SimOutput& out, const std::string& a, const std::string& b, std::size_t i) {
+  return (out.truth.at(a)[i].T_world_vehicle.translation() - out.truth.at(b)[i].T_world_vehicle.translation()).norm();
+}
+
+TEST(ConvoyTest, ThreeCarsFifteenToThirtyMetresApartAndTheyAllStop) {
+  const Scenario s = Make("convoy", 90.0);
+  ASSERT_EQ(s.vehicles.size(), 3u);
+  const SimOutput out = Simulate(s, 1);
+  for (std::size_t i = 0; i < out.truth.at("convoy-1").size(); i += 50) {
+    const double t = 0.01 * static_cast<double>(i);
+    const double g12 = Gap(out, "convoy-1", "convoy-2", i), g23 = Gap(out, "convoy-2", "convoy-3", i);
+    if (t < 59.0) {  // cruising
+      EXPECT_GT(g12, 15.0) << t;
+      EXPECT_LT(g12, 30.0) << t;
+      EXPECT_GT(g23, 15.0) << t;
+      EXPECT_LT(g23, 30.0) << t;
+    }
+    EXPECT_GT(std::min(g12, g23), 6.0) << "bumpers stay apart at t = " << t;
+  }
+  for (const auto& v : s.vehicles) EXPECT_NEAR(v.SpeedAt(70.0), 0.0, 1e-9) << v.vehicle.vehicle_id;
+  // The truth holds the relative poses of every pair.
+  const Truth truth = MakeTruth(s, out, 1);
+  ASSERT_EQ(truth.relative_poses.size(), 3u);
+  const auto& r = truth.relative_poses[0];
+  EXPECT_EQ(r.vehicle_a + "/" + r.vehicle_b, "convoy-1/convoy-2");
+  EXPECT_NEAR(r.T_a_b[300].T_world_vehicle.translation().norm(), Gap(out, "convoy-1", "convoy-2", 3000), 1e-9);
+  EXPECT_LT(r.T_a_b[300].T_world_vehicle.x_m(), -15.0);  // convoy-2 is behind convoy-1
+}
+
+TEST(CrossingTest, NoGnssAndTheCarsMeet) {
+  const Scenario s = Make("crossing", 0);
+  const SimOutput out = Simulate(s, 1);
+  ASSERT_EQ(out.truth.size(), 2u);
+  for (const auto& r : out.records) EXPECT_FALSE(std::holds_alternative<GnssFix>(r.message.payload));
+  const Truth truth = MakeTruth(s, out, 1);
+  for (const auto& [id, gnss] : truth.gnss) EXPECT_FALSE(gnss) << id;
+  double closest = 1e9;
+  for (std::size_t i = 0; i < out.truth.at("cross-east").size(); ++i) closest = std::min(closest, Gap(out, "cross-east", "cross-west", i));
+  EXPECT_GT(Gap(out, "cross-east", "cross-west", 0), 500.0);
+  EXPECT_LT(closest, 6.0);
+  EXPECT_GT(Gap(out, "cross-east", "cross-west", out.truth.at("cross-east").size() - 1), 500.0);
+}
+
+TEST(ScenarioRealismTest, DimensionsAndSpeeds) {
+  // Highway traffic at 25-33 m/s, rural bends of 50-300 m radius, parked trucks 2.5 x 10-12 m in the lot.
+  const Scenario highway = Make("highway", 0);
+  for (const auto& m : highway.movers) EXPECT_TRUE(m.speed_mps >= 25.0 && m.speed_mps <= 33.0) << m.kind;
+  for (const auto& v : highway.vehicles) EXPECT_TRUE(v.speed_mps >= 25.0 && v.speed_mps <= 33.0);
+  const Scenario rural = Make("rural-bends", 0);
+  double min_r = 1e9, max_r = 0.0;
+  for (double x = 0.0; x < rural.roads[0].centreline.length_m(); x += 1.0) {
+    const double k = std::abs(rural.roads[0].centreline.At(x).curvature_1pm);
+    if (k > 1e-9) {
+      min_r = std::min(min_r, 1.0 / k);
+      max_r = std::max(max_r, 1.0 / k);
+    }
+  }
+  EXPECT_NEAR(min_r, 50.0, 1e-6);
+  EXPECT_NEAR(max_r, 300.0, 1e-6);
+  EXPECT_TRUE(rural.world.walls.size() < 100u) << "sparse roadside evidence";
+  const Scenario lot = Make("parking-lot", 0);
+  int truck_sides = 0;  // two long sides per parked truck, bus or trailer
+  for (const auto& w : lot.world.walls) {
+    const double len = (w.b_m - w.a_m).norm();
+    if (w.kind == ObjectKind::kParkedVehicle && len >= 10.0 && len <= 12.0) ++truck_sides;
+  }
+  EXPECT_GT(truck_sides / 2, 60);
+  // The truck comes back to area 1 after area 2: it passes (60, -1.75) three times.
+  const SimVehicle& truck = lot.vehicles[0];
+  int passes = 0;
+  bool near = false;
+  for (double t = 0.0; t < lot.duration_s; t += 0.1) {
+    const bool now = (truck.At(t).T_world_vehicle.translation() - Eigen::Vector2d(60.0, -1.75)).norm() < 3.0;
+    if (now && !near) ++passes;
+    near = now;
+  }
+  EXPECT_GE(passes, 3);
+}
+
+}  // namespace
+}  // namespace fleetslam::sim
