@@ -91,6 +91,17 @@ TEST_F(ReplayE2eTest, EveryMessageWasSentAcceptedAndProcessed) {
   EXPECT_EQ(accepted, (*replay_summary_)["messages"].get<uint64_t>());
 }
 
+// Declared before the tests that finish the trajectories (FinishAll): gtest runs a suite in declaration
+// order when the binary runs whole, and a finished trajectory refuses further streams.
+TEST_F(ReplayE2eTest, ReplayingAgainResumesWithoutDuplicates) {
+  const auto again = CliJson({"replay", *log_, "--no-progress", "--json"});
+  EXPECT_EQ(again["sent"], 0);
+  EXPECT_EQ(again["skipped_already_accepted"], again["messages"]);
+  const auto health = RunCli({"--server", server_->address(), "health"});
+  EXPECT_EQ(health.exit_code, 0);
+  EXPECT_EQ(health.out, "SERVING\n");
+}
+
 TEST_F(ReplayE2eTest, PoseAndTrajectoryAreWhatTheSentOdometryGives) {
   for (const auto& [id, expected] : Expected()) {
     const auto pose = CliJson({"pose", id, "--json"});
@@ -160,15 +171,6 @@ TEST_F(ReplayE2eTest, PngAndExportProducts) {
                         "/trajectory_demo-car-2.tum"}) {
     EXPECT_TRUE(std::ifstream(out + f).good()) << f;
   }
-}
-
-TEST_F(ReplayE2eTest, ReplayingAgainResumesWithoutDuplicates) {
-  const auto again = CliJson({"replay", *log_, "--no-progress", "--json"});
-  EXPECT_EQ(again["sent"], 0);
-  EXPECT_EQ(again["skipped_already_accepted"], again["messages"]);
-  const auto health = RunCli({"--server", server_->address(), "health"});
-  EXPECT_EQ(health.exit_code, 0);
-  EXPECT_EQ(health.out, "SERVING\n");
 }
 
 TEST(ServerLifecycleE2eTest, SigtermDrainsAndExitsZero) {

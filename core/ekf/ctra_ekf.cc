@@ -117,9 +117,17 @@ CtraEkf::Step CtraEkf::Apply(const Step& previous, int64_t stamp_ns, const Measu
   } else if (const auto* r = std::get_if<EgoVelocityEstimate>(&m)) {
     l = ctra::RadarEgoVelocityModel(s.x, *r, o.radar_covariance_scale);
   }
+  s.last_wheel_speed_ns = previous.last_wheel_speed_ns;
+  if (std::holds_alternative<WheelMeasurement>(m)) s.last_wheel_speed_ns = stamp_ns;
   if (!l) return s;
   int& streak = s.consecutive_gated[static_cast<size_t>(m.index() - 1)];  // variant index 1..4 = sensor kind
-  const bool forced = o.max_consecutive_gated > 0 && streak >= o.max_consecutive_gated;
+  // A Doppler fit that locks onto a large mover (a bus passing a radar fills most of its detections) stays
+  // wrong for as long as the mover is in view: forcing it in would corrupt the filter. With wheel speed
+  // fused within the last second, the wheels keep the filter honest and a gated radar estimate stays out.
+  const bool radar_with_wheels =
+      std::holds_alternative<EgoVelocityEstimate>(m) && s.last_wheel_speed_ns &&
+      NanosToSeconds(stamp_ns - *s.last_wheel_speed_ns) < 1.0;
+  const bool forced = o.max_consecutive_gated > 0 && streak >= o.max_consecutive_gated && !radar_with_wheels;
   s.gated = !Update(*l, o, o.gate_innovations && !forced, forced, &s.x, &s.P, &s.IKH);
   s.forced = forced && !s.gated;
   streak = s.gated ? streak + 1 : 0;

@@ -211,6 +211,29 @@ TEST(CtraEkfTest, GatingDoesNotLockASensorOutForGood) {
   EXPECT_NEAR(ekf->EstimateAt(SecondsToNanos(0.02 * 199))->x(ctra::kVx), 12.0, 0.2);
 }
 
+TEST(CtraEkfTest, AGatedRadarEstimateIsNeverForcedWhileWheelSpeedIsFused) {
+  // Wheels read 10 m/s; the Doppler fit has locked onto a passing bus and reports 0 m/s with a confident
+  // covariance for 2 s (28 cycles, more than max_consecutive_gated): every one is gated, none forced in.
+  auto ekf = CtraEkf::Create(CtraEkfOptions{});
+  ASSERT_TRUE(ekf.ok());
+  int gated = 0;
+  for (int k = 0; k < 200; ++k) {
+    const int64_t t = SecondsToNanos(0.02 * k);
+    ASSERT_TRUE(ekf->AddWheelSpeed(t, WheelSpeed{10.0}).ok());
+    if (k >= 100 && k % 4 == 0) {
+      EgoVelocityEstimate e;
+      e.stamp_ns = t + 1;
+      e.covariance = Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal();
+      const auto r = ekf->AddRadarEgoVelocity(e);
+      ASSERT_TRUE(r.ok());
+      gated += *r == UpdateOutcome::kRejectedByGate;
+    }
+  }
+  EXPECT_EQ(gated, 25);
+  EXPECT_EQ(ekf->stats().forced_after_gating, 0);
+  EXPECT_NEAR(ekf->EstimateAt(SecondsToNanos(0.02 * 199))->x(ctra::kVx), 10.0, 0.1);
+}
+
 TEST(CtraEkfTest, RelativeMotionMatchesTruthWithConsistentCovariance) {
   // Wheel speed + IMU only (no absolute reference): the relative motion over 4 s drifts, and its covariance
   // must describe that drift. Monte Carlo over noise seeds: the mean NEES of a consistent 3-dof estimate is 3.

@@ -32,7 +32,8 @@ struct CtraEkfOptions {
   // After this many consecutive rejections of one sensor kind the next message of that kind is applied
   // ungated, with the covariance first inflated by d^2 / gate: the filter, not the sensor, is then most
   // likely wrong (e.g. a manoeuvre beyond the process noise), and gating would otherwise lock the sensor
-  // out for good. 0: never.
+  // out for good. 0: never. The radar ego-velocity is not forced while wheel speed is being fused (within the
+  // last second): a Doppler fit locked onto a large mover is consistently wrong while it is in view.
   int max_consecutive_gated = 20;
 
   // Timing. Messages are applied in time order. One older than the latest applied stamp by at most
