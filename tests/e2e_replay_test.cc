@@ -149,6 +149,24 @@ TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
   EXPECT_GT(occupied, 500u) << "the drive passes buildings and poles: the map must show them";
 }
 
+// The whole service on a short simulated drive: trajectory error against the simulator's truth. On seed 3
+// (6 s, ~60 m) the pipeline (EKF on wheel speed, IMU and Doppler; GNSS alignment) stays within centimetres;
+// the bound leaves margin for the odometry errors' draw, and fails on a broken pipeline (tens of metres).
+TEST_F(ReplayE2eTest, TrajectoryErrorThroughTheServerStaysBounded) {
+  FinishAll();
+  for (const char* id : {"demo-car", "demo-car-2"}) {
+    const std::string tum = *dir_ + "/served_" + id + ".tum";
+    ASSERT_EQ(RunCli({"--server", server_->address(), "trajectory", id, "--format", "tum", "-o", tum}).exit_code, 0);
+    const auto r = RunCli({"eval", "trajectory", "--reference", *dir_ + "/truth.json", "--estimate", tum,
+                           "--vehicle", id, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const auto e = nlohmann::json::parse(r.out);
+    EXPECT_LT(e["ate_rmse_m"].get<double>(), 0.5) << id;  // measured 0.02 and 0.06 m
+    EXPECT_LT(e["rpe_rot_deg"].get<double>(), 3.0) << id;
+    RecordProperty(std::string("ate_rmse_m_") + id, std::to_string(e["ate_rmse_m"].get<double>()));
+  }
+}
+
 TEST_F(ReplayE2eTest, PngAndExportProducts) {
   FinishAll();
   const std::string png_file = *dir_ + "/map.png";
@@ -201,7 +219,7 @@ TEST(OfflineRunE2eTest, RunThenEvaluateAgainstTheTruth) {
   ASSERT_EQ(traj.exit_code, 0) << traj.out;
   const auto t = nlohmann::json::parse(traj.out);
   for (const char* key : {"ate_rmse_m", "rpe_trans_m", "rpe_rot_deg", "drift_pct"}) EXPECT_TRUE(t.contains(key)) << key;
-  // Dead reckoning with the simulated odometry errors stays within metres over 80 m, but is not perfect.
+  // The EKF with the simulated odometry errors stays within metres over 80 m, but is not perfect.
   EXPECT_GT(t["ate_rmse_m"].get<double>(), 0.0);
   EXPECT_LT(t["ate_rmse_m"].get<double>(), 5.0);
 
