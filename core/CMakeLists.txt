@@ -3,6 +3,7 @@ fleetslam_library(fleetslam_core
   SOURCES
     common/status.cc
     common/identifier.cc
+    transform/rigid_alignment.cc
     sensor/sensor_data.cc
     sensor/rig.cc
     sensor/message_validation.cc
@@ -33,6 +34,7 @@ if(FLEETSLAM_BUILD_TESTS)
       common/status_test.cc
       common/identifier_test.cc
       transform/rigid2_test.cc
+      transform/rigid_alignment_test.cc
       sensor/rig_test.cc
       sensor/message_validation_test.cc
       mapping/probability_grid_test.cc

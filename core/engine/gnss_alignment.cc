@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/common/time.h"
+#include "core/transform/rigid_alignment.h"
 
 namespace fleetslam {
 
@@ -70,19 +71,16 @@ void GnssAlignment::TryFit() {
     for (const Pair& b : pairs_) baseline_m = std::max(baseline_m, (a.odom_m - b.odom_m).norm());
   }
   if (baseline_m < options_.min_baseline_m) return;
-  double w_sum = 0.0;
-  Eigen::Vector2d c_odom = Eigen::Vector2d::Zero(), c_world = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> odom, world;
+  std::vector<double> weights;
   for (const Pair& p : pairs_) {
-    w_sum += p.weight;
-    c_odom += p.weight * p.odom_m;
-    c_world += p.weight * p.world_m;
+    odom.push_back(p.odom_m);
+    world.push_back(p.world_m);
+    weights.push_back(p.weight);
   }
-  c_odom /= w_sum;
-  c_world /= w_sum;
-  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
-  for (const Pair& p : pairs_) H += p.weight * (p.odom_m - c_odom) * (p.world_m - c_world).transpose();
-  const double yaw = std::atan2(H(0, 1) - H(1, 0), H(0, 0) + H(1, 1));
-  const Rigid2d fit(c_world - Rigid2d({0.0, 0.0}, yaw).rotation() * c_odom, yaw);
+  const Rigid2d fit = FitRigid2d(odom, world, weights);
+  double w_sum = 0.0;
+  for (const Pair& p : pairs_) w_sum += p.weight;
   double sq = 0.0;
   for (const Pair& p : pairs_) sq += p.weight * (fit * p.odom_m - p.world_m).squaredNorm();
   const double rms = std::sqrt(sq / w_sum);

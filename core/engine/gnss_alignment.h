@@ -3,9 +3,9 @@
 //
 // The EKF integrates in an odometry frame that starts at the vehicle's first pose. Each GNSS fix pairs the
 // antenna's ENU position with the antenna's odometry-frame position at the fix time. Once min_fixes fixes span
-// min_baseline_m of travel, T_world_odom is the weighted least-squares rigid fit of the pairs (2D Procrustes:
-// with centroids c_o, c_w and H = sum_i w_i (o_i - c_o)(w_i - c_w)^T, yaw = atan2(H_xy - H_yx, H_xx + H_yy),
-// t = c_w - R(yaw) c_o, weights 1 / sigma_i^2), and is then frozen: the map is built at poses that do not jump.
+// min_baseline_m of travel, T_world_odom is the weighted least-squares rigid fit of the pairs
+// (core/transform/rigid_alignment.h, weights 1 / sigma_i^2), and is then frozen: the map is built at poses
+// that do not jump.
 // The heading error of the fit is about sigma / (baseline sqrt(n / 2)); the defaults (5 fixes over 80 m at
 // the few-metre accuracy of single-point GNSS) give about 1 degree.
 // Until then the caller holds its map insertions back; a vehicle that has sent no fix within

@@ -24,7 +24,9 @@ TEST(GnssAlignmentTest, WaitsForTheBaselineThenFitsTheRigidTransform) {
     const Eigen::Vector2d odom = OdomAt(s);
     const Eigen::Vector2d world = kTrueWorldOdom * odom + Eigen::Vector2d(noise(rng), noise(rng));
     alignment.AddFix(SecondsToNanos(s / 10.0), world, 1.5, odom);
-    if (s < 80.0) EXPECT_EQ(alignment.state(), AlignmentState::kWaiting) << "baseline " << s << " m is too short";
+    if (s < 80.0) {
+      EXPECT_EQ(alignment.state(), AlignmentState::kWaiting) << "baseline " << s << " m is too short";
+    }
     if (alignment.state() == AlignmentState::kAligned) break;
   }
   ASSERT_EQ(alignment.state(), AlignmentState::kAligned);

@@ -82,17 +82,17 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
         using T = std::decay_t<decltype(payload)>;
         if constexpr (std::is_same_v<T, RadarScan>) {
           ++counters_.scans;
-          std::vector<Ray> rays;
+          std::vector<Ray> cycle_rays;
           const bool same_radar =
               std::any_of(open_cycle_.begin(), open_cycle_.end(),
                           [&](const RadarScan& s) { return s.sensor_id == payload.sensor_id; });
           if (!open_cycle_.empty() &&
               (same_radar || NanosToSeconds(message.stamp_ns - open_cycle_stamps_ns_.front()) > options_.max_cycle_span_s)) {
-            rays = ProcessCycle();
+            cycle_rays = ProcessCycle();
           }
           open_cycle_.push_back(payload);
           open_cycle_stamps_ns_.push_back(message.stamp_ns);
-          return rays;
+          return cycle_rays;
         } else if constexpr (std::is_same_v<T, WheelSpeed>) {
           ++counters_.wheel_speeds;
           CountEkf(ekf_.AddWheelSpeed(message.stamp_ns, payload));

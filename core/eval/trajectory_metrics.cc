@@ -1,5 +1,7 @@
 #include "core/eval/trajectory_metrics.h"
 
+#include "core/transform/rigid_alignment.h"
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -34,20 +36,7 @@ std::optional<Rigid2d> InterpolatePose(const std::vector<StampedPose2d>& t, int6
 }
 
 Rigid2d AlignSe2(const std::vector<Eigen::Vector2d>& ref, const std::vector<Eigen::Vector2d>& est) {
-  Eigen::Vector2d mean_ref = Eigen::Vector2d::Zero(), mean_est = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < ref.size(); ++i) {
-    mean_ref += ref[i];
-    mean_est += est[i];
-  }
-  mean_ref /= static_cast<double>(ref.size());
-  mean_est /= static_cast<double>(est.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (std::size_t i = 0; i < ref.size(); ++i) cov += (ref[i] - mean_ref) * (est[i] - mean_est).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix2d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix2d s = Eigen::Matrix2d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) s(1, 1) = -1.0;
-  const Eigen::Matrix2d r = svd.matrixU() * s * svd.matrixV().transpose();
-  return Rigid2d(mean_ref - r * mean_est, std::atan2(r(1, 0), r(0, 0)));
+  return FitRigid2d(est, ref);
 }
 
 StatusOr<TrajectoryMetrics> EvaluateTrajectory(const std::vector<StampedPose2d>& reference,

@@ -1,9 +1,10 @@
 #include "core/optimization/trajectory_error.h"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include "core/transform/rigid_alignment.h"
 
 namespace fleetslam {
 namespace {
@@ -21,21 +22,6 @@ struct Sample3d {
   static Eigen::Vector3d Position(const Pose3d& T) { return T.translation_m; }
   static Rotation<3> R(const Pose3d& T) { return T.rotation.normalized().toRotationMatrix(); }
 };
-
-// The rigid transform (R, t) minimising sum ||R src_k + t - dst_k||^2: Umeyama 1991 eqs. 38-42 with c = 1.
-// (Written out rather than Eigen::umeyama, which trips a false GCC 12 -Wstringop-overread in Release.)
-template <int D>
-void AlignRigid(const Eigen::Matrix<double, D, Eigen::Dynamic>& src,
-                const Eigen::Matrix<double, D, Eigen::Dynamic>& dst, Rotation<D>* R, Eigen::Matrix<double, D, 1>* t) {
-  const Eigen::Matrix<double, D, 1> mu_src = src.rowwise().mean();
-  const Eigen::Matrix<double, D, 1> mu_dst = dst.rowwise().mean();
-  const Rotation<D> sigma = (dst.colwise() - mu_dst) * (src.colwise() - mu_src).transpose();  // eq. 38 (times n)
-  const Eigen::JacobiSVD<Rotation<D>> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix<double, D, 1> s = Eigen::Matrix<double, D, 1>::Ones();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) s[D - 1] = -1.0;  // eq. 39
-  *R = svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();                       // eq. 40
-  *t = mu_dst - *R * mu_src;                                                             // eq. 41
-}
 
 double RotationAngle(const Rotation<2>& R) { return std::abs(std::atan2(R(1, 0), R(0, 0))); }
 double RotationAngle(const Rotation<3>& R) { return std::acos(std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0)); }
@@ -59,9 +45,9 @@ StatusOr<AbsoluteTrajectoryError> Ate(const std::map<PoseGraphNodeId, Pose>& est
     src.col(k) = Traits::Position(*pairs[static_cast<std::size_t>(k)].first);
     dst.col(k) = Traits::Position(*pairs[static_cast<std::size_t>(k)].second);
   }
-  Rotation<D> R_align;
-  Eigen::Matrix<double, D, 1> t_align;
-  AlignRigid<D>(src, dst, &R_align, &t_align);
+  const RigidAlignment<D> alignment = AlignRigid<D>(src, dst);
+  const Rotation<D>& R_align = alignment.R;
+  const Eigen::Matrix<double, D, 1>& t_align = alignment.t;
   AbsoluteTrajectoryError ate;
   ate.matched_poses = pairs.size();
   double sum_sq = 0.0, sum = 0.0, sum_sq_rot = 0.0;
