@@ -44,6 +44,99 @@ TEST(PathTest, ReversedDrivesTheSameCurveBackwards) {
   }
 }
 
+// The largest curvature step between samples 1 cm apart, over the whole path.
+double MaxCurvatureStep(const Path& p) {
+  double worst = 0.0, last = p.At(0.0).curvature_1pm;
+  for (double s = 0.01; s <= p.length_m(); s += 0.01) {
+    const double k = p.At(s).curvature_1pm;
+    worst = std::max(worst, std::abs(k - last));
+    last = k;
+  }
+  return worst;
+}
+
+void ExpectCloses(const Path& p) {
+  const Rigid2d a = p.start(), b = p.End();
+  EXPECT_LT((a.translation() - b.translation()).norm(), 0.01);
+  EXPECT_LT(std::abs(NormalizeAngle(a.yaw_rad() - b.yaw_rad())), 0.001);
+}
+
+TEST(PathTest, TransitionsMakeCurvatureContinuousAndLoopsStillClose) {
+  Path loop(Rigid2d({0.0, 0.0}, 0.0));
+  for (int side = 0; side < 4; ++side) loop.Straight(side % 2 == 0 ? 120.0 : 60.0).Arc(15.0, kPi / 2);
+  ASSERT_GT(MaxCurvatureStep(loop), 0.06);  // 1/15 at once
+  const Path eased = loop.WithTransitions(10.0);
+  EXPECT_LT(MaxCurvatureStep(eased), 1e-4);
+  ExpectCloses(eased);
+  // Outside the bends nothing moves: the middles of the straights are where they were.
+  for (const Eigen::Vector2d& mid : {Eigen::Vector2d(60.0, 0.0), Eigen::Vector2d(135.0, 45.0)}) {
+    double best = 1e9;
+    for (double s = 0.0; s < eased.length_m(); s += 0.01) best = std::min(best, (eased.At(s).T_world_vehicle.translation() - mid).norm());
+    EXPECT_LT(best, 0.01);
+  }
+  // The peak curvature is still 1/15 (centred transitions do not sharpen the bend), the turn is still 2π.
+  double peak = 0.0;
+  for (double s = 0.0; s < eased.length_m(); s += 0.05) peak = std::max(peak, eased.At(s).curvature_1pm);
+  EXPECT_NEAR(peak, 1.0 / 15.0, 1e-3);
+}
+
+TEST(PathTest, PosesFollowTheCurvatureOfAClothoid) {
+  Path p(Rigid2d({0.0, 0.0}, 0.0));
+  p.Clothoid(40.0, 0.0, 0.05).SetOpen();  // heading 0.05 s² / 80
+  EXPECT_NEAR(p.End().yaw_rad(), 0.05 * 40.0 / 2.0, 1e-9);
+  // Integrated with 10 000 small steps for reference.
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const double s = (i + 0.5) * 40.0 / n, th = 0.05 * s * s / 80.0;
+    x += 40.0 / n * Eigen::Vector2d(std::cos(th), std::sin(th));
+  }
+  EXPECT_NEAR((p.End().translation() - x).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(p.At(20.0).curvature_1pm, 0.025, 1e-12);
+}
+
+TEST(PathTest, OffsetAndReversedStayExactWithTransitions) {
+  Path p(Rigid2d({1.0, 2.0}, 0.3));
+  p.Straight(80.0).Arc(30.0, 1.0).Arc(60.0, -0.5).Straight(60.0).SetOpen();
+  const Path eased = p.WithTransitions(12.0);
+  EXPECT_LT(MaxCurvatureStep(eased), 1e-4);
+  const Path right = eased.Offset(-2.0);
+  EXPECT_LT(MaxCurvatureStep(right), 1e-4);
+  for (double s = 0.0; s < right.length_m(); s += 3.7) {
+    const PathPoint q = right.At(s);
+    const Eigen::Vector2d back = q.T_world_vehicle * Eigen::Vector2d(0.0, 2.0);
+    double best = 1e9, yaw = 0.0;
+    for (double u = 0.0; u <= eased.length_m(); u += 0.01) {
+      const Rigid2d T = eased.At(u).T_world_vehicle;
+      const double d = (T.translation() - back).norm();
+      if (d < best) best = d, yaw = T.yaw_rad();
+    }
+    EXPECT_LT(best, 0.01) << "s = " << s;
+    EXPECT_LT(std::abs(NormalizeAngle(yaw - q.T_world_vehicle.yaw_rad())), 0.002) << "s = " << s;
+  }
+  const Path r = eased.Reversed();
+  ASSERT_NEAR(r.length_m(), eased.length_m(), 1e-9);
+  for (double s = 0.0; s <= eased.length_m(); s += 3.1) {
+    const PathPoint a = eased.At(s), b = r.At(eased.length_m() - s);
+    EXPECT_NEAR((a.T_world_vehicle.translation() - b.T_world_vehicle.translation()).norm(), 0.0, 1e-6);
+    EXPECT_NEAR(a.curvature_1pm, -b.curvature_1pm, 1e-9);
+  }
+}
+
+TEST(RouteTest, RoutesWithTransitionsThroughARoundaboutStillClose) {
+  const Path route = RouteBuilder({50.0, 0.0})
+                         .Corner({200.0, 0.0}, 7.0)
+                         .Roundabout({200.0, 150.0}, 14.0, 12.0)
+                         .Corner({200.0, 300.0}, 7.0)
+                         .Corner({0.0, 300.0}, 7.0)
+                         .Corner({0.0, 0.0}, 7.0)
+                         .Close();
+  const Path eased = route.WithTransitions(10.0);
+  EXPECT_LT(MaxCurvatureStep(eased), 1e-3);
+  ExpectCloses(eased);
+  ExpectCloses(eased.Offset(-1.75));
+}
+
 TEST(RouteTest, ClosedRoutesThroughCornersAndARoundaboutReturnToTheStart) {
   const Path route = RouteBuilder({50.0, 0.0})
                          .Corner({200.0, 0.0}, 7.0)

@@ -188,8 +188,10 @@ TEST(ScenarioRealismTest, DimensionsAndSpeeds) {
   const Scenario rural = Make("rural-bends", 0);
   double min_r = 1e9, max_r = 0.0;
   for (double x = 0.0; x < rural.roads[0].centreline.length_m(); x += 1.0) {
-    const double k = std::abs(rural.roads[0].centreline.At(x).curvature_1pm);
-    if (k > 1e-9) {
+    const Path& c = rural.roads[0].centreline;
+    const double k = std::abs(c.At(x).curvature_1pm);
+    // Bends only, not their clothoid transitions (where the curvature changes along the road).
+    if (k > 1e-9 && std::abs(c.At(x - 0.5).curvature_1pm - c.At(x + 0.5).curvature_1pm) < 1e-9) {
       min_r = std::min(min_r, 1.0 / k);
       max_r = std::max(max_r, 1.0 / k);
     }

@@ -28,7 +28,8 @@ Path CampusLoop() {
       .Corner({60.0, 300.0}, 80.0)
       .Corner({-60.0, 180.0}, 40.0)
       .Corner({-100.0, 0.0}, 45.0)
-      .Close();
+      .Close()
+      .WithTransitions(kCruiseMps);
 }
 
 // The front car: cruise, brake at 4 m/s^2 at t = 60 s, stand 8 s, pull away at 1.2 m/s^2.

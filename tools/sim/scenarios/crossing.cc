@@ -19,7 +19,7 @@ Path Street() {
   Path p(Rigid2d({0.0, 0.0}, 0.0));
   p.Straight(300).Arc(150, 0.5).Straight(250).Arc(200, -0.4).Straight(150);
   p.SetOpen();
-  return p;
+  return p.WithTransitions(11.0);
 }
 
 }  // namespace

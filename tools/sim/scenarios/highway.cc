@@ -23,7 +23,7 @@ Path Axis() {
   Path h(Rigid2d({0.0, 0.0}, 0.0));
   h.Straight(1200).Arc(2000, 0.25).Straight(800).Arc(1500, -0.35).Straight(1500).Arc(3000, 0.15).Straight(1500);
   h.SetOpen();
-  return h;
+  return h.WithTransitions(31.0);
 }
 
 // A point `lateral_m` to the left of the axis at `s_m`.

@@ -39,7 +39,8 @@ Path ServiceRoad() {
       .Corner({160.0, 0.0}, 30.0)
       .Corner({360.0, -150.0}, 20.0)
       .Corner({-8.0, -150.0}, 15.0)
-      .Finish({-8.0, -7.0});
+      .Finish({-8.0, -7.0})
+      .WithTransitions(7.0);
 }
 
 // Two laps of area 1, out along the service road through area 2, back into area 1 for a third lap.
@@ -52,7 +53,7 @@ Path TruckRoute() {
   r.Corner({160.0, 0.0}, 30.0).Corner({360.0, -150.0}, 20.0).Corner({-8.0, -150.0}, 15.0).Corner({-8.0, 0.0}, kLotCornerM);
   r.Corner({128.0, 0.0}, kLotCornerM).Corner({128.0, 40.0}, kLotCornerM).Corner({-8.0, 40.0}, kLotCornerM);
   r.Corner({-8.0, 0.0}, kLotCornerM);
-  return r.Finish({60.0, 0.0});
+  return r.Finish({60.0, 0.0}).WithTransitions(7.0);
 }
 
 void AddArea1(Scenario* s, build::LayoutRandom* random) {
@@ -122,6 +123,7 @@ StatusOr<Scenario> ParkingLot(ScenarioParams*) {
                             .Corner({-8.0, 0.0}, kLotCornerM)
                             .Corner({-8.0, 40.0}, kLotCornerM)
                             .Close()
+                            .WithTransitions(lot.cruise_mps)
                             .Offset(-1.75);  // clockwise round the double row (the truck laps it anticlockwise)
   s.movers.push_back(build::MakePlannedMover("van", van_loop, 0.0, lot, s.duration_s));
 

@@ -24,7 +24,7 @@ Path Centreline() {
   p.Straight(150).Arc(200, 0.8).Arc(60, -1.4).Straight(120).Arc(150, 0.9).Straight(100).Arc(250, -0.7);
   p.Straight(200).Arc(90, 1.2).Straight(900);  // long enough that nobody reaches the end within 140 s
   p.SetOpen();
-  return p;
+  return p.WithTransitions(22.0);
 }
 
 }  // namespace

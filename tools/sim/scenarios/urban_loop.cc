@@ -32,7 +32,8 @@ Path MainRoute() {
       .Corner({200.0, 150.0}, kCornerRadiusM)
       .Corner({400.0, 150.0}, kCornerRadiusM)
       .Corner({400.0, 0.0}, kCornerRadiusM)
-      .Close();
+      .Close()
+      .WithTransitions(10.0);
 }
 
 // The main route the other way round (still counter-clockwise round the roundabout): oncoming traffic.
@@ -47,7 +48,8 @@ Path OncomingRoute() {
       .Corner({600.0, 300.0}, kCornerRadiusM)
       .Roundabout(kRoundabout, kRingRadiusM, kEntryRadiusM)
       .Corner({600.0, 0.0}, kCornerRadiusM)
-      .Close();
+      .Close()
+      .WithTransitions(10.0);
 }
 
 // Round one block counter-clockwise (traffic of its own).
@@ -57,7 +59,8 @@ Path BlockRoute(double x0, double y0, double x1, double y1) {
       .Corner({x1, y1}, kCornerRadiusM)
       .Corner({x0, y1}, kCornerRadiusM)
       .Corner({x0, y0}, kCornerRadiusM)
-      .Close();
+      .Close()
+      .WithTransitions(10.0);
 }
 
 void AddRoads(Scenario* s) {
