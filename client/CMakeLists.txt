@@ -3,7 +3,7 @@ fleetslam_library(fleetslam_log SOURCES log_file.cc DEPS fleetslam_core fleetsla
 fleetslam_library(fleetslam_client SOURCES fleet_client.cc DEPS fleetslam_grpc fleetslam_health_grpc fleetslam_core)
 fleetslam_library(fleetslam_products SOURCES products.cc DEPS fleetslam_core nlohmann_json::nlohmann_json)
 # Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
-fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc
+fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc
                   DEPS fleetslam_log fleetslam_translate fleetslam_dataset)
 
 add_executable(fleetslam
@@ -25,5 +25,5 @@ target_link_libraries(fleetslam PRIVATE fleetslam_dataset_log)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_client_test SOURCES log_file_test.cc DEPS fleetslam_log)
-  fleetslam_test(fleetslam_dataset_log_test SOURCES dataset/nuscenes_log_test.cc DEPS fleetslam_dataset_log)
+  fleetslam_test(fleetslam_dataset_log_test SOURCES dataset/nuscenes_log_test.cc dataset/carmen_log_test.cc DEPS fleetslam_dataset_log)
 endif()

@@ -170,6 +170,17 @@ int main(int argc, char** argv) {
   dn->add_option("--scene", ds.scene, "scene name when the tables hold several");
   dn->add_flag("--json", g.json, "machine-readable summary");
   dn->callback([&] { rc = DatasetNuScenes(g, ds); });
+  DatasetCarmenOptions dc;
+  auto* dcm = dataset->add_subcommand("carmen", "a CARMEN laser log (real scans as a generic range sensor, odometry "
+                                                "from the reference poses plus seeded drift); exit 3 when a server "
+                                                "would reject some records");
+  dcm->add_option("log", dc.log, "CARMEN log, e.g. intel-corrected.log.gz")->required()->check(CLI::ExistingFile);
+  dcm->add_option("-o,--out", dc.out, "output log")->required();
+  dcm->add_option("--reference", dc.reference, "also write the reference trajectory (TUM, at the scans)");
+  dcm->add_option("--odom-noise", dc.odom_noise_seed, "seed of the odometry errors; 0 = noise-free")->capture_default_str();
+  dcm->add_option("--odom-rate", dc.odom_rate_hz, "odometry rate, Hz")->check(CLI::Range(1.0, 200.0))->capture_default_str();
+  dcm->add_flag("--json", g.json, "machine-readable summary");
+  dcm->callback([&] { rc = DatasetCarmen(g, dc); });
 
   try {
     app.parse(argc, argv);

@@ -93,6 +93,15 @@ struct DatasetOptions {
   std::string reference;  // ground-truth trajectory (TUM) to write; empty = none
 };
 int DatasetNuScenes(const Global& g, const DatasetOptions& o);
+// `dataset carmen`: a CARMEN laser log (gz) with odometry from its reference poses (docs/datasets.md).
+struct DatasetCarmenOptions {
+  std::string log;        // *.log.gz or *.log
+  std::string out;        // the log to write
+  std::string reference;  // reference trajectory (TUM) to write; empty = none
+  uint32_t odom_noise_seed = 0;  // 0 = noise-free odometry
+  double odom_rate_hz = 20.0;
+};
+int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o);
 
 struct OptimizeOptions {
   std::string file;

@@ -5,9 +5,11 @@
 
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
+#include "client/dataset/carmen_log.h"
 #include "client/dataset/nuscenes_log.h"
 #include "client/log_file.h"
 #include "core/common/time.h"
+#include "core/dataset/carmen_reader.h"
 #include "core/dataset/nuscenes_reader.h"
 
 namespace fleetslam::cli {
@@ -61,6 +63,57 @@ int DatasetNuScenes(const Global& g, const DatasetOptions& o) {
                 vehicle_id.c_str(), o.out.c_str(), scene->ground_truth.ego_poses.size(),
                 scene->ground_truth.boxes.size(), o.reference.empty() ? "" : "; reference trajectory in ",
                 o.reference.c_str());
+  }
+  return log->invalid_records > 0 ? 3 : 0;
+}
+
+int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
+  const char* what = "dataset carmen";
+  if (o.out.empty()) return Fail(what, InvalidArgument("-o/--out LOG is required")) + 1;
+  StatusOr<CarmenLog> carmen = ReadCarmenLog(o.log);
+  if (!carmen.ok()) return Fail(what, carmen.status());
+  CarmenOdometryOptions odometry;
+  odometry.seed = o.odom_noise_seed;
+  odometry.rate_hz = o.odom_rate_hz;
+  StatusOr<CarmenConversion> log = CarmenToLog(*carmen, odometry);
+  if (!log.ok()) return Fail(what, log.status());
+  for (const std::string& m : log->invalid_record_messages) {
+    std::fprintf(stderr, "fleetslam: %s: warning: a server would reject %s\n", what, m.c_str());
+  }
+  log->header.set_created_by(std::string("fleetslam dataset carmen ") + FLEETSLAM_VERSION);
+  StatusOr<std::unique_ptr<LogWriter>> writer = LogWriter::Create(o.out, log->header);
+  if (!writer.ok()) return Fail(what, writer.status());
+  for (const v1::LogRecord& record : log->records) {
+    if (const Status s = (*writer)->Append(record); !s.ok()) return Fail(what, s);
+  }
+  if (const Status s = (*writer)->Close(); !s.ok()) return Fail(what, s);
+  if (!o.reference.empty()) {
+    if (const Status s = WriteText(o.reference, FormatCarmenTum(log->reference)); !s.ok()) return Fail(what, s);
+  }
+
+  const double duration_s =
+      NanosToSeconds(log->timing.scan_stamps_ns.back() - log->timing.scan_stamps_ns.front());
+  const std::string& vehicle_id = log->header.vehicles(0).vehicle_id();
+  const v1::RadarMount& mount = log->header.vehicles(0).rig().radars(0);
+  if (g.json) {
+    PrintJson({{"log", o.out}, {"reference", o.reference}, {"name", carmen->name}, {"vehicle_id", vehicle_id},
+               {"scans", log->scans}, {"beams_per_scan", carmen->scans.front().ranges_m.size()},
+               {"detections", log->detections}, {"dropped_no_return", log->dropped_no_return},
+               {"max_range_m", mount.max_range_m()}, {"odometry_samples", log->odometry.samples.size()},
+               {"odom_noise_seed", o.odom_noise_seed}, {"wheel_scale_error", log->odometry.scale_error},
+               {"gyro_bias_degps", log->odometry.gyro_bias_radps * 180.0 / 3.14159265358979323846},
+               {"stamps_raised", log->timing.raised_stamps}, {"stamps_rebuilt", log->timing.rebuilt},
+               {"duration_s", duration_s}, {"records", log->records.size()},
+               {"records_failing_validation", log->invalid_records}});
+  } else {
+    std::printf("wrote %zu scans (%zu detections, %zu no-return readings dropped, %.1f s) and %zu odometry steps "
+                "(seed %u: wheel scale error %+.2f %%, gyro bias %+.3f deg/s) of vehicle %s to %s%s%s%s\n",
+                log->scans, log->detections, log->dropped_no_return, duration_s, log->odometry.samples.size(),
+                o.odom_noise_seed, 100.0 * log->odometry.scale_error,
+                log->odometry.gyro_bias_radps * 180.0 / 3.14159265358979323846, vehicle_id.c_str(), o.out.c_str(),
+                o.reference.empty() ? "" : "; reference trajectory in ", o.reference.c_str(),
+                log->timing.rebuilt ? "; stamps rebuilt from the motion (the log's are too coarse)"
+                : log->timing.raised_stamps > 0 ? "; some stamps raised to keep time increasing" : "");
   }
   return log->invalid_records > 0 ? 3 : 0;
 }
