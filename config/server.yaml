@@ -165,6 +165,25 @@ engine:
     max_first_fix_wait_s: 10.0
     max_rms_residual_m: 10.0
 
+  local_slam:
+    # Local scan matching (core/engine/local_slam.h; seed 003 section 4.5, continuous form): the static
+    # detections of cycles_per_scan radar cycles, matched by the Ceres matcher against the vehicle's own map
+    # (resolution_m, blurred by smoothing_sigma_m) from the EKF's guess; an accepted match corrects the
+    # odometry. Points beyond max_range_m are mapped but not matched. A match is accepted when its mean
+    # probability reaches min_mean_probability and it moves the guess by at most max_correction_m / _rad.
+    # translation_weight / rotation_weight pull the match towards the guess (per m, per rad).
+    enabled: true
+    cycles_per_scan: 5
+    min_points: 40
+    max_range_m: 60.0
+    resolution_m: 0.2
+    smoothing_sigma_m: 0.3
+    min_mean_probability: 0.35
+    max_correction_m: 1.0
+    max_correction_rad: 0.05
+    translation_weight: 0.1
+    rotation_weight: 0.1
+
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.
     geodetic_origin:

@@ -43,8 +43,11 @@ class ReplayE2eTest : public ::testing::Test {
   static std::map<std::string, TrajectoryBuilder> Expected() {
     auto reader = LogReader::Open(*log_);
     std::map<std::string, TrajectoryBuilder> builders;
-    for (const auto& v : (*reader)->header().vehicles()) builders.emplace(v.vehicle_id(), *TrajectoryBuilder::Create(*FromProto(v), TrajectoryBuilderOptions{},
-                                                                   FromProto((*reader)->header().geodetic_origin())));
+    for (const auto& v : (*reader)->header().vehicles()) {
+      auto builder = TrajectoryBuilder::Create(*FromProto(v), TrajectoryBuilderOptions{},
+                                               FromProto((*reader)->header().geodetic_origin()), RayInsertionOptions{});
+      builders.emplace(v.vehicle_id(), std::move(*builder));
+    }
     v1::LogRecord record;
     while ((*reader)->Next(&record)) builders.at(record.vehicle_id()).AddMessage(*FromProto(record.message()));
     return builders;

@@ -118,6 +118,12 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(s.ekf.process_noise.yaw_rate_bias_radps_per_sqrt_s, d.ekf.process_noise.yaw_rate_bias_radps_per_sqrt_s);
   EXPECT_EQ(s.ekf.process_noise.velocity_mps_per_sqrt_s, d.ekf.process_noise.velocity_mps_per_sqrt_s);
   EXPECT_EQ(s.alignment.min_baseline_m, d.alignment.min_baseline_m);
+  EXPECT_EQ(s.local_slam.enabled, d.local_slam.enabled);
+  EXPECT_EQ(s.local_slam.cycles_per_scan, d.local_slam.cycles_per_scan);
+  EXPECT_EQ(s.local_slam.resolution_m, d.local_slam.resolution_m);
+  EXPECT_EQ(s.local_slam.smoothing_sigma_m, d.local_slam.smoothing_sigma_m);
+  EXPECT_EQ(s.local_slam.min_mean_probability, d.local_slam.min_mean_probability);
+  EXPECT_EQ(s.local_slam.ceres.translation_weight, d.local_slam.ceres.translation_weight);
   EXPECT_EQ(s.alignment.max_first_fix_wait_s, d.alignment.max_first_fix_wait_s);
   EXPECT_EQ(shipped->engine.grid.resolution_m, EngineOptions{}.grid.resolution_m);
   EXPECT_EQ(shipped->engine.insertion.p_hit, EngineOptions{}.insertion.p_hit);

@@ -131,6 +131,21 @@ Status ReadAlignment(YamlSection s, GnssAlignmentOptions* o) {
   return s.CheckNoUnknownKeys();
 }
 
+Status ReadLocalSlam(YamlSection s, LocalSlamOptions* o) {
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &o->enabled));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("cycles_per_scan", &o->cycles_per_scan, 1, 1000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_points", &o->min_points, 3, 100000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_range_m", &o->max_range_m, 1.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("resolution_m", &o->resolution_m, 0.02, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("smoothing_sigma_m", &o->smoothing_sigma_m, 0.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_mean_probability", &o->min_mean_probability, 0.0, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_correction_m", &o->max_correction_m, 0.001, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_correction_rad", &o->max_correction_rad, 0.0001, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("translation_weight", &o->ceres.translation_weight, 0.0, 1e6));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("rotation_weight", &o->ceres.rotation_weight, 0.0, 1e6));
+  return s.CheckNoUnknownKeys();
+}
+
 }  // namespace
 
 Status ReadTrajectoryOptions(YamlSection& engine, TrajectoryBuilderOptions* options) {
@@ -143,6 +158,9 @@ Status ReadTrajectoryOptions(YamlSection& engine, TrajectoryBuilderOptions* opti
   auto alignment = engine.Child("world_alignment");
   FLEETSLAM_RETURN_IF_ERROR(alignment.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadAlignment(*alignment, &options->alignment));
+  auto local_slam = engine.Child("local_slam");
+  FLEETSLAM_RETURN_IF_ERROR(local_slam.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadLocalSlam(*local_slam, &options->local_slam));
   std::string error;
   if (!options->IsValid(&error)) return InvalidArgument(engine.Where("frontend") + ": " + error);
   return Status::Ok();

@@ -64,7 +64,7 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
   const auto existing = maps_.find(vehicle.map_id);
   const GeodeticOrigin origin =
       existing != maps_.end() ? existing->second->origin : map_origin.value_or(options_.default_origin);
-  auto builder = TrajectoryBuilder::Create(vehicle, options_.trajectory, origin);
+  auto builder = TrajectoryBuilder::Create(vehicle, options_.trajectory, origin, options_.insertion);
   if (!builder.ok()) return builder.status().WithContext("vehicle \"" + vehicle.vehicle_id + "\"");
   auto& map = maps_[vehicle.map_id];
   if (!map) map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid);

@@ -27,6 +27,10 @@ bool TrajectoryBuilderOptions::IsValid(std::string* error) const {
     *error = "alignment: " + e;
     return false;
   }
+  if (!local_slam.IsValid(&e)) {
+    *error = "local_slam." + e;
+    return false;
+  }
   if (max_cycle_span_s > ekf.replay_window_s) {
     *error = "max_cycle_span_s: must not exceed ekf.replay_window_s (a cycle's ego-velocity arrives that late)";
     return false;
@@ -36,7 +40,8 @@ bool TrajectoryBuilderOptions::IsValid(std::string* error) const {
 
 StatusOr<TrajectoryBuilder> TrajectoryBuilder::Create(const VehicleDescription& vehicle,
                                                       const TrajectoryBuilderOptions& options,
-                                                      const std::optional<GeodeticPoint>& world_origin) {
+                                                      const std::optional<GeodeticPoint>& world_origin,
+                                                      const RayInsertionOptions& insertion) {
   std::string error;
   if (!options.IsValid(&error)) return InvalidArgument("trajectory builder options: " + error);
   auto frontend = RadarFrontend::Create(vehicle.rig, options.frontend);
@@ -49,7 +54,15 @@ StatusOr<TrajectoryBuilder> TrajectoryBuilder::Create(const VehicleDescription& 
     FLEETSLAM_RETURN_IF_ERROR(converter.status());
     enu = std::move(*converter);
   }
-  return TrajectoryBuilder(vehicle, options, std::move(*frontend), std::move(*ekf), std::move(enu));
+  std::unique_ptr<LocalSlam> local_slam;
+  if (options.local_slam.enabled) {
+    auto created = LocalSlam::Create(options.local_slam, insertion);
+    FLEETSLAM_RETURN_IF_ERROR(created.status());
+    local_slam = std::move(*created);
+  }
+  TrajectoryBuilder builder(vehicle, options, std::move(*frontend), std::move(*ekf), std::move(enu));
+  builder.local_slam_ = std::move(local_slam);
+  return builder;
 }
 
 TrajectoryBuilder::TrajectoryBuilder(const VehicleDescription& vehicle, const TrajectoryBuilderOptions& options,
@@ -126,7 +139,8 @@ void TrajectoryBuilder::AddGnss(int64_t stamp_ns, const GnssFix& fix) {
   if (fix.fix_type == GnssFixType::kNone) return;
   const auto estimate = ekf_.EstimateAt(stamp_ns);
   if (!estimate.ok()) return;  // no odometry yet at the fix time
-  const Eigen::Vector2d antenna_odom_m = estimate->T_world_vehicle() * vehicle_.rig.gnss_antenna_vehicle_m.head<2>();
+  const Eigen::Vector2d antenna_odom_m =
+      T_local_ekf_ * estimate->T_world_vehicle() * vehicle_.rig.gnss_antenna_vehicle_m.head<2>();
   const Eigen::Vector2d antenna_world_m =
       enu_->ToEnu(GeodeticPoint{fix.latitude_deg, fix.longitude_deg, fix.altitude_m}).head<2>();
   const double stddev_m =
@@ -161,7 +175,10 @@ StampedPose2d TrajectoryBuilder::EkfPoseAt(int64_t stamp_ns) const {
   if (const auto latest = ekf_.latest_stamp_ns()) {
     if (const auto estimate = ekf_.EstimateAt(*latest); estimate.ok()) return {*latest, estimate->T_world_vehicle()};
   }
-  return trajectory_odom_.empty() ? StampedPose2d{stamp_ns, Rigid2d::Identity()} : trajectory_odom_.back();
+  if (trajectory_odom_.empty()) return {stamp_ns, Rigid2d::Identity()};
+  StampedPose2d last = trajectory_odom_.back();  // corrected: undo the correction to stay in the EKF's frame
+  last.T_world_vehicle = T_local_ekf_.inverse() * last.T_world_vehicle;
+  return last;
 }
 
 std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
@@ -171,11 +188,10 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
   std::optional<EgoVelocity> odometry;
   if (options_.split == StaticDynamicSplit::kOdometry) odometry = EkfVelocityAt(open_cycle_stamps_ns_.front());
   auto result = frontend_.ProcessCycle(scans, odometry);
-  std::vector<Ray> rays;
   if (!result.ok()) {  // validation guarantees mounts and non-empty cycles; nothing to insert otherwise
     open_cycle_.clear();
     open_cycle_stamps_ns_.clear();
-    return rays;
+    return {};
   }
   ++counters_.cycles;
   for (const RadarScan& s : open_cycle_) counters_.detections_in += s.detections.size();
@@ -188,28 +204,38 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
     if (options_.fuse_radar_ego_velocity) CountEkf(ekf_.AddRadarEgoVelocity(*result->ego_velocity));
   }
 
-  const Rigid2d T_odom_vehicle = EkfPoseAt(result->stamp_ns).T_world_vehicle;
+  // The cycle's mapped detections as rays in the vehicle frame.
+  std::vector<Ray> rays_vehicle;
+  auto add_rays = [&](const std::vector<FrontendDetection>& detections) {
+    for (const FrontendDetection& d : detections) {
+      const RadarMount& mount = *vehicle_.rig.FindRadar(open_cycle_[d.scan_index].sensor_id);
+      const RadarDetection& raw = open_cycle_[d.scan_index].detections[d.detection_index];
+      Ray ray;
+      ray.origin_world_m = mount.T_vehicle_sensor_2d().translation();
+      ray.hit_world_m = d.point_vehicle_m;
+      ray.range_sigma_m = raw.range_rms_m > 0.0 ? raw.range_rms_m : mount.range_rms_m;
+      rays_vehicle.push_back(ray);
+    }
+  };
+  rays_vehicle.reserve(result->static_detections.size() + result->unclassified_detections.size());
+  add_rays(result->static_detections);
+  if (options_.insert_unclassified) add_rays(result->unclassified_detections);
+
+  // The EKF's pose, corrected by local scan matching: the "odometry" frame from here on is local SLAM's.
+  const Rigid2d T_ekf_vehicle = EkfPoseAt(result->stamp_ns).T_world_vehicle;
+  if (local_slam_) T_local_ekf_ = local_slam_->AddCycle(T_ekf_vehicle, rays_vehicle);
+  const Rigid2d T_odom_vehicle = T_local_ekf_ * T_ekf_vehicle;
   if (!trajectory_odom_.empty()) {
     distance_travelled_m_ += (T_odom_vehicle.translation() - trajectory_odom_.back().T_world_vehicle.translation()).norm();
   }
   trajectory_odom_.push_back({result->stamp_ns, T_odom_vehicle});
   const bool hold_back = alignment_.state() == AlignmentState::kWaiting;
   const Rigid2d T_world_vehicle = alignment_.T_world_odom() * T_odom_vehicle;  // odometry frame while held back
-
-  auto add_rays = [&](const std::vector<FrontendDetection>& detections) {
-    for (const FrontendDetection& d : detections) {
-      const RadarMount& mount = *vehicle_.rig.FindRadar(open_cycle_[d.scan_index].sensor_id);
-      const RadarDetection& raw = open_cycle_[d.scan_index].detections[d.detection_index];
-      Ray ray;
-      ray.origin_world_m = T_world_vehicle * mount.T_vehicle_sensor_2d().translation();
-      ray.hit_world_m = T_world_vehicle * d.point_vehicle_m;
-      ray.range_sigma_m = raw.range_rms_m > 0.0 ? raw.range_rms_m : mount.range_rms_m;
-      rays.push_back(ray);
-    }
-  };
-  rays.reserve(result->static_detections.size() + result->unclassified_detections.size());
-  add_rays(result->static_detections);
-  if (options_.insert_unclassified) add_rays(result->unclassified_detections);
+  std::vector<Ray> rays = rays_vehicle;
+  for (Ray& r : rays) {
+    r.origin_world_m = T_world_vehicle * r.origin_world_m;
+    r.hit_world_m = T_world_vehicle * r.hit_world_m;
+  }
   if (hold_back) {
     counters_.detections_held_back += rays.size();
     pending_rays_odom_.insert(pending_rays_odom_.end(), rays.begin(), rays.end());
@@ -236,7 +262,7 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
 
 StampedPose2d TrajectoryBuilder::CurrentPose() const {
   StampedPose2d p = EkfPoseAt(latest_stamp_ns_);
-  p.T_world_vehicle = alignment_.T_world_odom() * p.T_world_vehicle;
+  p.T_world_vehicle = alignment_.T_world_odom() * T_local_ekf_ * p.T_world_vehicle;
   return p;
 }
 

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,7 @@
 #include "core/ekf/ctra_ekf.h"
 #include "core/ekf/ekf_options.h"
 #include "core/engine/gnss_alignment.h"
+#include "core/engine/local_slam.h"
 #include "core/geo/local_enu.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/ray_insertion.h"
@@ -48,6 +50,7 @@ struct TrajectoryBuilderOptions {
   RadarFrontendOptions frontend;
   CtraEkfOptions ekf;
   GnssAlignmentOptions alignment;
+  LocalSlamOptions local_slam;
   // Radars of one rig are not synchronous; the ARS 408 cycles in ~72 ms, SRRs in 50-75 ms.
   double max_cycle_span_s = 0.08;
   StaticDynamicSplit split = StaticDynamicSplit::kDoppler;
@@ -93,8 +96,10 @@ class TrajectoryBuilder {
   // INVALID_ARGUMENT for invalid options or a rig the front end cannot use.
   // `world_origin`: the geodetic origin of the map's world frame (GNSS fixes are converted to it); without
   // it, the odometry frame is the world frame.
+  // `insertion`: the sensor model of the local SLAM map.
   static StatusOr<TrajectoryBuilder> Create(const VehicleDescription& vehicle, const TrajectoryBuilderOptions& options,
-                                            const std::optional<GeodeticPoint>& world_origin = std::nullopt);
+                                            const std::optional<GeodeticPoint>& world_origin = std::nullopt,
+                                            const RayInsertionOptions& insertion = {});
 
   // Applies one message (already validated); returns the rays a closed radar cycle produces (empty otherwise).
   std::vector<Ray> AddMessage(const SensorMessage& message);
@@ -105,6 +110,8 @@ class TrajectoryBuilder {
   std::vector<StampedPose2d> trajectory() const;
   std::size_t trajectory_size() const { return trajectory_odom_.size(); }
   const GnssAlignment& alignment() const { return alignment_; }
+  // Local scan matching's counts; zero when it is disabled.
+  LocalSlamCounters local_slam_counters() const { return local_slam_ ? local_slam_->counters() : LocalSlamCounters{}; }
   // The latest pose: the EKF at the newest message time seen, or at its own latest time when that is beyond
   // its extrapolation limit (identity before any motion message).
   StampedPose2d CurrentPose() const;
@@ -131,6 +138,8 @@ class TrajectoryBuilder {
   CtraEkf ekf_;
   std::optional<LocalEnuConverter> enu_;
   GnssAlignment alignment_;
+  std::unique_ptr<LocalSlam> local_slam_;  // null when disabled
+  Rigid2d T_local_ekf_;                    // local scan matching's correction of the EKF's odometry frame
   std::vector<Ray> pending_rays_odom_;  // while the alignment is unknown
   std::vector<RadarScan> open_cycle_;
   std::vector<int64_t> open_cycle_stamps_ns_;

@@ -1,0 +1,84 @@
+// Scan-to-map matching of a vehicle's radar against its own recent map: the local SLAM step that keeps the
+// EKF's odometry from drifting (issue "SLAM core"; seed 003 section 4.5 in its continuous form, Hess et al.
+// 2016 section IV).
+//
+// Radar frames are sparse, so the static detections of `cycles_per_scan` consecutive cycles are accumulated
+// into one scan, each cycle's points moved into the newest cycle's vehicle frame with the EKF's relative
+// motion. The scan is matched (CeresScanMatcher on a Gaussian-smoothed copy of the local map around it) from
+// the guess T_local_odom * T_odom_vehicle, and an accepted match updates T_local_odom, the correction that
+// takes the EKF's odometry frame to the local SLAM frame. The scan's rays are then inserted into the local
+// map at the corrected pose. A match is accepted when Ceres converged, the scan's mean probability on the map
+// reaches min_mean_probability and the correction stays within max_correction_m / max_correction_rad (a
+// larger jump is more likely a wrong match than drift over one scan).
+//
+// Not yet: finished submaps, loop closure and the pose graph (the local map is one growing grid).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/mapping/probability_grid.h"
+#include "core/mapping/ray_insertion.h"
+#include "core/scan_matching/ceres_scan_matcher.h"
+#include "core/scan_matching/scan_match_grid.h"
+#include "core/transform/rigid2.h"
+
+namespace fleetslam {
+
+struct LocalSlamOptions {
+  bool enabled = true;
+  int cycles_per_scan = 5;            // radar cycles accumulated into one scan (~0.3 s of a 5-radar car)
+  int min_points = 40;                // fewer static points: no match (the correction is kept)
+  double max_range_m = 60.0;          // farther points are inserted but not matched (azimuth error grows)
+  double resolution_m = 0.2;          // of the local map
+  double smoothing_sigma_m = 0.3;     // Gaussian blur for the Ceres matcher (about the radar's position noise)
+  double min_mean_probability = 0.35;
+  double max_correction_m = 1.0;
+  double max_correction_rad = 0.05;
+  CeresScanMatcherOptions ceres;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct LocalSlamCounters {
+  uint64_t scans = 0;
+  uint64_t matched = 0;
+  uint64_t rejected = 0;      // by the acceptance tests
+  uint64_t too_few_points = 0;
+};
+
+class LocalSlam {
+ public:
+  // INVALID_ARGUMENT for invalid options.
+  static StatusOr<std::unique_ptr<LocalSlam>> Create(const LocalSlamOptions& options,
+                                                     const RayInsertionOptions& insertion);
+
+  // One radar cycle: its static detections as rays in the vehicle frame (origin = the radar) and the EKF's
+  // pose at the cycle time. Returns the correction T_local_odom to apply to this and later poses.
+  const Rigid2d& AddCycle(const Rigid2d& T_odom_vehicle, const std::vector<Ray>& rays_vehicle);
+
+  const Rigid2d& T_local_odom() const { return T_local_odom_; }
+  const LocalSlamCounters& counters() const { return counters_; }
+
+ private:
+  LocalSlam(const LocalSlamOptions& options, const RayInsertionOptions& insertion,
+            std::unique_ptr<CeresScanMatcher> matcher);
+  void MatchAndInsert();
+
+  LocalSlamOptions options_;
+  RayInsertionOptions insertion_;
+  std::unique_ptr<CeresScanMatcher> matcher_;
+  ProbabilityGrid map_;  // local SLAM frame
+  Rigid2d T_local_odom_;
+  struct Cycle {
+    Rigid2d T_odom_vehicle;
+    std::vector<Ray> rays_vehicle;
+  };
+  std::vector<Cycle> pending_;
+  LocalSlamCounters counters_;
+};
+
+}  // namespace fleetslam
