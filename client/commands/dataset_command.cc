@@ -1,7 +1,6 @@
 // `fleetslam dataset <format>`: converters from public datasets to the fleetslam log format. Ground truth
 // goes into the log's evaluation-only header field (never sent to a server) and, optionally, a TUM file.
 #include <cstdio>
-#include <fstream>
 
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
@@ -9,18 +8,24 @@
 #include "client/dataset/nuscenes_log.h"
 #include "client/log_file.h"
 #include "core/common/time.h"
+#include "core/io/map_image.h"
 #include "core/dataset/carmen_reader.h"
 #include "core/dataset/nuscenes_reader.h"
 
 namespace fleetslam::cli {
 namespace {
 
-Status WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) return Unavailable("cannot create " + path);
-  out << text;
-  out.close();
-  return out ? Status::Ok() : Unavailable("writing " + path + " failed");
+// Warns about the records a server would reject, then writes the log (header stamped with the converter).
+Status WriteConvertedLog(const char* what, const std::vector<std::string>& invalid_record_messages,
+                         v1::LogHeader* header, const std::vector<v1::LogRecord>& records, const std::string& out) {
+  for (const std::string& m : invalid_record_messages) {
+    std::fprintf(stderr, "fleetslam: %s: warning: a server would reject %s\n", what, m.c_str());
+  }
+  header->set_created_by(std::string("fleetslam ") + what + " " + FLEETSLAM_VERSION);
+  StatusOr<std::unique_ptr<LogWriter>> writer = LogWriter::Create(out, *header);
+  FLEETSLAM_RETURN_IF_ERROR(writer.status());
+  for (const v1::LogRecord& record : records) FLEETSLAM_RETURN_IF_ERROR((*writer)->Append(record));
+  return (*writer)->Close();
 }
 
 }  // namespace
@@ -32,18 +37,12 @@ int DatasetNuScenes(const Global& g, const DatasetOptions& o) {
   if (!scene.ok()) return Fail(what, scene.status());
   StatusOr<NuScenesLog> log = NuScenesSceneToLog(*scene);
   if (!log.ok()) return Fail(what, log.status());
-  for (const std::string& m : log->invalid_record_messages) {
-    std::fprintf(stderr, "fleetslam: %s: warning: a server would reject %s\n", what, m.c_str());
+  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out);
+      !s.ok()) {
+    return Fail(what, s);
   }
-  log->header.set_created_by(std::string("fleetslam dataset nuscenes ") + FLEETSLAM_VERSION);
-  StatusOr<std::unique_ptr<LogWriter>> writer = LogWriter::Create(o.out, log->header);
-  if (!writer.ok()) return Fail(what, writer.status());
-  for (const v1::LogRecord& record : log->records) {
-    if (const Status s = (*writer)->Append(record); !s.ok()) return Fail(what, s);
-  }
-  if (const Status s = (*writer)->Close(); !s.ok()) return Fail(what, s);
   if (!o.reference.empty()) {
-    if (const Status s = WriteText(o.reference, FormatTum3d(scene->ground_truth.ego_poses)); !s.ok()) return Fail(what, s);
+    if (const Status s = WriteFile(o.reference, FormatTum3d(scene->ground_truth.ego_poses)); !s.ok()) return Fail(what, s);
   }
 
   const NuScenesSensorData& data = scene->sensor_data;
@@ -77,18 +76,12 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
   odometry.rate_hz = o.odom_rate_hz;
   StatusOr<CarmenConversion> log = CarmenToLog(*carmen, odometry);
   if (!log.ok()) return Fail(what, log.status());
-  for (const std::string& m : log->invalid_record_messages) {
-    std::fprintf(stderr, "fleetslam: %s: warning: a server would reject %s\n", what, m.c_str());
+  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out);
+      !s.ok()) {
+    return Fail(what, s);
   }
-  log->header.set_created_by(std::string("fleetslam dataset carmen ") + FLEETSLAM_VERSION);
-  StatusOr<std::unique_ptr<LogWriter>> writer = LogWriter::Create(o.out, log->header);
-  if (!writer.ok()) return Fail(what, writer.status());
-  for (const v1::LogRecord& record : log->records) {
-    if (const Status s = (*writer)->Append(record); !s.ok()) return Fail(what, s);
-  }
-  if (const Status s = (*writer)->Close(); !s.ok()) return Fail(what, s);
   if (!o.reference.empty()) {
-    if (const Status s = WriteText(o.reference, FormatCarmenTum(log->reference)); !s.ok()) return Fail(what, s);
+    if (const Status s = WriteFile(o.reference, FormatCarmenTum(log->reference)); !s.ok()) return Fail(what, s);
   }
 
   const double duration_s =

@@ -112,9 +112,7 @@ StatusOr<PoseGraphSolveReport> PoseGraph2d::Solve(int max_iterations, int window
   const bool fix_first = options_.gauge == PoseGraphSolverOptions::Gauge::kFixFirstNode ||
                          (options_.gauge == PoseGraphSolverOptions::Gauge::kAuto && !any_user_constant &&
                           position_prior_count_.size() < 2);
-  const std::size_t window_start = window_nodes > 0 && insertion_order_.size() > static_cast<std::size_t>(window_nodes)
-                                       ? insertion_order_.size() - static_cast<std::size_t>(window_nodes)
-                                       : 0;
+  const std::size_t window_start = WindowStart(insertion_order_.size(), window_nodes);
   // Gauge and window: held constant for this solve only. Constant blocks are O(1) to set.
   for (std::size_t k = 0; k < insertion_order_.size(); ++k) {
     Node& node = nodes_.at(insertion_order_[k]);
@@ -125,10 +123,7 @@ StatusOr<PoseGraphSolveReport> PoseGraph2d::Solve(int max_iterations, int window
       problem_->SetParameterBlockVariable(node.pose);
     }
   }
-  ceres::Solver::Summary summary;
-  ceres::Solve(MakeCeresOptions(options_, max_iterations), problem_.get(), &summary);
-  if (!summary.IsSolutionUsable()) return Internal("pose graph optimisation failed: " + summary.message);
-  return ToReport(summary);
+  return SolvePoseGraph(options_, max_iterations, problem_.get());
 }
 
 StatusOr<Rigid2d> PoseGraph2d::Pose(PoseGraphNodeId id) const {

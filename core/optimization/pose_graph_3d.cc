@@ -88,9 +88,7 @@ StatusOr<PoseGraphSolveReport> PoseGraph3d::Solve(int max_iterations, int window
   for (const auto& [id, node] : nodes_) any_user_constant = any_user_constant || node.user_constant;
   const bool fix_first = options_.gauge == PoseGraphSolverOptions::Gauge::kFixFirstNode ||
                          (options_.gauge == PoseGraphSolverOptions::Gauge::kAuto && !any_user_constant);
-  const std::size_t window_start = window_nodes > 0 && insertion_order_.size() > static_cast<std::size_t>(window_nodes)
-                                       ? insertion_order_.size() - static_cast<std::size_t>(window_nodes)
-                                       : 0;
+  const std::size_t window_start = WindowStart(insertion_order_.size(), window_nodes);
   for (std::size_t k = 0; k < insertion_order_.size(); ++k) {
     Node& node = nodes_.at(insertion_order_[k]);
     const bool constant = node.user_constant || (fix_first && k == 0) || k < window_start;
@@ -102,10 +100,7 @@ StatusOr<PoseGraphSolveReport> PoseGraph3d::Solve(int max_iterations, int window
       }
     }
   }
-  ceres::Solver::Summary summary;
-  ceres::Solve(MakeCeresOptions(options_, max_iterations), problem_.get(), &summary);
-  if (!summary.IsSolutionUsable()) return Internal("pose graph optimisation failed: " + summary.message);
-  return ToReport(summary);
+  return SolvePoseGraph(options_, max_iterations, problem_.get());
 }
 
 StatusOr<Pose3d> PoseGraph3d::Pose(PoseGraphNodeId id) const {

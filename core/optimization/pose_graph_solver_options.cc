@@ -17,6 +17,8 @@ bool PoseGraphSolverOptions::IsValid(std::string* error) const {
   return true;
 }
 
+namespace {
+
 ceres::Solver::Options MakeCeresOptions(const PoseGraphSolverOptions& options, int max_iterations) {
   ceres::Solver::Options ceres_options;
   ceres_options.minimizer_type = ceres::TRUST_REGION;
@@ -42,6 +44,22 @@ PoseGraphSolveReport ToReport(const ceres::Solver::Summary& summary) {
   report.converged = summary.termination_type == ceres::CONVERGENCE;
   report.summary = summary.BriefReport();
   return report;
+}
+
+}  // namespace
+
+std::size_t WindowStart(std::size_t num_nodes, int window_nodes) {
+  return window_nodes > 0 && num_nodes > static_cast<std::size_t>(window_nodes)
+             ? num_nodes - static_cast<std::size_t>(window_nodes)
+             : 0;
+}
+
+StatusOr<PoseGraphSolveReport> SolvePoseGraph(const PoseGraphSolverOptions& options, int max_iterations,
+                                              ceres::Problem* problem) {
+  ceres::Solver::Summary summary;
+  ceres::Solve(MakeCeresOptions(options, max_iterations), problem, &summary);
+  if (!summary.IsSolutionUsable()) return Internal("pose graph optimisation failed: " + summary.message);
+  return ToReport(summary);
 }
 
 }  // namespace fleetslam

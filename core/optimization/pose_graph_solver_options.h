@@ -9,9 +9,13 @@
 // drops their factors from the linear system), which bounds it. OptimizeFull runs to convergence.
 #pragma once
 
+#include <ceres/problem.h>
 #include <ceres/solver.h>
+#include <cstddef>
 
 #include <string>
+
+#include "core/common/status.h"
 
 namespace fleetslam {
 
@@ -41,8 +45,12 @@ struct PoseGraphSolveReport {
   std::string summary;     // ceres::Solver::Summary::BriefReport()
 };
 
-// The Ceres options for one solve with the given iteration cap.
-ceres::Solver::Options MakeCeresOptions(const PoseGraphSolverOptions& options, int max_iterations);
-PoseGraphSolveReport ToReport(const ceres::Solver::Summary& summary);
+// Index (in insertion order) of the first node a solve over the newest `window_nodes` nodes varies; the
+// nodes before it are held constant. window_nodes <= 0, or a graph within the window: 0 (all vary).
+std::size_t WindowStart(std::size_t num_nodes, int window_nodes);
+
+// One solve of `problem` with the given iteration cap. INTERNAL when Ceres' solution is unusable.
+StatusOr<PoseGraphSolveReport> SolvePoseGraph(const PoseGraphSolverOptions& options, int max_iterations,
+                                              ceres::Problem* problem);
 
 }  // namespace fleetslam

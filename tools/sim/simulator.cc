@@ -10,16 +10,6 @@
 #include "tools/sim/random.h"
 
 namespace fleetslam::sim {
-namespace {
-
-constexpr int64_t kStartNs = 1'700'000'000'000'000'000;  // a fixed epoch so logs are reproducible
-
-// Error model of one vehicle's odometry sensors (seed 003 section 4.3: biases and a yaw-rate gain error).
-struct OdometryErrors {
-  double wheel_scale = 1.0;
-  double yaw_rate_bias_radps = 0.0;
-  double yaw_rate_gain = 1.0;
-};
 
 Mover AsMover(const SimVehicle& v) {
   Mover m;
@@ -34,6 +24,17 @@ Mover AsMover(const SimVehicle& v) {
   m.center_offset_m = v.center_offset_m;
   return m;
 }
+
+namespace {
+
+constexpr int64_t kStartNs = 1'700'000'000'000'000'000;  // a fixed epoch so logs are reproducible
+
+// Error model of one vehicle's odometry sensors (seed 003 section 4.3: biases and a yaw-rate gain error).
+struct OdometryErrors {
+  double wheel_scale = 1.0;
+  double yaw_rate_bias_radps = 0.0;
+  double yaw_rate_gain = 1.0;
+};
 
 MovingBox BoxAt(const Mover& m, double t_s) {
   const Rigid2d T = m.At(t_s).T_world_vehicle;

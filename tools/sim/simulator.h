@@ -62,6 +62,9 @@ struct Mover {
   PathPoint At(double t_s) const { return path.At(DistanceAt(t_s)); }
 };
 
+// Another vehicle of the scenario as a road user (kind "vehicle:<id>") driving its path and speed.
+Mover AsMover(const SimVehicle& vehicle);
+
 // A road: a centreline path with a width (edge to edge of the drivable surface); its edges are the true
 // road boundaries, cut where they run across another road (junctions, roundabout entries).
 struct Road {

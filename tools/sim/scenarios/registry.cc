@@ -65,18 +65,7 @@ Status KeepOnly(const std::string& which, Scenario* s) {
   std::vector<SimVehicle> kept{s->vehicles[keep]};
   for (std::size_t i = 0; i < s->vehicles.size(); ++i) {
     if (i == keep) continue;
-    const SimVehicle& v = s->vehicles[i];
-    Mover m;
-    m.kind = "vehicle:" + v.vehicle.vehicle_id;
-    m.path = v.path;
-    m.start_s_m = v.start_s_m;
-    m.speed_mps = v.speed_mps;
-    m.profile = v.profile;
-    m.length_m = v.length_m;
-    m.width_m = v.width_m;
-    m.rcs_dbsm = v.rcs_dbsm;
-    m.center_offset_m = v.center_offset_m;
-    s->movers.push_back(std::move(m));
+    s->movers.push_back(AsMover(s->vehicles[i]));
   }
   s->vehicles = std::move(kept);
   return Status::Ok();
