@@ -1,6 +1,8 @@
 #include "core/eval/boundary_metrics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 namespace fleetslam {
@@ -41,7 +43,38 @@ std::size_t Matched(const std::set<Cell>& a, const std::set<Cell>& b, int r) {
 
 double F(double p, double r) { return p + r > 0 ? 2 * p * r / (p + r) : 0.0; }
 
+double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
 }  // namespace
+
+std::vector<std::size_t> RoadsAt(const std::vector<RoadCentreline>& roads, const Eigen::Vector2d& position_m,
+                                 double margin_m) {
+  std::vector<std::size_t> on;
+  for (std::size_t i = 0; i < roads.size(); ++i) {
+    const Polyline& c = roads[i].centreline;
+    const double reach = 0.5 * roads[i].width_m + margin_m;
+    double d = c.size() == 1 ? (c[0] - position_m).norm() : std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < c.size() && d > reach; ++k) d = std::min(d, DistanceToSegment(position_m, c[k], c[k + 1]));
+    if (roads[i].closed && c.size() > 2 && d > reach) d = std::min(d, DistanceToSegment(position_m, c.back(), c.front()));
+    if (d <= reach) on.push_back(i);
+  }
+  return on;
+}
+
+std::vector<Polyline> LinesOfRoads(const std::vector<Polyline>& lines, const std::vector<std::size_t>& line_roads,
+                                   const std::vector<std::size_t>& roads) {
+  if (line_roads.size() != lines.size()) return lines;
+  std::vector<Polyline> out;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    if (std::find(roads.begin(), roads.end(), line_roads[k]) != roads.end()) out.push_back(lines[k]);
+  }
+  return out;
+}
 
 StatusOr<BoundaryMetrics> EvaluateBoundaries(const std::vector<BoundaryFrame>& frames, const BoundaryMetricsOptions& o) {
   if (frames.empty()) return InvalidArgument("no frames to evaluate");

@@ -8,6 +8,7 @@
 //    boundary in range.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/common/status.h"
@@ -35,6 +36,25 @@ struct BoundaryMetrics {
   double detection_rate = 0.0, tpr = 0.0, fpr = 0.0;
   std::size_t frames = 0, frames_with_road = 0, frames_correct = 0, frames_pseudo = 0;
 };
+
+// A road as the evaluator sees it (the truth file's "roads"): its centreline sampled as a polyline, and its
+// width edge to edge of the drivable surface.
+struct RoadCentreline {
+  std::string name;
+  Polyline centreline;
+  double width_m = 0.0;
+  bool closed = false;
+};
+
+// The roads a vehicle at `position_m` is on: those whose centreline passes within width_m / 2 + `margin_m` of
+// it (indices into `roads`, ascending). On a dual carriageway that is the carriageway driven, not the other.
+std::vector<std::size_t> RoadsAt(const std::vector<RoadCentreline>& roads, const Eigen::Vector2d& position_m,
+                                 double margin_m = 1.0);
+
+// The lines that belong to one of `roads`, where `line_roads[k]` is the road of `lines[k]`. If `line_roads`
+// is not parallel to `lines` (a truth file written before road_boundary_roads), every line.
+std::vector<Polyline> LinesOfRoads(const std::vector<Polyline>& lines, const std::vector<std::size_t>& line_roads,
+                                   const std::vector<std::size_t>& roads);
 
 StatusOr<BoundaryMetrics> EvaluateBoundaries(const std::vector<BoundaryFrame>& frames, const BoundaryMetricsOptions& options);
 
