@@ -127,6 +127,22 @@ std::vector<Polyline> RoadBoundaries(const std::vector<Road>& roads, double step
   return out;
 }
 
+std::vector<RoadBoundaryLine> RoadBoundaryLines(const std::vector<Road>& roads, double step_m) {
+  const RoadIndex index(roads);
+  std::vector<RoadBoundaryLine> out;
+  for (std::size_t i = 0; i < roads.size(); ++i) {
+    for (int side : {+1, -1}) {
+      // Both are cut by where the edge runs over another road, so they split into the same runs.
+      auto edges = SideLines(roads, index, i, side, 0.0, step_m);
+      auto physical = SideLines(roads, index, i, side, roads[i].BoundarySetback(side), step_m);
+      for (std::size_t k = 0; k < edges.size() && k < physical.size(); ++k) {
+        out.push_back({std::move(physical[k]), std::move(edges[k]), i, side});
+      }
+    }
+  }
+  return out;
+}
+
 std::vector<Polyline> RoadSideLines(const std::vector<Road>& roads, std::size_t i, int side, double outward_m,
                                     double step_m) {
   const RoadIndex index(roads);

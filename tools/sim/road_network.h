@@ -18,6 +18,16 @@ Road StraightRoad(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m, double
 // the edge of the road they join (not at its centreline).
 std::vector<Polyline> RoadBoundaries(const std::vector<Road>& roads, double step_m);
 
+// One boundary run of a road: the physical boundary (the edge moved out by the road's setback on that side)
+// and the carriageway edge it runs along, cut at junctions exactly like RoadBoundaries (the same runs).
+struct RoadBoundaryLine {
+  Polyline physical;
+  Polyline edge;
+  std::size_t road = 0;
+  int side = +1;  // +1 left, -1 right of the road's centreline direction
+};
+std::vector<RoadBoundaryLine> RoadBoundaryLines(const std::vector<Road>& roads, double step_m);
+
 // The part of `roads[index]`'s edges that RoadBoundaries keeps, on one side (+1 left, -1 right), moved
 // `outward_m` further out from the road (e.g. a guardrail 1 m beyond the edge).
 std::vector<Polyline> RoadSideLines(const std::vector<Road>& roads, std::size_t index, int side, double outward_m,

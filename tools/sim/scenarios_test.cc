@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +80,14 @@ TEST_P(EveryScenarioTest, BuildsRunsAndHasACompleteTruth) {
 
   const Truth truth = MakeTruth(s, out, 1);
   EXPECT_GE(truth.road_boundaries.size(), 2u);
+  // Physical boundaries and carriageway edges run for run, each with its road; the roads' centrelines as read.
+  ASSERT_EQ(truth.carriageway_edges.size(), truth.road_boundaries.size());
+  ASSERT_EQ(truth.road_boundary_roads.size(), truth.road_boundaries.size());
+  ASSERT_EQ(truth.road_centrelines.size(), s.roads.size());
+  for (std::size_t k = 0; k < truth.road_boundaries.size(); ++k) {
+    ASSERT_LT(truth.road_boundary_roads[k], s.roads.size());
+    ASSERT_EQ(truth.road_boundaries[k].size(), truth.carriageway_edges[k].size());
+  }
   EXPECT_EQ(truth.poses.size(), s.vehicles.size());
   for (const auto& [id, poses] : truth.poses) EXPECT_EQ(poses.size(), 301u) << id;  // 100 Hz for 3 s
   EXPECT_EQ(truth.relative_poses.size(), s.vehicles.size() * (s.vehicles.size() - 1) / 2);
@@ -89,6 +98,14 @@ TEST_P(EveryScenarioTest, BuildsRunsAndHasACompleteTruth) {
   std::remove(path.c_str());
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(back->road_boundaries.size(), truth.road_boundaries.size());
+  EXPECT_EQ(back->road_boundary_roads, truth.road_boundary_roads);
+  EXPECT_EQ(back->carriageway_edges.size(), truth.carriageway_edges.size());
+  ASSERT_EQ(back->road_centrelines.size(), truth.road_centrelines.size());
+  for (std::size_t i = 0; i < truth.road_centrelines.size(); ++i) {
+    EXPECT_EQ(back->road_centrelines[i].name, s.roads[i].name);
+    EXPECT_EQ(back->road_centrelines[i].width_m, s.roads[i].width_m);
+    EXPECT_EQ(back->road_centrelines[i].centreline.size(), truth.road_centrelines[i].centreline.size());
+  }
   EXPECT_EQ(back->world.walls.size(), s.world.walls.size());
   EXPECT_EQ(back->movers.size(), truth.movers.size());
   EXPECT_EQ(back->relative_poses.size(), truth.relative_poses.size());
@@ -178,6 +195,71 @@ TEST(CrossingTest, NoGnssAndTheCarsMeet) {
   EXPECT_GT(Gap(out, "cross-east", "cross-west", 0), 500.0);
   EXPECT_LT(closest, 6.0);
   EXPECT_GT(Gap(out, "cross-east", "cross-west", out.truth.at("cross-east").size() - 1), 500.0);
+}
+
+double DistanceToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double t = d.squaredNorm() > 0.0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+double DistanceToLines(const Eigen::Vector2d& p, const std::vector<Polyline>& lines) {
+  double best = 1e18;
+  for (const auto& l : lines) {
+    for (std::size_t i = 0; i + 1 < l.size(); ++i) best = std::min(best, DistanceToSegment(p, l[i], l[i + 1]));
+  }
+  return best;
+}
+
+TEST(TruthBoundaryTest, HighwayBoundariesAreItsGuardrailsAndTheCarsDriveTheEastboundCarriageway) {
+  const Scenario s = Make("highway", 0);
+  const Truth truth = MakeTruth(s, SimOutput{}, 1);
+  std::vector<Polyline> rails;
+  for (const auto& w : s.world.walls) {
+    if (w.kind == ObjectKind::kGuardrail) rails.push_back({w.a_m, w.b_m});
+  }
+  ASSERT_FALSE(rails.empty());
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k < truth.road_boundaries.size(); ++k) {
+    const Polyline& line = truth.road_boundaries[k];
+    for (std::size_t i = 0; i < line.size(); i += 25, ++checked) {
+      EXPECT_LT(DistanceToLines(line[i], rails), 0.02) << "boundary " << k << " point " << i;
+      // The carriageway edge it comes from: 1.4 m inside on the median (left) side, 1.0 m on the outer side.
+      const double setback = (line[i] - truth.carriageway_edges[k][i]).norm();
+      EXPECT_TRUE(std::abs(setback - 1.4) < 1e-6 || std::abs(setback - 1.0) < 1e-6) << setback;
+    }
+  }
+  EXPECT_GT(checked, 500u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(s.roads[i].boundary_setback_left_m, 1.4, 1e-12);
+    EXPECT_NEAR(s.roads[i].boundary_setback_right_m, 1.0, 1e-12);
+  }
+  // Both fleet cars (middle and fast lane, eastbound) are on road 0 only, the whole way.
+  for (const auto& v : s.vehicles) {
+    for (double t = 0.0; t < s.duration_s; t += 5.0) {
+      EXPECT_EQ(RoadsAt(truth.road_centrelines, v.At(t).T_world_vehicle.translation()), (std::vector<std::size_t>{0}))
+          << v.vehicle.vehicle_id << " at " << t << " s";
+    }
+  }
+}
+
+TEST(TruthBoundaryTest, RuralBoundariesRunThroughTheDelineatorsAndCurbedRoadsKeepTheirEdges) {
+  const Scenario rural = Make("rural-bends", 0);
+  const Truth truth = MakeTruth(rural, SimOutput{}, 1);
+  std::size_t posts = 0;
+  for (const auto& p : rural.world.poles) {
+    if (p.kind != ObjectKind::kDelineator) continue;
+    ++posts;
+    EXPECT_LT(DistanceToLines(p.center_m, truth.road_boundaries), 0.02);
+    EXPECT_NEAR(DistanceToLines(p.center_m, truth.carriageway_edges), 0.75, 0.02);
+  }
+  EXPECT_GT(posts, 20u);
+  // Where curbs sit at the edge, the physical boundary is the edge.
+  for (const std::string name : {"urban-loop", "crossing", "convoy"}) {
+    const Scenario s = Make(name, 0);
+    const Truth t = MakeTruth(s, SimOutput{}, 1);
+    EXPECT_EQ(t.road_boundaries, t.carriageway_edges) << name;
+  }
 }
 
 TEST(ScenarioRealismTest, DimensionsAndSpeeds) {

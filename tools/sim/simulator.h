@@ -65,13 +65,18 @@ struct Mover {
 // Another vehicle of the scenario as a road user (kind "vehicle:<id>") driving its path and speed.
 Mover AsMover(const SimVehicle& vehicle);
 
-// A road: a centreline path with a width (edge to edge of the drivable surface); its edges are the true
-// road boundaries, cut where they run across another road (junctions, roundabout entries).
+// A road: a centreline path with a width (edge to edge of the drivable surface). Its carriageway edges, and
+// its physical boundaries (the edges moved out by the setbacks below), are cut where they run across another
+// road (junctions, roundabout entries). Left (+1) and right (-1) are as seen driving along the centreline.
 struct Road {
   Path centreline{Rigid2d()};
   double width_m = 7.0;
   bool closed = false;  // a loop: the edges join up
   std::string name;
+  // How far beyond the carriageway edge the line that bounds the road for a radar runs (guardrail face,
+  // curb, delineator line); 0 where curbs sit at the edge. The truth's road_boundaries lie there.
+  double boundary_setback_left_m = 0.0, boundary_setback_right_m = 0.0;
+  double BoundarySetback(int side) const { return side > 0 ? boundary_setback_left_m : boundary_setback_right_m; }
 };
 
 struct Scenario {

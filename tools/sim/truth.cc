@@ -71,7 +71,18 @@ Truth MakeTruth(const Scenario& scenario, const SimOutput& output, uint64_t seed
   t.poses = output.truth;
   t.world = scenario.world;
   t.roads = scenario.roads;
-  t.road_boundaries = RoadBoundaries(scenario.roads, 2.0);
+  for (auto& line : RoadBoundaryLines(scenario.roads, 2.0)) {
+    t.road_boundaries.push_back(std::move(line.physical));
+    t.carriageway_edges.push_back(std::move(line.edge));
+    t.road_boundary_roads.push_back(line.road);
+  }
+  for (const Road& r : scenario.roads) {
+    RoadCentreline c{r.name, {}, r.width_m, r.closed};
+    const double len = r.centreline.length_m();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 2.0)));
+    for (int k = 0; k <= n; ++k) c.centreline.push_back(r.centreline.At(k == n && !r.closed ? len - 1e-9 : len * k / n).T_world_vehicle.translation());
+    t.road_centrelines.push_back(std::move(c));
+  }
   t.movers = output.movers;
   for (const SimVehicle& v : scenario.vehicles) {
     t.gnss[v.vehicle.vehicle_id] = scenario.gnss && v.gnss;
@@ -119,12 +130,11 @@ Status WriteTruth(const std::string& path, const Truth& t) {
   for (const auto& v : t.world.vegetation) j["vegetation"].push_back({v.center_m.x(), v.center_m.y(), v.radius_m});
   j["static_occupancy"] = StaticOccupancy(t);
   for (const auto& line : t.road_boundaries) j["road_boundaries"].push_back(Points(line));
-  for (const auto& r : t.roads) {
-    std::vector<Eigen::Vector2d> c;
-    const double len = r.centreline.length_m();
-    const int n = std::max(1, static_cast<int>(std::ceil(len / 2.0)));
-    for (int k = 0; k <= n; ++k) c.push_back(r.centreline.At(k == n && !r.closed ? len - 1e-9 : len * k / n).T_world_vehicle.translation());
-    j["roads"].push_back({{"name", r.name}, {"width_m", r.width_m}, {"closed", r.closed}, {"centreline", Points(c)}});
+  j["road_boundary_roads"] = t.road_boundary_roads;
+  j["carriageway_edges"] = json::array();
+  for (const auto& line : t.carriageway_edges) j["carriageway_edges"].push_back(Points(line));
+  for (const auto& r : t.road_centrelines) {
+    j["roads"].push_back({{"name", r.name}, {"width_m", r.width_m}, {"closed", r.closed}, {"centreline", Points(r.centreline)}});
   }
   for (const auto& m : t.movers) {
     json poses = json::array();
@@ -178,10 +188,22 @@ StatusOr<Truth> ReadTruth(const std::string& path) {
     for (const auto& v : j.value("vegetation", json::array())) {
       t.world.vegetation.push_back({{v.at(0).get<double>(), v.at(1).get<double>()}, v.at(2).get<double>()});
     }
-    for (const auto& l : j.value("road_boundaries", json::array())) {
-      Polyline line;
-      for (const auto& p : l) line.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
-      t.road_boundaries.push_back(std::move(line));
+    const auto lines = [&](const char* key) {
+      std::vector<Polyline> out;
+      for (const auto& l : j.value(key, json::array())) {
+        Polyline line;
+        for (const auto& p : l) line.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+        out.push_back(std::move(line));
+      }
+      return out;
+    };
+    t.road_boundaries = lines("road_boundaries");
+    t.carriageway_edges = lines("carriageway_edges");
+    for (const auto& r : j.value("road_boundary_roads", json::array())) t.road_boundary_roads.push_back(r.get<std::size_t>());
+    for (const auto& r : j.value("roads", json::array())) {
+      RoadCentreline c{r.value("name", ""), {}, r.value("width_m", 0.0), r.value("closed", false)};
+      for (const auto& p : r.value("centreline", json::array())) c.centreline.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+      t.road_centrelines.push_back(std::move(c));
     }
     for (const auto& m : j.value("movers", json::array())) {
       MoverTrack track;

@@ -7,11 +7,15 @@
 //    "poles": [[x, y, radius_m], ...], "pole_kinds": ["light_post", ...],
 //    "vegetation": [[x, y, radius_m], ...],
 //    "static_occupancy": {"resolution_m", "origin_m": [x, y], "width", "height", "cells": [[ix, iy], ...]},
-//    "road_boundaries": [[[x, y], ...], ...],
+//    "road_boundaries": [[[x, y], ...], ...]  (physical: each edge moved out by its road's boundary setback),
+//    "road_boundary_roads": [road index, ...]  (parallel to road_boundaries and carriageway_edges),
+//    "carriageway_edges": [[[x, y], ...], ...]  (the edges of the drivable surface, run for run),
 //    "roads": [{"name", "width_m", "closed", "centreline": [[x, y], ...]}, ...],
 //    "movers": [{"kind", "length_m", "width_m", "center_offset_m",
 //                "poses": [[stamp_ns, x_m, y_m, yaw_rad, speed_mps], ...] (10 Hz)}, ...],
 //    "relative_poses": [{"vehicle_a", "vehicle_b", "poses": [[stamp_ns, x_m, y_m, yaw_rad], ...]}, ...]}
+// Files written before road_boundary_roads / carriageway_edges existed hold the carriageway edges as
+// road_boundaries; they read with those two empty.
 // relative_poses are T_a_b (b's pose in a's vehicle frame) at 10 Hz for every pair of vehicles.
 #pragma once
 
@@ -39,8 +43,11 @@ struct Truth {
   std::map<std::string, std::vector<StampedPose2d>> poses;
   std::map<std::string, bool> gnss;  // per vehicle: did it have GNSS at all
   World world;
-  std::vector<Polyline> road_boundaries;
-  std::vector<Road> roads;
+  std::vector<Polyline> road_boundaries;            // physical boundaries (guardrail, curb, delineator line)
+  std::vector<std::size_t> road_boundary_roads;     // the road of each, and of each carriageway edge
+  std::vector<Polyline> carriageway_edges;          // the edge each road_boundaries line is offset from
+  std::vector<Road> roads;                          // only from MakeTruth (paths); files hold road_centrelines
+  std::vector<RoadCentreline> road_centrelines;     // the roads as written and read: every 2 m, width
   std::vector<MoverTrack> movers;
   std::vector<RelativePoseTrack> relative_poses;
   struct Body {

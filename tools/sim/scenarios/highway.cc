@@ -2,6 +2,7 @@
 // outer edges and in the median, an overpass, a noise barrier, sparse roadside planting, and traffic at
 // 25-33 m/s in both directions. Two fleet cars: one in the middle lane, one overtaking it in the fast lane.
 #include <cmath>
+#include <utility>
 
 #include "core/common/math.h"
 #include "tools/sim/default_rig.h"
@@ -17,6 +18,8 @@ using Eigen::Vector2d;
 // hard shoulder (widths as on German motorways, RAA).
 constexpr double kMedianHalfM = 2.0, kLeftShoulderM = 1.0, kLaneM = 3.75, kHardShoulderM = 2.5;
 constexpr double kCarriagewayM = kLeftShoulderM + 3 * kLaneM + kHardShoulderM;  // 14.75 m
+// The median's double rail 0.6 m either side of the axis; the outer guardrails 1 m beyond the hard shoulders.
+constexpr double kMedianRailM = 0.6, kOuterGuardrailM = 1.0;
 double LaneCentre(int lane) { return kMedianHalfM + kLeftShoulderM + (lane - 0.5) * kLaneM; }  // lane 1 = fast
 
 Path Axis() {
@@ -39,14 +42,21 @@ StatusOr<Scenario> Highway(ScenarioParams*) {
   s.origin = GeodeticOrigin{48.3538, 11.7861, 450.0};
   const Path h = Axis(), back = h.Reversed();
   const double centre = kMedianHalfM + 0.5 * kCarriagewayM;
-  s.roads.push_back({h.Offset(-centre), kCarriagewayM, false, "eastbound carriageway"});
-  s.roads.push_back({back.Offset(-centre), kCarriagewayM, false, "westbound carriageway"});
+  // Each carriageway runs `centre` to the right of its own direction of the axis, so its left edge is on the
+  // median: the median rail bounds it kMedianHalfM - kMedianRailM = 1.4 m beyond that edge, the outer
+  // guardrail kOuterGuardrailM beyond the hard shoulder (right) edge.
+  for (const auto& [axis, name] : {std::pair{h, "eastbound carriageway"}, std::pair{back, "westbound carriageway"}}) {
+    Road r{axis.Offset(-centre), kCarriagewayM, false, name};
+    r.boundary_setback_left_m = kMedianHalfM - kMedianRailM;
+    r.boundary_setback_right_m = kOuterGuardrailM;
+    s.roads.push_back(std::move(r));
+  }
   World& w = s.world;
   build::LayoutRandom random(777);
   // Guardrails: 1 m beyond each hard shoulder, and a double rail in the median.
-  for (std::size_t i = 0; i < 2; ++i) build::AddGuardrail(s.roads, i, -1, 1.0, &w);
-  build::AddGuardrailAlong(SamplePath(h.Offset(0.6), 2.0), &w);
-  build::AddGuardrailAlong(SamplePath(h.Offset(-0.6), 2.0), &w);
+  for (std::size_t i = 0; i < 2; ++i) build::AddGuardrail(s.roads, i, -1, kOuterGuardrailM, &w);
+  build::AddGuardrailAlong(SamplePath(h.Offset(kMedianRailM), 2.0), &w);
+  build::AddGuardrailAlong(SamplePath(h.Offset(-kMedianRailM), 2.0), &w);
   // The overpass at s = 2200 m: piers in the median, abutments beyond the guardrails.
   for (double ds : {-4.0, 4.0}) w.poles.push_back({AxisPoint(h, 2200.0 + ds, 0.0), 0.45, 20.0, ObjectKind::kPier});
   for (double side : {-1.0, 1.0}) {

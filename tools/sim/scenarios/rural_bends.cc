@@ -17,6 +17,7 @@ using Eigen::Vector2d;
 
 constexpr double kRoadWidthM = 6.0;  // two 3 m lanes, no markings, gravel verges
 constexpr double kLaneOffsetM = 1.5;
+constexpr double kDelineatorM = 0.75;  // the reflector-post line beyond each edge: what bounds the road for a radar
 
 Path Centreline() {
   Path p(Rigid2d({0.0, 0.0}, 0.0));
@@ -36,13 +37,15 @@ StatusOr<Scenario> RuralBends(ScenarioParams*) {
   s.duration_s = 140.0;
   s.origin = GeodeticOrigin{30.5928, 114.3055, 30.0};
   const Path road = Centreline();
-  s.roads.push_back({road, kRoadWidthM, false, "county road"});
+  Road county{road, kRoadWidthM, false, "county road"};
+  county.boundary_setback_left_m = county.boundary_setback_right_m = kDelineatorM;
+  s.roads.push_back(std::move(county));
   World& w = s.world;
   build::LayoutRandom random(42000);
   // Reflector posts every 50 m, 0.75 m off the edge, about a third missing (weak plastic posts, ~0 dBsm).
   const Pole delineator{{0, 0}, 0.05, 0.0, ObjectKind::kDelineator};
-  build::AddPolesAlong(s.roads, 0, +1, 0.75, 50.0, 0.0, delineator, 0.65, &random, &w);
-  build::AddPolesAlong(s.roads, 0, -1, 0.75, 50.0, 25.0, delineator, 0.65, &random, &w);
+  build::AddPolesAlong(s.roads, 0, +1, kDelineatorM, 50.0, 0.0, delineator, 0.65, &random, &w);
+  build::AddPolesAlong(s.roads, 0, -1, kDelineatorM, 50.0, 25.0, delineator, 0.65, &random, &w);
   // Scattered trees 3-8 m off, bushes 2-6 m off.
   for (int side : {+1, -1}) {
     for (double x = random.Uniform(0, 40); x < road.length_m(); x += random.Uniform(25.0, 70.0)) {
