@@ -186,7 +186,13 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
   if (truth->road_boundaries.empty()) {
     return Fail("eval boundaries", FailedPrecondition(o.reference + " has no road_boundaries (scenario " + truth->scenario + ")"));
   }
-  std::vector<BoundaryFrame> frames;
+  // Per frame, the reference is the boundaries of the road(s) the vehicle is on (RoadsAt): physical boundaries
+  // for the score, carriageway edges of the same roads for carriageway_f_score. Files without
+  // road_boundary_roads score against every boundary; their road_boundaries are the carriageway edges.
+  const bool own_road = truth->road_boundary_roads.size() == truth->road_boundaries.size() && !truth->road_centrelines.empty();
+  const std::vector<Polyline>& edges = truth->carriageway_edges.empty() ? truth->road_boundaries : truth->carriageway_edges;
+  std::vector<BoundaryFrame> frames, carriageway_frames;
+  std::size_t frames_off_road = 0;
   try {
     // [{"T_world_vehicle": {"x_m","y_m","yaw_rad"}, "boundaries": [[[x, y], ...], ...], "ms": 1.2}, ...]
     double ms_total = 0.0;
@@ -200,19 +206,35 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
         for (const auto& p : l) line.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
         frame.estimated.push_back(std::move(line));
       }
-      frame.reference = truth->road_boundaries;
+      BoundaryFrame carriageway = frame;
+      if (own_road) {
+        const auto roads = RoadsAt(truth->road_centrelines, frame.T_world_vehicle.translation());
+        if (roads.empty()) ++frames_off_road;
+        frame.reference = LinesOfRoads(truth->road_boundaries, truth->road_boundary_roads, roads);
+        carriageway.reference = LinesOfRoads(edges, truth->road_boundary_roads, roads);
+      } else {
+        frame.reference = truth->road_boundaries;
+        carriageway.reference = edges;
+      }
       ms_total += fr.value("ms", 0.0);
       frames.push_back(std::move(frame));
+      carriageway_frames.push_back(std::move(carriageway));
     }
     BoundaryMetricsOptions options;
     options.tolerance_m = o.tolerance_m;
     const auto m = EvaluateBoundaries(frames, options);
     if (!m.ok()) return Fail("eval boundaries", m.status());
+    const auto c = EvaluateBoundaries(carriageway_frames, options);
+    if (!c.ok()) return Fail("eval boundaries", c.status());
     const nlohmann::json out = {{"precision", m->precision}, {"recall", m->recall}, {"f_score", m->f_score},
                                 {"detection_rate", m->detection_rate}, {"tpr", m->tpr}, {"fpr", m->fpr},
-                                {"frames", m->frames}, {"ms_per_frame", ms_total / static_cast<double>(frames.size())}};
+                                {"frames", m->frames}, {"ms_per_frame", ms_total / static_cast<double>(frames.size())},
+                                {"carriageway_f_score", c->f_score},
+                                {"reference", own_road ? "own_road" : "all_boundaries"},
+                                {"frames_off_road", frames_off_road}};
     if (g.json) PrintJson(out);
-    else std::printf("boundaries: P %.3f R %.3f F %.3f, detection rate %.3f\n", m->precision, m->recall, m->f_score, m->detection_rate);
+    else std::printf("boundaries: P %.3f R %.3f F %.3f, detection rate %.3f (F against carriageway edges %.3f)\n",
+                     m->precision, m->recall, m->f_score, m->detection_rate, c->f_score);
     return 0;
   } catch (const nlohmann::json::exception& ex) {
     return Fail("eval boundaries", InvalidArgument(frames_path + ": " + ex.what()));
