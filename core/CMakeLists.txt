@@ -9,6 +9,7 @@ fleetslam_library(fleetslam_core
     sensor/message_validation.cc
     mapping/probability_grid.cc
     mapping/ray_insertion.cc
+    mapping/live_grid.cc
     mapping/grid_raster.cc
     io/map_image.cc
     io/tum_trajectory.cc
@@ -23,7 +24,7 @@ target_include_directories(fleetslam_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_
 # Modules still being developed build only when named here (e.g. -DFLEETSLAM_STAGED_MODULES="optimization");
 # once reviewed they are added to the list below for good.
 set(FLEETSLAM_STAGED_MODULES "" CACHE STRING "core modules under development to build as well")
-foreach(module radar ekf engine config dataset optimization scan_matching ${FLEETSLAM_STAGED_MODULES})
+foreach(module radar ekf boundaries engine config dataset optimization scan_matching ${FLEETSLAM_STAGED_MODULES})
   add_subdirectory(${module})
 endforeach()
 
@@ -39,6 +40,7 @@ if(FLEETSLAM_BUILD_TESTS)
       sensor/message_validation_test.cc
       mapping/probability_grid_test.cc
       mapping/ray_insertion_test.cc
+      mapping/live_grid_test.cc
       mapping/grid_raster_test.cc
       io/map_image_test.cc
       io/tum_trajectory_test.cc

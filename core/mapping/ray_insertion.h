@@ -5,6 +5,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/mapping/probability_grid.h"
@@ -24,6 +27,37 @@ struct Ray {
   Eigen::Vector2d hit_world_m;
   double range_sigma_m = 0.0;  // 1-sigma range uncertainty
 };
+
+// Walks one ray through the sensor model above: calls visit(cell, log_odds_update) once for each distinct cell
+// the ray touches, from the free end (at most max_free_ray_m before the detection) to two sigma beyond it.
+// `cell_of` maps a world point to its cell; any grid with the CellIndex convention of ProbabilityGrid works.
+template <typename CellOf, typename Visit>
+void TraceRay(const Ray& ray, const RayInsertionOptions& options, double resolution_m, const CellOf& cell_of,
+              const Visit& visit) {
+  const Eigen::Vector2d delta = ray.hit_world_m - ray.origin_world_m;
+  const double range_m = delta.norm();
+  if (!(range_m > 1e-6)) return;
+  const Eigen::Vector2d dir = delta / range_m;
+  const double sigma = std::max(ray.range_sigma_m, options.min_range_sigma_m);
+  const double start_m = std::max(0.0, range_m - options.max_free_ray_m);
+  const double end_m = range_m + 2.0 * sigma;
+  const float free_log_odds = ProbabilityToLogOdds(options.p_free);
+  // Half-cell steps; each distinct cell takes the model value at the first sample that entered it.
+  CellIndex last{INT64_MIN, INT64_MIN};
+  const double step = 0.5 * resolution_m;
+  for (double r = start_m; r <= end_m; r += step) {
+    const CellIndex cell = cell_of(Eigen::Vector2d(ray.origin_world_m + r * dir));
+    if (cell == last) continue;
+    last = cell;
+    const double d = r - range_m;
+    if (d < -2.0 * sigma) {
+      visit(cell, free_log_odds);
+    } else {
+      const double p = 0.5 + (options.p_hit - 0.5) * std::exp(-d * d / (2.0 * sigma * sigma));
+      visit(cell, ProbabilityToLogOdds(p));
+    }
+  }
+}
 
 // Applies every ray; returns the bounding box of the touched cells (nullopt when nothing was touched).
 std::optional<CellBounds> InsertRays(const std::vector<Ray>& rays, const RayInsertionOptions& options,

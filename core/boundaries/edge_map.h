@@ -1,0 +1,24 @@
+// The edge map of seed 000 Algorithm 2 (M_edge = Gradient(M_occu)) over the live grid around a vehicle.
+// The gradient is the morphological one of the occupied set (occupancy probability >= occupied_probability):
+// occupied cells with at least one 4-neighbour that is not occupied, i.e. the outline of what is occupied.
+// A Sobel magnitude would peak beside a thin radar structure (a guardrail is one or two cells wide) and
+// favour its free, ray-traced side, biasing every line towards the road by a cell; the outline of a thin
+// structure is the structure itself, and of a building its facade.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/mapping/live_grid.h"
+
+namespace fleetslam {
+
+struct EdgeMapOptions {
+  double occupied_probability = 0.6;
+};
+
+// Centres (world frame) of the edge cells within `radius_m` of `centre_world_m`.
+std::vector<Eigen::Vector2d> EdgePoints(const LiveGrid& grid, const Eigen::Vector2d& centre_world_m, double radius_m,
+                                        const EdgeMapOptions& options);
+
+}  // namespace fleetslam

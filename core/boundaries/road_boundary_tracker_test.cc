@@ -1,0 +1,149 @@
+#include "core/boundaries/road_boundary_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace fleetslam {
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+struct Drive {
+  // Vehicle pose at arc length s; a boundary point at arc length s, side (+1 left), offset.
+  std::function<Rigid2d(double)> pose;
+  std::function<Eigen::Vector2d(double, int, double)> boundary;
+};
+
+Drive Straight() {
+  return {[](double s) { return Rigid2d({s, 0.0}, 0.0); },
+          [](double s, int side, double off) { return Eigen::Vector2d(s, side * off); }};
+}
+
+Drive Bend(double radius) {
+  // Left bend around (0, radius).
+  return {[radius](double s) {
+            const double t = s / radius;
+            return Rigid2d({radius * std::sin(t), radius * (1 - std::cos(t))}, t);
+          },
+          [radius](double s, int side, double off) {
+            const double t = s / radius, r = radius - side * off;
+            return Eigen::Vector2d(r * std::sin(t), radius - r * std::cos(t));
+          }};
+}
+
+// Drives at 15 m/s for `seconds`, seeing the boundary objects (every `spacing_m` on each side) within 40 m as
+// static detections, 10 cycles per second. Returns the frames.
+std::vector<BoundaryFrameResult> DriveAndTrack(const Drive& drive, double left_m, double right_m, double spacing_m, double seconds,
+                                     const RoadBoundaryOptions& options = {}) {
+  LiveGrid grid(LiveGridOptions{});
+  RoadBoundaryTracker tracker(options);
+  std::vector<BoundaryFrameResult> frames;
+  for (int k = 0; k * 0.1 <= seconds; ++k) {
+    const double s = 15.0 * 0.1 * k;
+    const Rigid2d T = drive.pose(s);
+    std::vector<Ray> rays;
+    for (double b = std::floor((s - 40.0) / spacing_m) * spacing_m; b <= s + 40.0; b += spacing_m) {
+      if (b < 0.0) continue;
+      rays.push_back({T.translation(), drive.boundary(b, +1, left_m), 0.1});
+      rays.push_back({T.translation(), drive.boundary(b, -1, right_m), 0.1});
+    }
+    const int64_t stamp = (k + 1) * 100 * kMs;
+    grid.Update(stamp, T.translation(), rays);
+    if (auto f = tracker.AddNode({stamp, T}, grid)) frames.push_back(std::move(*f));
+  }
+  return frames;
+}
+
+// Largest distance from the estimated polyline's vertices to the true boundary near the vehicle.
+double WorstError(const Drive& drive, const BoundaryEstimate& b, double s_vehicle, double offset) {
+  double worst = 0.0;
+  const int side = b.side == BoundarySideKind::kLeft ? +1 : -1;
+  for (const auto& p : b.points_world) {
+    double best = INFINITY;
+    for (double s = s_vehicle - 40.0; s <= s_vehicle + 40.0; s += 0.05) best = std::min(best, (drive.boundary(s, side, offset) - p).norm());
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+TEST(RoadBoundaryTrackerTest, OptionsAreValidated) {
+  std::string error;
+  EXPECT_TRUE(RoadBoundaryOptions{}.IsValid(&error));
+  RoadBoundaryOptions o;
+  o.roi_outer_m = 0.5;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("roi_outer_m"), std::string::npos);
+}
+
+TEST(RoadBoundaryTrackerTest, GuardrailsOnAStraightRoad) {
+  const auto frames = DriveAndTrack(Straight(), 4.0, 7.0, 0.5, 8.0);
+  ASSERT_GE(frames.size(), 35u);
+  const auto& last = frames.back();
+  ASSERT_EQ(last.boundaries.size(), 2u);
+  const double s = last.T_world_vehicle.x_m();
+  for (const auto& b : last.boundaries) {
+    const double off = b.side == BoundarySideKind::kLeft ? 4.0 : 7.0;
+    EXPECT_NEAR(b.lateral_distance_m, off, 0.15);
+    EXPECT_LT(WorstError(Straight(), b, s, off), 0.3);
+    EXPECT_TRUE(b.measured);
+    EXPECT_GT(b.mass.boundary, b.mass.not_boundary);
+    EXPECT_EQ(b.segment_confidence.size() + 1, b.points_world.size());
+  }
+  EXPECT_GT(last.compute_ms, 0.0);
+}
+
+TEST(RoadBoundaryTrackerTest, FollowsABend) {
+  const Drive bend = Bend(60.0);
+  const auto frames = DriveAndTrack(bend, 4.0, 3.0, 1.0, 10.0);
+  const auto& last = frames.back();
+  ASSERT_EQ(last.boundaries.size(), 2u);
+  // Where it was after 150 m on the bend.
+  const double s = 150.0;
+  for (const auto& b : last.boundaries) {
+    const double off = b.side == BoundarySideKind::kLeft ? 4.0 : 3.0;
+    EXPECT_LT(WorstError(bend, b, s, off), 0.5) << (b.side == BoundarySideKind::kLeft ? "left" : "right");
+  }
+}
+
+TEST(RoadBoundaryTrackerTest, SparsePostsAreBridgedByTracking) {
+  // A post every 20 m on each side: most segments have no evidence, yet every frame after the first
+  // seconds reports both boundaries near the truth.
+  const auto frames = DriveAndTrack(Straight(), 5.0, 2.5, 20.0, 12.0);
+  int with_both = 0, checked = 0;
+  for (const auto& f : frames) {
+    if (f.stamp_ns < 3000 * kMs) continue;
+    ++checked;
+    if (f.boundaries.size() != 2) continue;
+    ++with_both;
+    for (const auto& b : f.boundaries) {
+      EXPECT_NEAR(b.lateral_distance_m, b.side == BoundarySideKind::kLeft ? 5.0 : 2.5, 0.3);
+    }
+  }
+  EXPECT_GT(checked, 30);
+  EXPECT_EQ(with_both, checked);
+}
+
+TEST(RoadBoundaryTrackerTest, TrackIsDroppedWhenEvidenceStaysAbsent) {
+  RoadBoundaryOptions o;
+  o.drop_after_m = 30.0;
+  LiveGrid grid(LiveGridOptions{});
+  RoadBoundaryTracker tracker(o);
+  std::optional<BoundaryFrameResult> last;
+  for (int k = 0; k < 100; ++k) {
+    const double s = 1.5 * k;
+    std::vector<Ray> rays;
+    if (k < 30) {
+      for (double b = std::max(0.0, std::floor(s) - 30.0); b <= s + 30.0; b += 1.0) rays.push_back({{s, 0.0}, {b, 4.0}, 0.1});
+    }
+    grid.Update((k + 1) * 100 * kMs, {s, 0.0}, rays);
+    if (auto f = tracker.AddNode({(k + 1) * 100 * kMs, Rigid2d({s, 0.0}, 0.0)}, grid)) last = f;
+  }
+  ASSERT_TRUE(last);
+  EXPECT_TRUE(last->boundaries.empty());
+  EXPECT_EQ(tracker.counters().tracks_dropped, 1u);
+}
+
+}  // namespace
+}  // namespace fleetslam

@@ -1,0 +1,92 @@
+#include "core/mapping/live_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace fleetslam {
+namespace {
+
+constexpr int64_t kSecond = 1'000'000'000;
+
+Ray RayTo(const Eigen::Vector2d& hit) { return {{0.0, 0.0}, hit, 0.1}; }
+
+TEST(LiveGridTest, OptionsAreValidated) {
+  std::string error;
+  EXPECT_TRUE(LiveGridOptions{}.IsValid(&error));
+  LiveGridOptions o;
+  o.half_life_s = 0.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("half_life_s"), std::string::npos);
+  o = LiveGridOptions{};
+  o.size_m = 0.1;
+  EXPECT_FALSE(o.IsValid(&error));
+}
+
+TEST(LiveGridTest, RayMarksFreeThenOccupied) {
+  LiveGrid grid(LiveGridOptions{});
+  grid.Update(kSecond, {0.0, 0.0}, {RayTo({10.0, 0.0})});
+  EXPECT_GT(grid.Probability(grid.CellOf({10.0, 0.0})), 0.6);
+  EXPECT_LT(grid.Probability(grid.CellOf({5.0, 0.0})), 0.5);
+  EXPECT_DOUBLE_EQ(grid.Probability(grid.CellOf({5.0, 5.0})), 0.5);
+}
+
+TEST(LiveGridTest, ForgettingFollowsEquationSix) {
+  LiveGridOptions o;
+  o.half_life_s = 2.0;
+  LiveGrid grid(o);
+  const CellIndex hit = grid.CellOf({10.0, 0.0});
+  grid.Update(kSecond, {0.0, 0.0}, {RayTo({10.0, 0.0})});
+  const float l0 = grid.LogOdds(hit);
+  ASSERT_GT(l0, 0.5f);
+  // One half-life later, with nothing new: omega = 0.5.
+  grid.Update(3 * kSecond, {0.0, 0.0}, {});
+  EXPECT_NEAR(grid.LogOdds(hit), 0.5f * l0, 1e-5);
+  // Another measurement: V_meas + omega * L.
+  grid.Update(5 * kSecond, {0.0, 0.0}, {RayTo({10.0, 0.0})});
+  EXPECT_NEAR(grid.LogOdds(hit), l0 + 0.25f * l0, 1e-4);
+}
+
+TEST(LiveGridTest, RateDoesNotChangeTheDecay) {
+  LiveGridOptions o;
+  o.half_life_s = 1.0;
+  LiveGrid a(o), b(o);
+  const CellIndex hit = a.CellOf({10.0, 0.0});
+  a.Update(kSecond, {0.0, 0.0}, {RayTo({10.0, 0.0})});
+  b.Update(kSecond, {0.0, 0.0}, {RayTo({10.0, 0.0})});
+  a.Update(3 * kSecond, {0.0, 0.0}, {});
+  for (int k = 1; k <= 20; ++k) b.Update(kSecond + k * kSecond / 10, {0.0, 0.0}, {});
+  EXPECT_NEAR(a.LogOdds(hit), b.LogOdds(hit), 1e-5);
+}
+
+TEST(LiveGridTest, ScrollingKeepsWhatStaysInTheWindowAndClearsTheRest) {
+  LiveGridOptions o;
+  o.size_m = 40.0;
+  o.half_life_s = 1e9;  // no forgetting
+  LiveGrid grid(o);
+  grid.Update(kSecond, {0.0, 0.0}, {RayTo({15.0, 0.0}), RayTo({-15.0, 0.0})});
+  const CellIndex ahead = grid.CellOf({15.0, 0.0}), behind = grid.CellOf({-15.0, 0.0});
+  const float l = grid.LogOdds(ahead);
+  ASSERT_GT(l, 0.5f);
+  grid.Update(2 * kSecond, {10.0, 0.0}, {});
+  EXPECT_FLOAT_EQ(grid.LogOdds(ahead), l);
+  EXPECT_FALSE(grid.Contains(behind));
+  EXPECT_FLOAT_EQ(grid.LogOdds(behind), 0.0f);
+  // The slots the old cells used now hold new, unknown cells.
+  grid.Update(3 * kSecond, {-10.0, 0.0}, {});
+  EXPECT_FLOAT_EQ(grid.LogOdds(behind), 0.0f);
+}
+
+TEST(LiveGridTest, RasterMatchesTheCells) {
+  LiveGrid grid(LiveGridOptions{});
+  grid.Update(kSecond, {0.0, 0.0}, {RayTo({10.0, 0.0})});
+  const GridRaster r = grid.Raster();
+  ASSERT_EQ(r.width, static_cast<uint32_t>(grid.size_cells()));
+  const CellIndex hit = grid.CellOf({10.0, 0.0});
+  const auto col = static_cast<uint32_t>(hit.x - grid.window().min.x), row = static_cast<uint32_t>(hit.y - grid.window().min.y);
+  EXPECT_EQ(r.at(col, row), static_cast<uint8_t>(std::lround(100.0 * grid.Probability(hit))));
+  EXPECT_EQ(r.at(0, 0), kUnknownCell);
+}
+
+}  // namespace
+}  // namespace fleetslam
