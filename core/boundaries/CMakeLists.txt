@@ -8,6 +8,7 @@ fleetslam_library(fleetslam_boundaries
     band_ransac.cc
     edge_map.cc
     road_boundary_tracker.cc
+    boundary_map.cc
   DEPS fleetslam_core)
 
 if(FLEETSLAM_BUILD_TESTS)
@@ -18,5 +19,6 @@ if(FLEETSLAM_BUILD_TESTS)
       path_frame_test.cc
       band_ransac_test.cc
       road_boundary_tracker_test.cc
+      boundary_map_test.cc
     DEPS fleetslam_boundaries)
 endif()

@@ -5,7 +5,7 @@ fleetslam_library(fleetslam_engine
     local_slam.cc
     trajectory_builder.cc
     fleet_engine.cc
-  DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_scan_matching)
+  DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_scan_matching fleetslam_boundaries)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_engine_test

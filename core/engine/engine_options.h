@@ -4,9 +4,12 @@
 
 #include <cstddef>
 
+#include "core/boundaries/boundary_map.h"
+#include "core/boundaries/road_boundary_tracker.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/geo/local_enu.h"
 #include "core/mapping/grid_raster.h"
+#include "core/mapping/live_grid.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/ray_insertion.h"
 #include "core/sensor/message_validation.h"
@@ -27,6 +30,10 @@ struct EngineOptions {
   RasterLimits raster;
   TrajectoryBuilderOptions trajectory;           // radar front end, EKF, cycle grouping (section `engine.frontend`, `engine.ekf`)
   GeodeticOrigin default_origin;                  // world-frame origin of maps created without one
+  LiveGridOptions live_grid;                      // each vehicle's live grid (section `engine.live_grid`)
+  bool road_boundaries_enabled = true;            // section `engine.road_boundaries`
+  RoadBoundaryOptions road_boundaries;
+  BoundaryMapOptions boundary_map;
 };
 
 }  // namespace fleetslam

@@ -67,8 +67,9 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
   auto builder = TrajectoryBuilder::Create(vehicle, options_.trajectory, origin, options_.insertion);
   if (!builder.ok()) return builder.status().WithContext("vehicle \"" + vehicle.vehicle_id + "\"");
   auto& map = maps_[vehicle.map_id];
-  if (!map) map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid);
-  sessions_[vehicle.vehicle_id] = std::make_shared<VehicleSession>(vehicle, map, std::move(*builder));
+  if (!map) map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid, options_.boundary_map);
+  sessions_[vehicle.vehicle_id] =
+      std::make_shared<VehicleSession>(vehicle, map, std::move(*builder), options_.live_grid, options_.road_boundaries);
   return RegisterOutcome{true, 0};
 }
 
@@ -171,6 +172,22 @@ std::optional<MapEvent> FleetEngine::InsertIntoMap(VehicleSession& s, const std:
   return MapEvent{s.map->map_id, CellsToRegion(*touched, s.map->grid.resolution_m()), ++s.map->version};
 }
 
+std::optional<BoundaryEvent> FleetEngine::UpdateSurroundings(VehicleSession& s, const std::vector<Ray>& rays) {
+  if (rays.empty()) return std::nullopt;
+  const std::optional<StampedPose2d> node = s.builder.LatestNode();
+  if (!node) return std::nullopt;
+  s.live_grid.Update(node->stamp_ns, node->T_world_vehicle.translation(), rays);
+  if (!options_.road_boundaries_enabled) return std::nullopt;
+  auto frame = s.boundary_tracker.AddNode(*node, s.live_grid);
+  if (!frame) return std::nullopt;
+  s.latest_boundaries = *frame;
+  {
+    std::unique_lock<std::shared_mutex> lock(s.map->mutex);
+    s.map->boundaries.Add(s.vehicle.vehicle_id, *frame);
+  }
+  return BoundaryEvent{s.vehicle.vehicle_id, std::move(*frame)};
+}
+
 void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
   for (int n = 0; n < options_.max_batch_per_task; ++n) {
     SensorMessage message;
@@ -183,10 +200,12 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
     s->queue_cv.notify_all();
     PoseEvent pose_event;
     std::vector<Ray> rays;
+    std::optional<BoundaryEvent> boundary_event;
     {
       std::lock_guard<std::mutex> lock(s->state_mutex);
       rays = s->builder.AddMessage(message);
       pose_event = {s->vehicle.vehicle_id, s->builder.CurrentPose(), message.seq};
+      boundary_event = UpdateSurroundings(*s, rays);
     }
     const std::optional<MapEvent> map_event = InsertIntoMap(*s, rays);
     {
@@ -199,6 +218,7 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
     for (auto* l : listeners_) {
       l->OnPose(pose_event);
       if (map_event) l->OnMap(*map_event);
+      if (boundary_event) l->OnBoundaries(*boundary_event);
     }
   }
   std::lock_guard<std::mutex> lock(s->mutex);
@@ -264,6 +284,32 @@ StatusOr<GridRaster> FleetEngine::GetMap(const std::string& map_id, const std::o
   return Rasterize(m->grid, region, resolution_m, options_.raster);
 }
 
+StatusOr<GridRaster> FleetEngine::GetLiveMap(const std::string& vehicle_id) const {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  std::lock_guard<std::mutex> lock(s->state_mutex);
+  if (s->live_grid.stamp_ns() == 0) return FailedPrecondition("vehicle \"" + vehicle_id + "\" has inserted no radar data into its live grid yet");
+  return s->live_grid.Raster();
+}
+
+StatusOr<BoundaryFrameResult> FleetEngine::GetRoadBoundaries(const std::string& vehicle_id) const {
+  auto s = FindSession(vehicle_id);
+  if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  if (!options_.road_boundaries_enabled) return FailedPrecondition("road-boundary detection is disabled (engine.road_boundaries.enabled)");
+  std::lock_guard<std::mutex> lock(s->state_mutex);
+  if (!s->latest_boundaries) {
+    return FailedPrecondition("vehicle \"" + vehicle_id + "\" has no road-boundary frame yet (it needs mapped radar data in the world frame)");
+  }
+  return *s->latest_boundaries;
+}
+
+StatusOr<std::vector<FusedBoundary>> FleetEngine::GetMapBoundaries(const std::string& map_id, const std::optional<WorldRegion>& region) const {
+  auto m = FindMap(map_id);
+  if (!m) return NotFound("map \"" + map_id + "\" does not exist (no vehicle registered for it)");
+  std::shared_lock<std::shared_mutex> lock(m->mutex);
+  return m->boundaries.Query(region);
+}
+
 std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
   std::vector<std::shared_ptr<VehicleSession>> sessions;
   {
@@ -283,6 +329,7 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
     }
     std::lock_guard<std::mutex> lock(s->state_mutex);
     info.builder = s->builder.counters();
+    info.boundaries = s->boundary_tracker.counters();
     info.world_alignment = AlignmentStateName(s->builder.alignment().state());
     info.scans_processed = info.builder.scans;
     info.detections_inserted = info.builder.detections_inserted;

@@ -66,6 +66,7 @@ struct VehicleStatusInfo {
   std::size_t queue_depth = 0;
   double distance_travelled_m = 0.0;
   TrajectoryBuilderCounters builder;  // front end and EKF counts
+  RoadBoundaryCounters boundaries;
   std::string world_alignment;        // how the trajectory is placed in the map: AlignmentStateName()
 };
 
@@ -83,6 +84,10 @@ struct PoseEvent {
   StampedPose2d pose;
   uint64_t last_processed_seq = 0;
 };
+struct BoundaryEvent {
+  std::string vehicle_id;
+  BoundaryFrameResult frame;
+};
 struct MapEvent {
   std::string map_id;
   WorldRegion changed_region;
@@ -96,6 +101,8 @@ class EngineListener {
   virtual ~EngineListener() = default;
   virtual void OnPose(const PoseEvent& event) = 0;
   virtual void OnMap(const MapEvent& event) = 0;
+  // A road-boundary frame of a vehicle (engine.road_boundaries.frame_interval_s apart).
+  virtual void OnBoundaries(const BoundaryEvent& /*event*/) {}
 };
 
 class FleetEngine {
@@ -125,6 +132,12 @@ class FleetEngine {
   StatusOr<std::vector<WorldObject>> GetDynamicObjects(const std::string& vehicle_id) const;
   StatusOr<GridRaster> GetMap(const std::string& map_id, const std::optional<WorldRegion>& region,
                               double resolution_m) const;
+  // The vehicle's live grid (seed 000 eq. 6): the window around it, at the live grid's resolution.
+  StatusOr<GridRaster> GetLiveMap(const std::string& vehicle_id) const;
+  // The road boundaries around the vehicle from its latest boundary frame (world frame).
+  StatusOr<BoundaryFrameResult> GetRoadBoundaries(const std::string& vehicle_id) const;
+  // A map's boundaries fused over its vehicles, in `region` (everything when nullopt).
+  StatusOr<std::vector<FusedBoundary>> GetMapBoundaries(const std::string& map_id, const std::optional<WorldRegion>& region) const;
   std::vector<VehicleStatusInfo> GetVehicleStatus() const;
   std::vector<MapStatusInfo> GetMapStatus() const;
 
@@ -144,6 +157,8 @@ class FleetEngine {
   std::shared_ptr<VehicleSession> FindSession(const std::string& vehicle_id) const;
   std::shared_ptr<MapState> FindMap(const std::string& map_id) const;
   std::optional<MapEvent> InsertIntoMap(VehicleSession& s, const std::vector<Ray>& rays);
+  // The live grid and the road-boundary tracker after a cycle's rays (state_mutex held).
+  std::optional<BoundaryEvent> UpdateSurroundings(VehicleSession& s, const std::vector<Ray>& rays);
   void ProcessSome(const std::shared_ptr<VehicleSession>& session);
 
   const EngineOptions options_;

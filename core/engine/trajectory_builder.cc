@@ -272,6 +272,13 @@ std::vector<StampedPose2d> TrajectoryBuilder::trajectory() const {
   return out;
 }
 
+std::optional<StampedPose2d> TrajectoryBuilder::LatestNode() const {
+  if (trajectory_odom_.empty()) return std::nullopt;
+  StampedPose2d p = trajectory_odom_.back();
+  p.T_world_vehicle = alignment_.T_world_odom() * p.T_world_vehicle;
+  return p;
+}
+
 std::vector<WorldObject> TrajectoryBuilder::objects() const {
   std::vector<WorldObject> out = objects_odom_;
   const Rigid2d& T = alignment_.T_world_odom();

@@ -109,6 +109,8 @@ class TrajectoryBuilder {
   // One node per radar cycle, at the cycle time, in the world frame.
   std::vector<StampedPose2d> trajectory() const;
   std::size_t trajectory_size() const { return trajectory_odom_.size(); }
+  // The newest node in the world frame (nullopt before the first radar cycle).
+  std::optional<StampedPose2d> LatestNode() const;
   const GnssAlignment& alignment() const { return alignment_; }
   // Local scan matching's counts; zero when it is disabled.
   LocalSlamCounters local_slam_counters() const { return local_slam_ ? local_slam_->counters() : LocalSlamCounters{}; }

@@ -9,26 +9,32 @@
 #include <shared_mutex>
 #include <string>
 
+#include "core/boundaries/boundary_map.h"
+#include "core/boundaries/road_boundary_tracker.h"
 #include "core/engine/fleet_engine.h"
 #include "core/engine/trajectory_builder.h"
+#include "core/mapping/live_grid.h"
 #include "core/mapping/probability_grid.h"
 
 namespace fleetslam {
 
 struct MapState {
-  MapState(std::string id, const GeodeticOrigin& o, const ProbabilityGridOptions& grid_options)
-      : map_id(std::move(id)), origin(o), grid(grid_options) {}
+  MapState(std::string id, const GeodeticOrigin& o, const ProbabilityGridOptions& grid_options,
+           const BoundaryMapOptions& boundary_options)
+      : map_id(std::move(id)), origin(o), grid(grid_options), boundaries(boundary_options) {}
 
   const std::string map_id;
   const GeodeticOrigin origin;
   mutable std::shared_mutex mutex;  // readers: queries; writer: insertion
   ProbabilityGrid grid;             // guarded by mutex
   uint64_t version = 0;             // guarded by mutex
+  BoundaryMap boundaries;           // guarded by mutex
 };
 
 struct VehicleSession {
-  VehicleSession(const VehicleDescription& v, std::shared_ptr<MapState> m, TrajectoryBuilder b)
-      : vehicle(v), map(std::move(m)), builder(std::move(b)) {}
+  VehicleSession(const VehicleDescription& v, std::shared_ptr<MapState> m, TrajectoryBuilder b,
+                 const LiveGridOptions& live_options, const RoadBoundaryOptions& boundary_options)
+      : vehicle(v), map(std::move(m)), builder(std::move(b)), live_grid(live_options), boundary_tracker(boundary_options) {}
 
   const VehicleDescription vehicle;
   const std::shared_ptr<MapState> map;
@@ -46,6 +52,9 @@ struct VehicleSession {
   // Processing side: touched only by the worker that owns the queue, and read by queries.
   mutable std::mutex state_mutex;
   TrajectoryBuilder builder;             // guarded by state_mutex
+  LiveGrid live_grid;                    // guarded by state_mutex
+  RoadBoundaryTracker boundary_tracker;  // guarded by state_mutex
+  std::optional<BoundaryFrameResult> latest_boundaries;  // guarded by state_mutex
 };
 
 }  // namespace fleetslam
