@@ -180,8 +180,8 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
   const std::string frames_path = o.run_dir + "/boundary_frames.json";
   std::ifstream f(frames_path);
   if (!f) {
-    return Fail("eval boundaries", FailedPrecondition(frames_path + " does not exist: this build has no road-boundary "
-                                                      "detection yet, so runs write no boundary frames"));
+    return Fail("eval boundaries", FailedPrecondition(frames_path + " does not exist: is DIR a `fleetslam run` output, with "
+                                                      "engine.road_boundaries.enabled?"));
   }
   if (truth->road_boundaries.empty()) {
     return Fail("eval boundaries", FailedPrecondition(o.reference + " has no road_boundaries (scenario " + truth->scenario + ")"));
@@ -191,8 +191,12 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
   // road_boundary_roads score against every boundary; their road_boundaries are the carriageway edges.
   const bool own_road = truth->road_boundary_roads.size() == truth->road_boundaries.size() && !truth->road_centrelines.empty();
   const std::vector<Polyline>& edges = truth->carriageway_edges.empty() ? truth->road_boundaries : truth->carriageway_edges;
-  std::vector<BoundaryFrame> frames, carriageway_frames;
-  std::size_t frames_off_road = 0;
+  // Boundaries are scored relative to the vehicle, as seeds 000 and 002 score theirs (in the vehicle's grid and
+  // image): each frame's estimate is moved by T_true * T_est^-1, so the trajectory's global drift (scored by
+  // `eval trajectory`) does not count twice; world_f_score keeps the absolute score. Frames of vehicles the
+  // truth does not know, or without a stamp, stay in the world frame.
+  std::vector<BoundaryFrame> frames, carriageway_frames, world_frames;
+  std::size_t frames_off_road = 0, frames_relative = 0;
   try {
     // [{"T_world_vehicle": {"x_m","y_m","yaw_rad"}, "boundaries": [[[x, y], ...], ...], "ms": 1.2}, ...]
     double ms_total = 0.0;
@@ -206,6 +210,17 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
         for (const auto& p : l) line.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
         frame.estimated.push_back(std::move(line));
       }
+      world_frames.push_back(frame);
+      const auto poses = truth->poses.find(fr.value("vehicle_id", std::string()));
+      if (poses != truth->poses.end() && fr.contains("stamp_ns")) {
+        if (const auto T_true = InterpolatePose(poses->second, fr.at("stamp_ns").get<int64_t>(), 0.5)) {
+          const Rigid2d T_true_est = *T_true * frame.T_world_vehicle.inverse();
+          for (auto& line : frame.estimated)
+            for (auto& p : line) p = T_true_est * p;
+          frame.T_world_vehicle = *T_true;
+          ++frames_relative;
+        }
+      }
       BoundaryFrame carriageway = frame;
       if (own_road) {
         const auto roads = RoadsAt(truth->road_centrelines, frame.T_world_vehicle.translation());
@@ -217,6 +232,12 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
         carriageway.reference = edges;
       }
       ms_total += fr.value("ms", 0.0);
+      if (own_road) {
+        world_frames.back().reference = LinesOfRoads(truth->road_boundaries, truth->road_boundary_roads,
+                                                     RoadsAt(truth->road_centrelines, world_frames.back().T_world_vehicle.translation()));
+      } else {
+        world_frames.back().reference = truth->road_boundaries;
+      }
       frames.push_back(std::move(frame));
       carriageway_frames.push_back(std::move(carriageway));
     }
@@ -226,12 +247,15 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
     if (!m.ok()) return Fail("eval boundaries", m.status());
     const auto c = EvaluateBoundaries(carriageway_frames, options);
     if (!c.ok()) return Fail("eval boundaries", c.status());
+    const auto w = EvaluateBoundaries(world_frames, options);
+    if (!w.ok()) return Fail("eval boundaries", w.status());
     const nlohmann::json out = {{"precision", m->precision}, {"recall", m->recall}, {"f_score", m->f_score},
                                 {"detection_rate", m->detection_rate}, {"tpr", m->tpr}, {"fpr", m->fpr},
                                 {"frames", m->frames}, {"ms_per_frame", ms_total / static_cast<double>(frames.size())},
                                 {"carriageway_f_score", c->f_score},
                                 {"reference", own_road ? "own_road" : "all_boundaries"},
-                                {"frames_off_road", frames_off_road}};
+                                {"frames_off_road", frames_off_road}, {"frames_relative_to_vehicle", frames_relative},
+                                {"world_f_score", w->f_score}};
     if (g.json) PrintJson(out);
     else std::printf("boundaries: P %.3f R %.3f F %.3f, detection rate %.3f (F against carriageway edges %.3f)\n",
                      m->precision, m->recall, m->f_score, m->detection_rate, c->f_score);

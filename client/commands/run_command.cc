@@ -1,9 +1,12 @@
 // `fleetslam run`: the server's pipeline in one process, without the network, from a log to the products.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
+#include "client/boundary_geojson.h"
 #include "client/log_file.h"
 #include "client/products.h"
 #include "core/config/server_config.h"
@@ -11,6 +14,65 @@
 #include "server/translate.h"
 
 namespace fleetslam::cli {
+namespace {
+
+// Keeps every road-boundary frame of the run, for DIR/boundary_frames.json (what `fleetslam eval boundaries`
+// scores).
+class BoundaryRecorder : public EngineListener {
+ public:
+  void OnPose(const PoseEvent&) override {}
+  void OnMap(const MapEvent&) override {}
+  void OnBoundaries(const BoundaryEvent& e) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    frames_.push_back(e);
+  }
+  // [{"vehicle_id", "stamp_ns", "T_world_vehicle": {x_m, y_m, yaw_rad}, "ms", "boundaries": [[[x, y], ...]],
+  //   "sides": [...], "masses": [[m_boundary, m_not, m_unknown], ...]}, ...]
+  nlohmann::json Frames() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& e : frames_) {
+      const Rigid2d& T = e.frame.T_world_vehicle;
+      nlohmann::json lines = nlohmann::json::array(), sides = nlohmann::json::array(), masses = nlohmann::json::array();
+      for (const auto& b : e.frame.boundaries) {
+        nlohmann::json line = nlohmann::json::array();
+        for (const auto& p : b.points_world) line.push_back({p.x(), p.y()});
+        lines.push_back(line);
+        sides.push_back(b.side == BoundarySideKind::kLeft ? "left" : "right");
+        masses.push_back({b.mass.boundary, b.mass.not_boundary, b.mass.unknown});
+      }
+      out.push_back({{"vehicle_id", e.vehicle_id}, {"stamp_ns", e.frame.stamp_ns},
+                     {"T_world_vehicle", {{"x_m", T.x_m()}, {"y_m", T.y_m()}, {"yaw_rad", T.yaw_rad()}}},
+                     {"ms", e.frame.compute_ms}, {"boundaries", lines}, {"sides", sides}, {"masses", masses}});
+    }
+    return out;
+  }
+  std::size_t size() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return frames_.size();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<BoundaryEvent> frames_;
+};
+
+std::vector<BoundaryLine> ToLines(const std::vector<FusedBoundary>& fused) {
+  std::vector<BoundaryLine> out;
+  for (const auto& f : fused) {
+    BoundaryLine l;
+    l.id = f.id;
+    l.points_world = f.points_world;
+    l.mass_boundary = f.mass.boundary;
+    l.mass_not_boundary = f.mass.not_boundary;
+    l.mass_unknown = f.mass.unknown;
+    l.vehicles.assign(f.vehicles.begin(), f.vehicles.end());
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+}  // namespace
 
 int Run(const Global& g, const RunOptions& o) {
   ServerConfig config;
@@ -27,6 +89,8 @@ int Run(const Global& g, const RunOptions& o) {
 
   const auto start = std::chrono::steady_clock::now();
   FleetEngine engine(config.engine);
+  BoundaryRecorder boundary_frames;
+  engine.AddListener(&boundary_frames);
   std::optional<GeodeticOrigin> origin;
   if (header.has_geodetic_origin()) origin = FromProto(header.geodetic_origin());
   std::vector<std::string> vehicle_ids;
@@ -68,11 +132,40 @@ int Run(const Global& g, const RunOptions& o) {
   }
   for (const auto& v : engine.GetVehicleStatus()) scans += v.scans_processed;
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  engine.RemoveListener(&boundary_frames);
 
-  const auto raster = engine.GetMap(vehicle_ids.empty() ? "default" : engine.ListVehicles("")[0].map_id, std::nullopt, 0.0);
+  const std::string map_id = vehicle_ids.empty() ? "default" : engine.ListVehicles("")[0].map_id;
+  // A map larger than engine.raster.max_cells at the native resolution is written at the finest integer
+  // multiple of it that fits (a 6 km highway at 0.2 m does not).
+  double map_resolution_m = config.engine.grid.resolution_m;
+  auto raster = engine.GetMap(map_id, std::nullopt, 0.0);
+  if (!raster.ok() && raster.status().code() == StatusCode::kResourceExhausted) {
+    for (const auto& m : engine.GetMapStatus()) {
+      if (m.map_id != map_id || !m.extent) continue;
+      const double cells = (m.extent->max_x_m - m.extent->min_x_m) * (m.extent->max_y_m - m.extent->min_y_m) /
+                           (map_resolution_m * map_resolution_m);
+      const double factor = std::ceil(std::sqrt(cells / static_cast<double>(config.engine.raster.max_cells)) * 1.01);
+      map_resolution_m *= std::max(2.0, factor);
+      std::fprintf(stderr, "fleetslam: run: the map exceeds %zu cells at %.2f m; writing it at %.2f m\n",
+                   config.engine.raster.max_cells, config.engine.grid.resolution_m, map_resolution_m);
+      raster = engine.GetMap(map_id, std::nullopt, map_resolution_m);
+    }
+  }
   if (!raster.ok()) return Fail("run: map", raster.status());
   if (auto s = WriteMapProducts(o.out, *raster); !s.ok()) return Fail("run", s);
   if (auto s = WriteTrajectoryProducts(o.out, trajectories); !s.ok()) return Fail("run", s);
+  if (config.engine.road_boundaries_enabled) {
+    if (auto st = WriteJson(o.out + "/boundary_frames.json", boundary_frames.Frames()); !st.ok()) return Fail("run", st);
+    const auto fused = engine.GetMapBoundaries(map_id, std::nullopt);
+    if (!fused.ok()) return Fail("run: boundaries", fused.status());
+    GeodeticOrigin map_origin = origin.value_or(config.engine.default_origin);
+    for (const auto& m : engine.GetMapStatus()) {
+      if (m.map_id == map_id) map_origin = m.origin;
+    }
+    auto geojson = BoundariesGeoJson(ToLines(*fused), map_origin);
+    if (!geojson.ok()) return Fail("run: boundaries", geojson.status());
+    if (auto st = WriteJson(o.out + "/boundaries.geojson", *geojson); !st.ok()) return Fail("run", st);
+  }
   uint64_t poses = 0;
   for (const auto& [id, t] : trajectories) poses += t.size();
   const double data_duration_s = static_cast<double>(last_ns - first_ns) * 1e-9;
@@ -80,7 +173,8 @@ int Run(const Global& g, const RunOptions& o) {
                                   {"rejected", rejected}, {"scans", scans}, {"scans_ingested", scans}, {"poses", poses},
                                   {"wall_s", wall_s}, {"data_duration_s", data_duration_s},
                                   {"realtime_factor", wall_s > 0 ? data_duration_s / wall_s : 0.0},
-                                  {"worker_threads", config.engine.worker_threads}, {"pose_source", "EKF"}};
+                                  {"worker_threads", config.engine.worker_threads}, {"pose_source", "EKF"},
+                                  {"boundary_frames", boundary_frames.size()}, {"map_resolution_m", map_resolution_m}};
   if (auto s = WriteJson(o.out + "/summary.json", summary); !s.ok()) return Fail("run", s);
   if (g.json) PrintJson(summary);
   else std::printf("processed %llu messages (%llu scans) of %.1f s of data in %.2f s; products in %s/\n",

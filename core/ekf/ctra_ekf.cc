@@ -32,8 +32,9 @@ bool Update(const ctra::Linearization& l, const CtraEkfOptions& o, bool gate, bo
     S = l.H * *P * l.H.transpose() + l.R;
     ldlt.compute(S);
   }
-  const Eigen::Matrix<double, kDim, Eigen::Dynamic, 0, kDim, ctra::kMaxMeasurementDim> K =
+  Eigen::Matrix<double, kDim, Eigen::Dynamic, 0, kDim, ctra::kMaxMeasurementDim> K =
       ldlt.solve(l.H * *P).transpose();  // P H^T S^-1, S symmetric
+  if (!o.velocity_corrects_pose && l.H.leftCols(3).isZero()) K.topRows(3).setZero();  // x, y, theta
   *x += K * l.residual;
   (*x)(ctra::kTheta) = NormalizeAngle((*x)(ctra::kTheta));
   *IKH = ctra::Jacobian::Identity() - K * l.H;

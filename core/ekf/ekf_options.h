@@ -36,6 +36,15 @@ struct CtraEkfOptions {
   // last second): a Doppler fit locked onto a large mover is consistently wrong while it is in view.
   int max_consecutive_gated = 20;
 
+  // Velocity-only measurements (wheel speed, IMU, radar ego-velocity: nothing that observes x, y or heading)
+  // correct the pose states only when this is true. With the position unobserved (GNSS is not fused in the
+  // service), the filter's pose / velocity cross-covariance grows with time, and each velocity innovation
+  // then moves the pose by metres at once, retroactively: at 30 m/s with Doppler yaw-rate and side-slip
+  // noise, node-to-node lateral jumps of 1-2 m (highway, 2026-12-16). Zeroing the gain's pose rows (the
+  // Joseph update stays valid for any gain) keeps the pose the integral of the filtered motion: smooth
+  // odometry for scan matching, the live grid and the pose graph's relative-motion factors.
+  bool velocity_corrects_pose = false;
+
   // Timing. Messages are applied in time order. One older than the latest applied stamp by at most
   // replay_window_s is inserted at its time and every later message is re-filtered; older ones are refused.
   double replay_window_s = 1.0;
