@@ -61,7 +61,7 @@ std::string CarmenVehicleId(const std::string& log_name) {
 StatusOr<CarmenConversion> CarmenToLog(const CarmenLog& log, const CarmenOdometryOptions& odometry_options) {
   if (log.scans.size() < 2) return InvalidArgument(log.name + ": at least two FLASER scans are needed");
   CarmenConversion out;
-  StatusOr<CarmenTiming> timing = CarmenScanTimes(log.scans);
+  StatusOr<CarmenTiming> timing = CarmenScanTimes(log.scans, odometry_options);
   if (!timing.ok()) return timing.status().WithContext(log.name);
   out.timing = *timing;
   out.odometry = MakeCarmenOdometry(log.scans, out.timing.scan_stamps_ns, odometry_options);

@@ -1,13 +1,23 @@
 // Odometry for a CARMEN log made from its reference poses (core/dataset/carmen_reader.h) plus seeded drift,
 // so that SLAM can be scored against the reference on the real scans.
 //
-// Motion between consecutive scans i, i+1: the relative pose T_i^-1 T_i+1 as the odometry motion model of
-// Thrun et al., Probabilistic Robotics section 5.4: rotate rot1, drive trans (negative when the robot
-// backed up), rotate rot2. The interval is cut into N = max(4, round(dt * rate_hz)) equal steps; the first
-// quarter rotates, the middle half drives, the last quarter rotates. Within a phase the rate follows a
-// raised cosine sin^2(pi tau) (starting and ending at zero: a gated EKF rejects steps), each step carrying
-// the profile's mean over the step, so the noise-free samples integrate (zero-order hold) exactly to the
-// reference pose of every scan.
+// Motion between consecutive scans i, i+1 (relative pose T_i^-1 T_i+1, interval dt): a unicycle (differential
+// drive, Thrun et al., Probabilistic Robotics section 5.3, the velocity motion model) that turns while it drives,
+// with speed v and yaw rate w both smooth over the whole interval and continuous across scans. The interval is
+// cut into N = max(4, round(dt * rate_hz)) equal steps of T; step k holds (v_k, w_k), the profile at the step's
+// middle tau = (k + 1/2) / N:
+//   w(tau) = w_i (1 - sigma) + w_i+1 sigma + A beta + B gamma
+//   v(tau) = v_i (1 - sigma) + v_i+1 sigma + C beta + E beta^2 + D gamma
+//   sigma = (1 - cos pi tau) / 2,  beta = sin^2(pi tau),  gamma = sin^2(pi tau) cos(pi tau)
+// so both rates leave scan i at its knot rates (v_i, w_i) and reach scan i+1 at (v_i+1, w_i+1) with zero slope
+// (rates C1 across scans). The knot rate at a scan is the harmonic mean of the mean rates (arc length / dt,
+// dtheta / dt) of the intervals on either side when they have the same sign, else 0 (Fritsch-Butland, as in
+// monotone piecewise-cubic interpolation, Fritsch & Butland 1984), and 0 at the first and last scan. A closes the
+// heading. B = 3 pi b / dt bends the heading by about b sin^3(pi tau) (an S-bend: what lets a robot that cannot
+// slide sideways end up beside its straight line); for a given b the position is linear in C, E, D (each
+// step's exact arc is linear in its speed; the minimum-norm solution is taken), and b in [-1.5, 1.5] rad is chosen to minimise sum T ((v / v_max)^2 +
+// (w / w_max)^2). With b = 0 and equal knots this is a constant-curvature arc. The noise-free samples integrate
+// (zero-order hold: each step an exact arc of the unicycle) to the reference pose of every scan, to rounding.
 // Each step k (stamp at its start; values hold until the next step) gives a WheelSpeed and an Imu:
 //   speed     v_meas = (1 + s) v + n_v                     s: scale error, n_v ~ N(0, speed_noise)
 //   gyro z    w_meas = w + b + n_w,  b' = b + n_b sqrt(T)  b: bias with a random walk
@@ -16,11 +26,13 @@
 // The seed draws s (|s| uniform in [1 %, 2 %], random sign), b (|b| uniform in [0.2, 0.5] deg/s, random
 // sign) and every noise sample from one std::mt19937; seed 0 is noise-free odometry.
 //
-// Times: a stamp earlier than what the motion since the previous scan needs at most 1.5 m/s and 3 rad/s
-// (dt >= max(0.2 s, 2 |trans| / 1.5 m/s, 4 max(|rot1|, |rot2|) / 3 rad/s), mean rates; peaks are twice) is raised to that minimum
-// (intel has 4 stamps that go backwards), so rates stay physical and within the API's limits. When fewer than
-// 90 % of the consecutive stamps increase (csail's were written with 6 significant digits, 10^4 s steps), all
-// are rebuilt from the first one with the same rule at 0.5 m/s and 0.5 rad/s.
+// Times: the limits of an indoor robot of the Pioneer class (options: |v| <= 1.5 m/s, |w| <= 2 rad/s,
+// |dv/dt| <= 1 m/s^2, |dw/dt| <= 2 rad/s^2, checked on the steps and from the knots half a step away) decide
+// how soon a scan can follow the previous one. A stamp earlier than that is raised (t_i+1 = max(stamp_i+1,
+// t_i + dt_min,i)); dt_min starts at max(0.2 s, arc length / v_max, |dtheta| / w_max) and is stretched, interval
+// by interval, until the planned profile stays within every limit (intel has 4 stamps that go backwards). When
+// fewer than 90 % of the consecutive stamps increase (csail's were written with 6 significant digits, 10^4 s
+// steps), all are rebuilt from the first one the same way, starting from mean rates of 0.5 m/s and 0.5 rad/s.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +53,12 @@ struct CarmenOdometryOptions {
   double gyro_noise_degps = 0.1;
   double speed_noise_mps = 0.01;
   double accel_noise_mps2 = 0.05;
+  // Limits of the motion (see Times above); CarmenScanTimes stretches the intervals that would exceed them.
+  double max_speed_mps = 1.5;
+  double max_yaw_rate_radps = 2.0;
+  double max_accel_mps2 = 1.0;
+  double max_yaw_accel_radps2 = 2.0;
+  double rebuild_speed_mps = 0.5, rebuild_yaw_rate_radps = 0.5;  // mean rates when the stamps are rebuilt
 };
 
 struct CarmenTiming {
@@ -49,8 +67,10 @@ struct CarmenTiming {
   bool rebuilt = false;                 // all stamps rebuilt from the motion
 };
 
-// INVALID_ARGUMENT when a stamp is not positive or the scans span more than 10^5 s.
-StatusOr<CarmenTiming> CarmenScanTimes(const std::vector<CarmenScan>& scans);
+// INVALID_ARGUMENT when a stamp is not positive or the scans span more than 10^5 s. Uses the options' limits
+// and rate_hz (the profile is planned on the steps).
+StatusOr<CarmenTiming> CarmenScanTimes(const std::vector<CarmenScan>& scans,
+                                       const CarmenOdometryOptions& options = CarmenOdometryOptions{});
 
 struct CarmenOdometrySample {
   int64_t stamp_ns = 0;
@@ -64,7 +84,7 @@ struct CarmenOdometry {
   double gyro_bias_radps = 0.0;               // initial bias
 };
 
-// `stamps_ns` from CarmenScanTimes (same size as scans).
+// `stamps_ns` from CarmenScanTimes with the same options (same size as scans).
 CarmenOdometry MakeCarmenOdometry(const std::vector<CarmenScan>& scans, const std::vector<int64_t>& stamps_ns,
                                   const CarmenOdometryOptions& options);
 
