@@ -184,6 +184,42 @@ engine:
     translation_weight: 0.1
     rotation_weight: 0.1
 
+  live_grid:
+    # Each vehicle's live grid (core/mapping/live_grid.h; seed 000 section 3.2 eq. 6): its static detections
+    # with exponential forgetting, omega = 0.5^(dt / half_life_s), in a square window of size_m centred on
+    # the vehicle. What GetMap with MAP_LAYER_LIVE returns and what road boundaries are detected in.
+    resolution_m: 0.2
+    size_m: 100.0
+    half_life_s: 4.0
+
+  road_boundaries:
+    # Road-boundary detection per vehicle (core/boundaries/road_boundary_tracker.h; seed 000 Alg. 2, seed 002
+    # sections 4-5), answered by GetRoadBoundaries. false: no detection (GetRoadBoundaries for a vehicle is
+    # FAILED_PRECONDITION, a map has no fused boundaries).
+    enabled: true
+    # Time between boundary frames of a vehicle, seconds (0: every radar cycle).
+    frame_interval_s: 0.2
+    # The path frame: this much of the vehicle's own path behind it and a constant-curvature arc ahead, m.
+    behind_m: 30.0
+    ahead_m: 30.0
+    # Length of the path segments a straight boundary line is fitted to, m.
+    segment_length_m: 10.0
+    # Lateral region of interest on each side of the path, m (inner: the vehicle's own width).
+    roi_inner_m: 1.2
+    roi_outer_m: 20.0
+    # Width of the band template around a RANSAC line candidate, m (seed 000 Alg. 2's delta).
+    band_width_m: 0.6
+    # Distance between the two boundaries for the width evidence (seed 002 eq. 23), m; 0: learned from
+    # confidently detected pairs.
+    road_width_m: 0.0
+    # A side's track is dropped after this much driving without evidence, m.
+    drop_after_m: 80.0
+    # Ablations (seed 002 Table 3): the Kalman tracking (and its delta-direction / delta-distance evidence),
+    # the road-width evidence, the direction-against-the-path evidence.
+    use_tracking: true
+    use_width: true
+    use_direction: true
+
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.
     geodetic_origin:

@@ -25,6 +25,33 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   return s.CheckNoUnknownKeys();
 }
 
+// `engine.live_grid` and `engine.road_boundaries`: the keys a user tunes; the rest keep the code defaults
+// (core/mapping/live_grid.h, core/boundaries/road_boundary_tracker.h). Checked by the options' IsValid.
+Status ReadLiveGrid(YamlSection s, LiveGridOptions* o) {
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("resolution_m", &o->resolution_m, 0.01, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("size_m", &o->size_m, 1.0, 10000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("half_life_s", &o->half_life_s, 0.01, 3600.0));
+  return s.CheckNoUnknownKeys();
+}
+
+Status ReadRoadBoundaries(YamlSection s, EngineOptions* e) {
+  RoadBoundaryOptions* o = &e->road_boundaries;
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &e->road_boundaries_enabled));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("frame_interval_s", &o->frame_interval_s, 0.0, 60.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("behind_m", &o->behind_m, 0.0, 500.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("ahead_m", &o->ahead_m, 0.0, 500.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("segment_length_m", &o->segment_length_m, 0.5, 500.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("roi_inner_m", &o->roi_inner_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("roi_outer_m", &o->roi_outer_m, 0.1, 200.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("band_width_m", &o->ransac.band_width_m, 0.01, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("road_width_m", &o->road_width_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("drop_after_m", &o->drop_after_m, 0.1, 100000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("use_tracking", &o->use_tracking));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("use_width", &o->use_width));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("use_direction", &o->use_direction));
+  return s.CheckNoUnknownKeys();
+}
+
 Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("worker_threads", &o->worker_threads, 1, 256));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("queue_capacity_per_vehicle", &o->queue_capacity_per_vehicle, std::size_t{1},
@@ -72,6 +99,15 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(origin->Get("altitude_m", &o->default_origin.altitude_m, -1e4, 1e5));
   FLEETSLAM_RETURN_IF_ERROR(origin->CheckNoUnknownKeys());
   FLEETSLAM_RETURN_IF_ERROR(world->CheckNoUnknownKeys());
+  auto live = s.Child("live_grid");
+  FLEETSLAM_RETURN_IF_ERROR(live.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadLiveGrid(*live, &o->live_grid));
+  auto boundaries = s.Child("road_boundaries");
+  FLEETSLAM_RETURN_IF_ERROR(boundaries.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadRoadBoundaries(*boundaries, o));
+  std::string error;
+  if (!o->live_grid.IsValid(&error)) return InvalidArgument(s.Where("live_grid") + ": " + error);
+  if (!o->road_boundaries.IsValid(&error)) return InvalidArgument(s.Where("road_boundaries") + ": " + error);
   FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));
   return s.CheckNoUnknownKeys();
 }

@@ -127,6 +127,62 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(s.alignment.max_first_fix_wait_s, d.alignment.max_first_fix_wait_s);
   EXPECT_EQ(shipped->engine.grid.resolution_m, EngineOptions{}.grid.resolution_m);
   EXPECT_EQ(shipped->engine.insertion.p_hit, EngineOptions{}.insertion.p_hit);
+  const EngineOptions e;
+  EXPECT_EQ(shipped->engine.live_grid.resolution_m, e.live_grid.resolution_m);
+  EXPECT_EQ(shipped->engine.live_grid.size_m, e.live_grid.size_m);
+  EXPECT_EQ(shipped->engine.live_grid.half_life_s, e.live_grid.half_life_s);
+  EXPECT_EQ(shipped->engine.road_boundaries_enabled, e.road_boundaries_enabled);
+  const RoadBoundaryOptions& rb = shipped->engine.road_boundaries;
+  EXPECT_EQ(rb.frame_interval_s, e.road_boundaries.frame_interval_s);
+  EXPECT_EQ(rb.behind_m, e.road_boundaries.behind_m);
+  EXPECT_EQ(rb.ahead_m, e.road_boundaries.ahead_m);
+  EXPECT_EQ(rb.segment_length_m, e.road_boundaries.segment_length_m);
+  EXPECT_EQ(rb.roi_inner_m, e.road_boundaries.roi_inner_m);
+  EXPECT_EQ(rb.roi_outer_m, e.road_boundaries.roi_outer_m);
+  EXPECT_EQ(rb.ransac.band_width_m, e.road_boundaries.ransac.band_width_m);
+  EXPECT_EQ(rb.road_width_m, e.road_boundaries.road_width_m);
+  EXPECT_EQ(rb.drop_after_m, e.road_boundaries.drop_after_m);
+  EXPECT_EQ(rb.use_tracking, e.road_boundaries.use_tracking);
+  EXPECT_EQ(rb.use_width, e.road_boundaries.use_width);
+  EXPECT_EQ(rb.use_direction, e.road_boundaries.use_direction);
+}
+
+TEST(ServerConfigTest, LiveGridAndRoadBoundarySectionsAreReadAndChecked) {
+  const auto config = ParseServerConfig(
+      "engine:\n  live_grid: {resolution_m: 0.25, size_m: 80.0, half_life_s: 2.0}\n"
+      "  road_boundaries:\n    enabled: false\n    segment_length_m: 8.0\n    band_width_m: 0.8\n"
+      "    road_width_m: 7.5\n    use_width: false\n",
+      "b.yaml");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_DOUBLE_EQ(config->engine.live_grid.resolution_m, 0.25);
+  EXPECT_DOUBLE_EQ(config->engine.live_grid.size_m, 80.0);
+  EXPECT_DOUBLE_EQ(config->engine.live_grid.half_life_s, 2.0);
+  EXPECT_FALSE(config->engine.road_boundaries_enabled);
+  EXPECT_DOUBLE_EQ(config->engine.road_boundaries.segment_length_m, 8.0);
+  EXPECT_DOUBLE_EQ(config->engine.road_boundaries.ransac.band_width_m, 0.8);
+  EXPECT_DOUBLE_EQ(config->engine.road_boundaries.road_width_m, 7.5);
+  EXPECT_FALSE(config->engine.road_boundaries.use_width);
+  EXPECT_TRUE(config->engine.road_boundaries.use_tracking);
+
+  auto c = ParseServerConfig("engine:\n  road_boundaries:\n    band_widht_m: 0.5\n", "u.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("u.yaml:3: engine.road_boundaries.band_widht_m: unknown key"), std::string::npos)
+      << c.status().message();
+  c = ParseServerConfig("engine:\n  live_grid:\n    forgetting: 0.5\n", "u.yaml");
+  EXPECT_NE(c.status().message().find("engine.live_grid.forgetting: unknown key"), std::string::npos) << c.status().message();
+  c = ParseServerConfig("engine:\n  road_boundaries:\n    use_width: sometimes\n", "t.yaml");
+  EXPECT_NE(c.status().message().find("engine.road_boundaries.use_width"), std::string::npos) << c.status().message();
+  // IsValid: consistency between keys.
+  c = ParseServerConfig("engine:\n  road_boundaries: {roi_inner_m: 5.0, roi_outer_m: 3.0}\n", "v.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("engine.road_boundaries"), std::string::npos) << c.status().message();
+  EXPECT_NE(c.status().message().find("roi_outer_m must be > roi_inner_m"), std::string::npos) << c.status().message();
+  c = ParseServerConfig("engine:\n  live_grid: {resolution_m: 1.0, size_m: 2.0}\n", "v.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("engine.live_grid"), std::string::npos) << c.status().message();
+  c = ParseServerConfig("engine:\n  road_boundaries: {segment_length_m: 1.0}\n", "v.yaml");
+  EXPECT_NE(c.status().message().find("path_step_m must be > 0 and <= segment_length_m"), std::string::npos)
+      << c.status().message();
 }
 
 }  // namespace
