@@ -1,5 +1,7 @@
 #include "server/fleetslam_service.h"
 
+#include <cmath>
+
 #include "core/io/map_image.h"
 #include "server/grpc_status.h"
 #include "server/translate.h"
@@ -76,13 +78,24 @@ grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext*, const v1::Get
 
 grpc::Status FleetSlamService::GetMap(grpc::ServerContext*, const v1::GetMapRequest* request,
                                       v1::GetMapResponse* response) {
-  if (request->layer() == v1::MAP_LAYER_LIVE) return NotYet("GetMap with MAP_LAYER_LIVE", "the live grid with forgetting");
-  if (request->layer() != v1::MAP_LAYER_UNSPECIFIED && request->layer() != v1::MAP_LAYER_GLOBAL) {
-    return ToGrpcStatus(InvalidArgument("layer: unknown value " + std::to_string(request->layer())));
+  StatusOr<GridRaster> raster = InvalidArgument("layer: unknown value " + std::to_string(request->layer()));
+  if (request->layer() == v1::MAP_LAYER_LIVE) {
+    if (request->vehicle_id().empty()) return ToGrpcStatus(InvalidArgument("vehicle_id: required for MAP_LAYER_LIVE"));
+    if (request->has_region()) {
+      return ToGrpcStatus(InvalidArgument("region: not supported for MAP_LAYER_LIVE (the answer is the vehicle's "
+                                          "whole live window, engine.live_grid.size_m)"));
+    }
+    raster = engine_->GetLiveMap(request->vehicle_id());
+    if (raster.ok() && request->resolution_m() != 0.0 &&
+        std::abs(request->resolution_m() - raster->resolution_m) > 1e-9) {
+      return ToGrpcStatus(InvalidArgument("resolution_m: MAP_LAYER_LIVE is served at the live grid's resolution (" +
+                                          std::to_string(raster->resolution_m) + " m) only; use 0"));
+    }
+  } else if (request->layer() == v1::MAP_LAYER_UNSPECIFIED || request->layer() == v1::MAP_LAYER_GLOBAL) {
+    std::optional<WorldRegion> region;
+    if (request->has_region()) region = FromProto(request->region());
+    raster = engine_->GetMap(MapIdOrDefault(request->map_id()), region, request->resolution_m());
   }
-  std::optional<WorldRegion> region;
-  if (request->has_region()) region = FromProto(request->region());
-  const auto raster = engine_->GetMap(MapIdOrDefault(request->map_id()), region, request->resolution_m());
   if (!raster.ok()) return ToGrpcStatus(raster.status());
   switch (request->format()) {
     case v1::MAP_FORMAT_UNSPECIFIED:
@@ -109,9 +122,38 @@ grpc::Status FleetSlamService::GetMap(grpc::ServerContext*, const v1::GetMapRequ
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetRoadBoundaries(grpc::ServerContext*, const v1::GetRoadBoundariesRequest*,
-                                                 v1::GetRoadBoundariesResponse*) {
-  return NotYet("GetRoadBoundaries", "road-boundary detection");
+grpc::Status FleetSlamService::GetRoadBoundaries(grpc::ServerContext*, const v1::GetRoadBoundariesRequest* request,
+                                                 v1::GetRoadBoundariesResponse* response) {
+  const bool by_vehicle = !request->vehicle_id().empty(), by_map = !request->map_id().empty();
+  if (by_vehicle == by_map) {
+    return ToGrpcStatus(InvalidArgument(std::string("vehicle_id, map_id: set exactly one (") +
+                                        (by_vehicle ? "both are set" : "neither is set") +
+                                        "): vehicle_id for the boundaries around a vehicle, map_id for a map's"));
+  }
+  if (by_vehicle) {
+    if (request->has_region()) {
+      return ToGrpcStatus(InvalidArgument("region: only for map_id queries (a vehicle query answers its latest frame)"));
+    }
+    const auto frame = engine_->GetRoadBoundaries(request->vehicle_id());
+    if (!frame.ok()) return ToGrpcStatus(frame.status());
+    response->set_stamp_ns(frame->stamp_ns);
+    *response->mutable_t_world_vehicle() = ToProto(frame->T_world_vehicle);
+    for (const auto& b : frame->boundaries) *response->add_boundaries() = ToProto(b);
+    return grpc::Status::OK;
+  }
+  std::optional<WorldRegion> region;
+  if (request->has_region()) {
+    const auto& r = request->region();
+    if (!std::isfinite(r.min_x_m()) || !std::isfinite(r.min_y_m()) || !std::isfinite(r.max_x_m()) ||
+        !std::isfinite(r.max_y_m()) || r.min_x_m() > r.max_x_m() || r.min_y_m() > r.max_y_m()) {
+      return ToGrpcStatus(InvalidArgument("region: must be finite with min_x_m <= max_x_m and min_y_m <= max_y_m"));
+    }
+    region = FromProto(r);
+  }
+  const auto lines = engine_->GetMapBoundaries(request->map_id(), region);
+  if (!lines.ok()) return ToGrpcStatus(lines.status());
+  for (const auto& l : *lines) *response->add_boundaries() = ToProto(l);
+  return grpc::Status::OK;
 }
 
 grpc::Status FleetSlamService::GetDynamicObjects(grpc::ServerContext*, const v1::GetDynamicObjectsRequest* request,
@@ -150,6 +192,7 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
     v->set_distance_travelled_m(info.distance_travelled_m);
     *v->mutable_frontend() = ToProto(info.builder);
     v->set_world_alignment(info.world_alignment);
+    *v->mutable_boundaries() = ToProto(info.boundaries);
   }
   for (const auto& info : engine_->GetMapStatus()) {
     auto* m = response->add_maps();

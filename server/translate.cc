@@ -1,5 +1,6 @@
 #include "server/translate.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fleetslam {
@@ -404,6 +405,68 @@ v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& c) {
   o.set_ekf_gated(c.ekf_gated);
   o.set_ekf_refused(c.ekf_refused);
   o.set_detections_held_back(c.detections_held_back);
+  return o;
+}
+
+namespace {
+
+// Polyline vertices as poses: yaw = direction of the segment starting at the vertex (the last: ending at it).
+void AddPolyline(const std::vector<Eigen::Vector2d>& pts, v1::RoadBoundary* b) {
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    Eigen::Vector2d d = Eigen::Vector2d::Zero();
+    if (i + 1 < pts.size()) d = pts[i + 1] - pts[i];
+    if (d.squaredNorm() < 1e-18 && i > 0) d = pts[i] - pts[i - 1];
+    auto* p = b->add_points();
+    p->set_x_m(pts[i].x());
+    p->set_y_m(pts[i].y());
+    p->set_yaw_rad(d.squaredNorm() < 1e-18 ? 0.0 : std::atan2(d.y(), d.x()));
+  }
+}
+
+void SetMass(const BoundaryMass& m, v1::RoadBoundary* b) {
+  b->set_mass_boundary(m.boundary);
+  b->set_mass_not_boundary(m.not_boundary);
+  b->set_mass_unknown(m.unknown);
+}
+
+}  // namespace
+
+v1::RoadBoundary ToProto(const BoundaryEstimate& e) {
+  v1::RoadBoundary b;
+  b.set_track_id(e.track_id);
+  b.set_side(e.side == BoundarySideKind::kLeft ? v1::BOUNDARY_SIDE_LEFT : v1::BOUNDARY_SIDE_RIGHT);
+  AddPolyline(e.points_world, &b);
+  for (double c : e.segment_confidence) b.add_segment_confidence(c);
+  b.set_lateral_distance_m(e.lateral_distance_m);
+  SetMass(e.mass, &b);
+  b.set_measured(e.measured);
+  return b;
+}
+
+v1::RoadBoundary ToProto(const FusedBoundary& f) {
+  v1::RoadBoundary b;
+  b.set_track_id(f.id);
+  b.set_side(v1::BOUNDARY_SIDE_UNSPECIFIED);
+  AddPolyline(f.points_world, &b);
+  const auto mean = [&](std::size_t i) {
+    const uint32_t n = i < f.observations.size() ? f.observations[i] : 0;
+    const double w = i < f.weight.size() ? f.weight[i] : 0.0;
+    return n > 0 ? std::clamp(w / n, 0.0, 1.0) : 0.0;
+  };
+  for (std::size_t i = 0; i + 1 < f.points_world.size(); ++i) b.add_segment_confidence(std::min(mean(i), mean(i + 1)));
+  for (uint32_t n : f.observations) b.add_vertex_observations(n);
+  for (const auto& v : f.vehicles) b.add_vehicle_ids(v);  // std::set: sorted
+  SetMass(f.mass, &b);
+  return b;
+}
+
+v1::RoadBoundaryCounters ToProto(const RoadBoundaryCounters& c) {
+  v1::RoadBoundaryCounters o;
+  o.set_frames(c.frames);
+  o.set_segments_accepted(c.segments_accepted);
+  o.set_segments_predicted(c.segments_predicted);
+  o.set_tracks_started(c.tracks_started);
+  o.set_tracks_dropped(c.tracks_dropped);
   return o;
 }
 

@@ -49,4 +49,12 @@ GridRaster FromProto(const v1::OccupancyGrid& grid);
 v1::DynamicObject ToProto(const WorldObject& object);
 v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& counters);
 
+// Road boundaries (map.proto RoadBoundary documents the fields). A vehicle's boundary keeps its side,
+// lateral distance and per-segment confidence; a fused map line gets side UNSPECIFIED, per-vertex
+// observations, its vehicles, and per segment the smaller of its end vertices' mean confidence
+// (weight / observations).
+v1::RoadBoundary ToProto(const BoundaryEstimate& boundary);
+v1::RoadBoundary ToProto(const FusedBoundary& boundary);
+v1::RoadBoundaryCounters ToProto(const RoadBoundaryCounters& counters);
+
 }  // namespace fleetslam

@@ -238,7 +238,7 @@ TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {
   grpc::ClientContext c1, c2, c3;
   v1::GetRoadBoundariesResponse boundaries;
   EXPECT_EQ(client_->stub()->GetRoadBoundaries(&c1, v1::GetRoadBoundariesRequest(), &boundaries).error_code(),
-            grpc::StatusCode::UNIMPLEMENTED);
+            grpc::StatusCode::INVALID_ARGUMENT);  // neither vehicle_id nor map_id (tests/e2e_boundaries_test.cc)
   v1::RunFinalOptimizationResponse optimized;
   EXPECT_EQ(client_->stub()->RunFinalOptimization(&c2, v1::RunFinalOptimizationRequest(), &optimized).error_code(),
             grpc::StatusCode::UNIMPLEMENTED);
