@@ -76,6 +76,21 @@ int main(int argc, char** argv) {
   mapc->add_flag("--json", g.json, "machine-readable output");
   mapc->callback([&] { rc = Map(g, map); });
 
+  BoundariesOptions bounds;
+  auto* bnd = app.add_subcommand(
+      "boundaries",
+      "road boundaries: around a vehicle (its latest frame: per side the lateral distance, polyline, evidence "
+      "masses) or a map's fused lines (--map); prints a table (side, lateral distance, vertices, masses), JSON, or "
+      "GeoJSON LineStrings in WGS84 through the map's geodetic origin");
+  bnd->add_option("vehicle", bounds.vehicle_id, "vehicle id (or --map)");
+  auto* bnd_map = bnd->add_option("--map", bounds.map_id, "the map's fused boundaries instead of a vehicle's");
+  bnd->add_option("--region", bounds.region, "min_x,min_y,max_x,max_y in world metres: lines with a vertex inside "
+                  "(with --map; default: all)")->needs(bnd_map);
+  bnd->add_option("--format", bounds.format, "table | json | geojson")
+      ->check(CLI::IsMember({"table", "json", "geojson"}))->capture_default_str();
+  bnd->add_option("-o,--out", bounds.out, "output file (default: standard output)");
+  bnd->callback([&] { rc = Boundaries(g, bounds); });
+
   auto* fin = app.add_subcommand("finish", "finish a vehicle's trajectory (no more data; queued data is processed)");
   fin->add_option("vehicle", vehicle_id, "vehicle id")->required();
   fin->add_flag("--json", g.json, "machine-readable output");

@@ -87,6 +87,11 @@ StatusOr<v1::GetMapResponse> FleetClient::GetMap(const v1::GetMapRequest& reques
       [&](grpc::ClientContext* c, v1::GetMapResponse* r) { return stub_->GetMap(c, request, r); });
 }
 
+StatusOr<v1::GetRoadBoundariesResponse> FleetClient::GetRoadBoundaries(const v1::GetRoadBoundariesRequest& request) {
+  return Unary<v1::GetRoadBoundariesResponse>(
+      [&](grpc::ClientContext* c, v1::GetRoadBoundariesResponse* r) { return stub_->GetRoadBoundaries(c, request, r); });
+}
+
 StatusOr<v1::FinishTrajectoryResponse> FleetClient::FinishTrajectory(const std::string& vehicle_id) {
   v1::FinishTrajectoryRequest request;
   request.set_vehicle_id(vehicle_id);

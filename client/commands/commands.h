@@ -30,6 +30,15 @@ struct MapOptions {
   std::string out;
 };
 int Map(const Global& g, const MapOptions& o);
+// `boundaries VEHICLE` or `boundaries --map MAP [--region ...]`: GetRoadBoundaries as a table, JSON or GeoJSON.
+struct BoundariesOptions {
+  std::string vehicle_id;  // exactly one of vehicle_id and map_id
+  std::string map_id;
+  std::string region;      // "min_x,min_y,max_x,max_y" in metres (map queries), empty = everything
+  std::string format = "table";  // table | json | geojson
+  std::string out;         // empty or "-" = standard output
+};
+int Boundaries(const Global& g, const BoundariesOptions& o);
 int Finish(const Global& g, const std::string& vehicle_id);
 int Export(const Global& g, const std::string& map_id, const std::string& out_dir);
 

@@ -1,10 +1,11 @@
-// Query commands: status, vehicles, pose, trajectory, map, finish, export.
+// Query commands: status, vehicles, pose, trajectory, map, boundaries, finish, export.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
+#include "client/boundary_geojson.h"
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/products.h"
@@ -41,6 +42,86 @@ nlohmann::json FrontendJson(const v1::RadarFrontendCounters& f) {
           {"ekf_refused", f.ekf_refused()}, {"detections_held_back", f.detections_held_back()}};
 }
 
+nlohmann::json BoundaryJson(const v1::RoadBoundary& b, bool by_vehicle) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& p : b.points()) points.push_back(PoseJson(p));
+  nlohmann::json j = {{"track_id", b.track_id()},
+                      {"points", points},
+                      {"segment_confidence", std::vector<double>(b.segment_confidence().begin(), b.segment_confidence().end())},
+                      {"mass", {{"boundary", b.mass_boundary()}, {"not_boundary", b.mass_not_boundary()}, {"unknown", b.mass_unknown()}}}};
+  if (by_vehicle) {
+    j["side"] = b.side() == v1::BOUNDARY_SIDE_LEFT ? "left" : "right";
+    j["lateral_distance_m"] = b.lateral_distance_m();
+    j["measured"] = b.measured();
+  } else {
+    j["vertex_observations"] = std::vector<uint32_t>(b.vertex_observations().begin(), b.vertex_observations().end());
+    j["vehicle_ids"] = std::vector<std::string>(b.vehicle_ids().begin(), b.vehicle_ids().end());
+  }
+  return j;
+}
+
+BoundaryLine ToLine(const v1::RoadBoundary& b) {
+  BoundaryLine l;
+  l.id = b.track_id();
+  l.side = b.side() == v1::BOUNDARY_SIDE_LEFT ? "left" : (b.side() == v1::BOUNDARY_SIDE_RIGHT ? "right" : "");
+  for (const auto& p : b.points()) l.points_world.emplace_back(p.x_m(), p.y_m());
+  l.segment_confidence.assign(b.segment_confidence().begin(), b.segment_confidence().end());
+  l.mass_boundary = b.mass_boundary();
+  l.mass_not_boundary = b.mass_not_boundary();
+  l.mass_unknown = b.mass_unknown();
+  l.lateral_distance_m = b.lateral_distance_m();
+  l.vehicles.assign(b.vehicle_ids().begin(), b.vehicle_ids().end());
+  return l;
+}
+
+double PolylineLength(const v1::RoadBoundary& b) {
+  double length = 0.0;
+  for (int i = 1; i < b.points_size(); ++i) {
+    length += std::hypot(b.points(i).x_m() - b.points(i - 1).x_m(), b.points(i).y_m() - b.points(i - 1).y_m());
+  }
+  return length;
+}
+
+std::string BoundaryTable(const std::string& what, const v1::GetRoadBoundariesResponse& r, bool by_vehicle) {
+  std::ostringstream t;
+  char line[256];
+  if (by_vehicle) {
+    std::snprintf(line, sizeof line, "%s at %.3f s (x %.2f m, y %.2f m, yaw %.3f rad): %d road boundaries\n",
+                  what.c_str(), static_cast<double>(r.stamp_ns()) * 1e-9, r.t_world_vehicle().x_m(),
+                  r.t_world_vehicle().y_m(), r.t_world_vehicle().yaw_rad(), r.boundaries_size());
+    t << line;
+    if (r.boundaries_size() == 0) return t.str();
+    t << "  side   track  lateral_m  vertices  length_m  m(boundary)  m(not)  m(unknown)  measured\n";
+    for (const auto& b : r.boundaries()) {
+      std::snprintf(line, sizeof line, "  %-5s  %5llu  %9.2f  %8d  %8.1f  %11.3f  %6.3f  %10.3f  %s\n",
+                    b.side() == v1::BOUNDARY_SIDE_LEFT ? "left" : "right", static_cast<unsigned long long>(b.track_id()),
+                    b.lateral_distance_m(), b.points_size(), PolylineLength(b), b.mass_boundary(),
+                    b.mass_not_boundary(), b.mass_unknown(), b.measured() ? "yes" : "predicted");
+      t << line;
+    }
+    return t.str();
+  }
+  std::snprintf(line, sizeof line, "map %s: %d fused road boundaries\n", what.c_str(), r.boundaries_size());
+  t << line;
+  if (r.boundaries_size() == 0) return t.str();
+  t << "  line   vertices  length_m  observations  mean_conf  m(boundary)  m(not)  m(unknown)  vehicles\n";
+  for (const auto& b : r.boundaries()) {
+    uint64_t observations = 0;
+    for (uint32_t n : b.vertex_observations()) observations += n;
+    double conf = 0.0;
+    for (double c : b.segment_confidence()) conf += c;
+    if (b.segment_confidence_size() > 0) conf /= b.segment_confidence_size();
+    std::string vehicles;
+    for (const auto& v : b.vehicle_ids()) vehicles += (vehicles.empty() ? "" : ",") + v;
+    std::snprintf(line, sizeof line, "  %5llu  %8d  %8.1f  %12llu  %9.3f  %11.3f  %6.3f  %10.3f  %s\n",
+                  static_cast<unsigned long long>(b.track_id()), b.points_size(), PolylineLength(b),
+                  static_cast<unsigned long long>(observations), conf, b.mass_boundary(), b.mass_not_boundary(),
+                  b.mass_unknown(), vehicles.c_str());
+    t << line;
+  }
+  return t.str();
+}
+
 }  // namespace
 
 int ShowStatus(const Global& g) {
@@ -61,7 +142,12 @@ int ShowStatus(const Global& g) {
                                {"last_accepted_seq", v.last_accepted_seq()},
                                {"last_processed_seq", v.last_processed_seq()}, {"queue_depth", v.queue_depth()},
                                {"distance_travelled_m", v.distance_travelled_m()},
-                               {"world_alignment", v.world_alignment()}, {"frontend", FrontendJson(v.frontend())}});
+                               {"world_alignment", v.world_alignment()}, {"frontend", FrontendJson(v.frontend())},
+                               {"boundaries", {{"frames", v.boundaries().frames()},
+                                               {"segments_accepted", v.boundaries().segments_accepted()},
+                                               {"segments_predicted", v.boundaries().segments_predicted()},
+                                               {"tracks_started", v.boundaries().tracks_started()},
+                                               {"tracks_dropped", v.boundaries().tracks_dropped()}}}});
     }
     for (const auto& m : s->maps()) {
       nlohmann::json mj = {{"map_id", m.map_id()}, {"resolution_m", m.resolution_m()}, {"tiles", m.tiles()},
@@ -226,6 +312,68 @@ int Map(const Global& g, const MapOptions& o) {
     std::fprintf(stderr, "wrote %ux%u map (%.2f m cells, origin %.1f, %.1f) to %s\n", raster.width, raster.height,
                  raster.resolution_m, raster.origin_x_m, raster.origin_y_m, o.out.c_str());
   }
+  return 0;
+}
+
+int Boundaries(const Global& g, const BoundariesOptions& o) {
+  const bool by_vehicle = !o.vehicle_id.empty();
+  if (by_vehicle == !o.map_id.empty()) {
+    return Fail("boundaries", InvalidArgument("give either a VEHICLE or --map MAP (not both)")) + 1;
+  }
+  v1::GetRoadBoundariesRequest request;
+  if (by_vehicle) {
+    if (!o.region.empty()) return Fail("boundaries", InvalidArgument("--region: only with --map")) + 1;
+    request.set_vehicle_id(o.vehicle_id);
+  } else {
+    request.set_map_id(o.map_id);
+    if (!o.region.empty()) {
+      const auto region = ParseRegion(o.region);
+      if (!region.ok()) return Fail("boundaries", region.status()) + 1;
+      *request.mutable_region() = *region;
+    }
+  }
+  const std::string what = by_vehicle ? o.vehicle_id : o.map_id;
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto r = client->GetRoadBoundaries(request);
+  if (!r.ok()) return Fail("boundaries " + what, r.status());
+  std::string text;
+  if (o.format == "json") {
+    nlohmann::json j = {{by_vehicle ? "vehicle_id" : "map_id", what}, {"boundaries", nlohmann::json::array()}};
+    if (by_vehicle) {
+      j["stamp_ns"] = r->stamp_ns();
+      j["T_world_vehicle"] = PoseJson(r->t_world_vehicle());
+    }
+    for (const auto& b : r->boundaries()) j["boundaries"].push_back(BoundaryJson(b, by_vehicle));
+    text = j.dump(2) + "\n";
+  } else if (o.format == "geojson") {
+    // WGS84 through the map's geodetic origin (GetStatus); a vehicle's map from its status entry.
+    const auto status = client->GetStatus();
+    if (!status.ok()) return Fail("boundaries: status", status.status());
+    std::string map_id = o.map_id;
+    for (const auto& v : status->vehicles()) {
+      if (by_vehicle && v.vehicle_id() == o.vehicle_id) map_id = v.map_id();
+    }
+    const v1::MapStatus* map = nullptr;
+    for (const auto& m : status->maps()) {
+      if (m.map_id() == map_id) map = &m;
+    }
+    if (!map) return Fail("boundaries", NotFound("map \"" + map_id + "\" is not in the server's status"));
+    std::vector<BoundaryLine> lines;
+    for (const auto& b : r->boundaries()) lines.push_back(ToLine(b));
+    const auto geojson = BoundariesGeoJson(lines, FromProto(map->geodetic_origin()));
+    if (!geojson.ok()) return Fail("boundaries: geojson", geojson.status());
+    text = geojson->dump(2) + "\n";
+  } else {
+    text = BoundaryTable(what, *r, by_vehicle);
+  }
+  if (o.out.empty() || o.out == "-") {
+    std::cout << text;
+    return 0;
+  }
+  const fleetslam::Status w = WriteFile(o.out, text);
+  if (!w.ok()) return Fail("boundaries", w);
+  std::fprintf(stderr, "wrote %d road boundaries of %s to %s\n", r->boundaries_size(), what.c_str(), o.out.c_str());
   return 0;
 }
 
