@@ -135,6 +135,9 @@ engine:
     # sensor the next message is applied ungated with the covariance inflated (0: never).
     gate_innovations: true
     max_consecutive_gated: 20
+    # Whether wheel speed, IMU and radar ego-velocity may correct x, y and heading through the filter's
+    # cross-covariance. false: the pose is the integral of the filtered motion (no retroactive jumps).
+    velocity_corrects_pose: false
     # Messages up to replay_window_s older than the newest are inserted in time order and the later ones
     # re-filtered; older ones are refused (counted). history_s: how far back relative motion reaches.
     replay_window_s: 1.0

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/boundaries/path_frame.h"
 
@@ -197,13 +195,6 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
         }
       }
       accepted_at[side][k] = best;
-      if (std::getenv("FS_DEBUG")) {
-        for (std::size_t c = 0; c < cands[side][k].size(); ++c) {
-          const auto& sc = cands[side][k][c];
-          std::fprintf(stderr, "t %.1f side %d seg %zu [%.0f] cand a %.3f u %.2f score %d cov %.2f m %.2f %.2f %.2f %s\n", 1e-9*node.stamp_ns, side, k, seg_start[k], sc.line.a, UAt(sc.line, s_mid), sc.line.score, sc.line.coverage, sc.mass.boundary, sc.mass.not_boundary, sc.mass.unknown, static_cast<int>(c) == best ? "BEST" : "");
-        }
-        if (track) std::fprintf(stderr, "t %.1f side %d track a %.3f b %.2f sigma0 %.2f\n", 1e-9*node.stamp_ns, side, track->kf.a(), track->kf.b(), track->kf.SigmaAt(0));
-      }
       if (best >= 0) {
         ++counters_.segments_accepted;
         const double dist = std::abs(s_mid);

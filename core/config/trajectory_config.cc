@@ -99,6 +99,7 @@ Status ReadEkf(YamlSection s, CtraEkfOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("radar_covariance_scale", &o->radar_covariance_scale, 1e-3, 1e3));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("gate_innovations", &o->gate_innovations));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_consecutive_gated", &o->max_consecutive_gated, 0, 100000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("velocity_corrects_pose", &o->velocity_corrects_pose));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("replay_window_s", &o->replay_window_s, 0.0, 60.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("history_s", &o->history_s, 0.1, 3600.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_predict_step_s", &o->max_predict_step_s, 1e-4, 1.0));
