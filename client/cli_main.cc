@@ -73,6 +73,8 @@ int main(int argc, char** argv) {
   mapc->add_option("--resolution", map.resolution_m, "cell size, a multiple of the map's (default: native)");
   mapc->add_option("--format", map.format, "png | pgm | cells")->check(CLI::IsMember({"png", "pgm", "cells"}))->capture_default_str();
   mapc->add_option("-o,--out", map.out, "output file (PGM also writes the .yaml beside it)")->required();
+  mapc->add_option("--live", map.live_vehicle_id,
+                   "VEHICLE: that vehicle's live grid (recent detections with forgetting, seed 000 eq. 6) instead of the map");
   mapc->add_flag("--json", g.json, "machine-readable output");
   mapc->callback([&] { rc = Map(g, map); });
 

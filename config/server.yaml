@@ -120,6 +120,13 @@ engine:
       position_stddev_m: 0.8
       gate_chi2: 9.21
       max_coast_s: 1.5
+      # Static-looking detections inside the box of a track moving faster than track_min_speed_mps (largest
+      # measured extent + margins) are labelled dynamic: a car passing beside the vehicle has a static
+      # object's range rate there (line of sight perpendicular to its motion) and would be mapped.
+      static_in_tracks_is_dynamic: true
+      track_min_speed_mps: 2.0
+      track_margin_along_m: 1.0
+      track_margin_across_m: 0.5
 
   ekf:
     # 12-state CTRA EKF (core/ekf/ctra_ekf.h; seed 003 section 4.3, Table 4.1). Measurement noise (1 sigma):

@@ -28,6 +28,7 @@ struct MapOptions {
   double resolution_m = 0.0;
   std::string format = "png";
   std::string out;
+  std::string live_vehicle_id;  // the vehicle's live grid (MAP_LAYER_LIVE) instead of the global map
 };
 int Map(const Global& g, const MapOptions& o);
 // `boundaries VEHICLE` or `boundaries --map MAP [--region ...]`: GetRoadBoundaries as a table, JSON or GeoJSON.

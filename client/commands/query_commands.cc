@@ -277,6 +277,10 @@ int Map(const Global& g, const MapOptions& o) {
   v1::GetMapRequest request;
   request.set_map_id(o.map_id);
   request.set_resolution_m(o.resolution_m);
+  if (!o.live_vehicle_id.empty()) {
+    request.set_layer(v1::MAP_LAYER_LIVE);
+    request.set_vehicle_id(o.live_vehicle_id);
+  }
   if (!o.region.empty()) {
     const auto region = ParseRegion(o.region);
     if (!region.ok()) return Fail("map", region.status()) + 1;

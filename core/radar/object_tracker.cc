@@ -88,6 +88,19 @@ void ObjectTracker::Correct(const Rigid2d& T_odom_vehicle, const ObjectMeasureme
   ++t->num_updates;
 }
 
+bool ObjectTracker::InsideMovingTrack(const Eigen::Vector2d& p, double min_speed_mps, double margin_along_m,
+                                      double margin_across_m) const {
+  for (const Track& t : tracks_) {
+    const Eigen::Vector2d v = t.x.tail<2>();
+    const double speed = v.norm();
+    if (t.num_updates < 2 || speed < min_speed_mps) continue;
+    const Eigen::Vector2d along = v / speed, rel = p - t.x.head<2>();
+    const double a = rel.dot(along), c = along.x() * rel.y() - along.y() * rel.x();
+    if (std::abs(a) <= 0.5 * t.max_extent_m.x() + margin_along_m && std::abs(c) <= 0.5 * t.max_extent_m.y() + margin_across_m) return true;
+  }
+  return false;
+}
+
 std::vector<DynamicObject> ObjectTracker::Update(int64_t stamp_ns, const Rigid2d& T_odom_vehicle,
                                                  const std::vector<ObjectMeasurement>& measurements) {
   for (Track& t : tracks_) Predict(stamp_ns, &t);
@@ -126,6 +139,7 @@ std::vector<DynamicObject> ObjectTracker::Update(int64_t stamp_ns, const Rigid2d
     }
     Correct(T_odom_vehicle, measurements[j], &tracks_[track_of[j]]);
     tracks_[track_of[j]].last_seen_ns = stamp_ns;
+    tracks_[track_of[j]].max_extent_m = tracks_[track_of[j]].max_extent_m.cwiseMax(measurements[j].extent_m);
   }
   // Objects seen now, in the vehicle frame.
   const Rigid2d T_vehicle_odom = T_odom_vehicle.inverse();

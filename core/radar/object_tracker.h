@@ -64,6 +64,14 @@ class ObjectTracker {
 
   size_t num_tracks() const { return tracks_.size(); }
 
+  // Whether `p_odom` (odometry frame, at the time of the last Update) lies in the box of a track moving faster
+  // than `min_speed_mps` and seen at least twice: the box of its largest measured extent, oriented along its
+  // velocity, grown by the margins. A mover passing beside the vehicle, its line of sight perpendicular to
+  // its motion, has the range rate of a static object (seed 000 eq. 1 cannot tell them apart); its track,
+  // coasting from where it was still seen moving, can.
+  bool InsideMovingTrack(const Eigen::Vector2d& p_odom, double min_speed_mps, double margin_along_m,
+                         double margin_across_m) const;
+
  private:
   struct Track {
     uint64_t id = 0;
@@ -72,6 +80,7 @@ class ObjectTracker {
     Eigen::Vector4d x = Eigen::Vector4d::Zero();  // odometry frame
     Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
     int num_updates = 0;
+    Eigen::Vector2d max_extent_m = Eigen::Vector2d::Zero();  // largest measured length, width
   };
 
   void Predict(int64_t stamp_ns, Track* track) const;

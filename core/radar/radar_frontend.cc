@@ -180,6 +180,23 @@ StatusOr<RadarCycleResult> RadarFrontend::ProcessCycle(const std::vector<Stamped
   last_stamp_ns_ = out.stamp_ns;
   last_motion_ = now;
   out.objects = tracker_.Update(out.stamp_ns, T_odom_vehicle_, measurements);
+  // 7. "Static" detections inside a moving track's box belong to the mover (a car passing beside: its range
+  // rate is that of a static object there).
+  if (options_.static_in_tracks_is_dynamic) {
+    std::vector<FrontendDetection> kept;
+    kept.reserve(out.static_detections.size());
+    for (FrontendDetection& fd : out.static_detections) {
+      if (tracker_.InsideMovingTrack(T_odom_vehicle_ * fd.point_vehicle_m, options_.track_min_speed_mps,
+                                     options_.track_margin_along_m, options_.track_margin_across_m)) {
+        out.labels[fd.scan_index][fd.detection_index] = DetectionLabel::kDynamicIsolated;
+        fd.object_index = -1;
+        out.dynamic_detections.push_back(fd);
+      } else {
+        kept.push_back(fd);
+      }
+    }
+    out.static_detections = std::move(kept);
+  }
   return out;
 }
 

@@ -68,6 +68,12 @@ struct RadarFrontendOptions {
   bool compensate_scan_times = true;                 // move points to the cycle time
   DbscanOptions dbscan;
   ObjectTrackerOptions tracker;
+  // Static-looking detections inside the box of a tracked mover faster than track_min_speed_mps (its largest
+  // measured extent plus these margins) are labelled dynamic (ObjectTracker::InsideMovingTrack).
+  bool static_in_tracks_is_dynamic = true;
+  double track_min_speed_mps = 2.0;
+  double track_margin_along_m = 1.0;
+  double track_margin_across_m = 0.5;
 
   bool IsValid(std::string* error) const;
 };

@@ -15,6 +15,7 @@ struct World {
   std::vector<Eigen::Vector2d> static_world_m;
   Eigen::Vector2d car_start_world_m{25.0, 4.0};
   Eigen::Vector2d car_velocity_world_mps{-9.0, 0.0};
+  std::vector<double> car_reflections_m = {-2.0, -1.0, 0.0, 1.0, 2.0};  // along the car
   EgoVelocity ego;
 
   // Scans of all radars; radar i observes at t_s + offsets_s[i].
@@ -27,7 +28,7 @@ struct World {
       std::vector<testing::SimTarget> targets;
       for (const Eigen::Vector2d& p : static_world_m) targets.push_back({T_vehicle_world * p});
       const Eigen::Vector2d car = car_start_world_m + car_velocity_world_mps * t;
-      for (double s : {-2.0, -1.0, 0.0, 1.0, 2.0}) {
+      for (double s : car_reflections_m) {
         targets.push_back({T_vehicle_world * (car + Eigen::Vector2d(s, 0.2 * s)),
                            T_vehicle_world.rotation() * car_velocity_world_mps});
       }
@@ -189,6 +190,46 @@ TEST(RadarFrontendTest, RangeOnlySensorIsUnclassifiedAndUnknownSensorIsAnError) 
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(bad.status().message().find("'nope'"), std::string::npos);
   EXPECT_EQ(frontend->ProcessCycle({}).status().code(), StatusCode::kInvalidArgument);
+}
+
+// An oncoming car passing beside the vehicle: its line of sight turns perpendicular to its motion, where its
+// range rate is that of a static object. Its track, from the cycles in which it was still seen moving, keeps
+// those detections out of the static set.
+int StaticNearPassingCar(bool use_tracks) {
+  std::mt19937 rng(5);
+  const SensorRig rig = testing::NuScenesLikeRig();
+  World world = MakeWorld(&rng);
+  world.ego.yaw_rate_radps = 0.0;
+  world.car_start_world_m = {30.0, 3.5};
+  world.car_reflections_m.clear();
+  for (double x = -2.0; x <= 2.0; x += 0.1) world.car_reflections_m.push_back(x);  // its whole side
+  const std::vector<double> offsets = {0.0, 0.0, 0.0, 0.0, 0.0};
+  RadarFrontendOptions options;
+  options.static_in_tracks_is_dynamic = use_tracks;
+  auto frontend = RadarFrontend::Create(rig, options);
+  int near = 0;
+  for (int k = 0; k <= 20; ++k) {
+    const double t = 0.1 * k;  // the car is beside the vehicle at t = 30 / 16 = 1.9 s
+    const auto scans = world.Observe(rig, t, offsets, &rng);
+    const auto result = frontend->ProcessCycle(Stamped(scans, t, offsets));
+    if (!result.ok() || t < 1.6) continue;
+    const Eigen::Vector2d car_vehicle = MotionOver(world.ego, t).inverse() * (world.car_start_world_m + world.car_velocity_world_mps * t);
+    // Static detections that are the car's reflections (nearer to one of them than to any static point).
+    const Rigid2d T_vehicle_world = MotionOver(world.ego, t).inverse();
+    for (const FrontendDetection& d : result->static_detections) {
+      double to_car = 1e9, to_static = 1e9;
+      for (double x : world.car_reflections_m) to_car = std::min(to_car, (car_vehicle + Eigen::Vector2d(x, 0.2 * x) - d.point_vehicle_m).norm());
+      for (const Eigen::Vector2d& p : world.static_world_m) to_static = std::min(to_static, (T_vehicle_world * p - d.point_vehicle_m).norm());
+      near += to_car < to_static ? 1 : 0;
+    }
+  }
+  return near;
+}
+
+TEST(RadarFrontendTest, ACarPassingBesideIsNotMappedAsStatic) {
+  const int without_tracks = StaticNearPassingCar(false);
+  EXPECT_GT(without_tracks, 0) << "the scenario must produce static-looking detections of the passing car";
+  EXPECT_EQ(StaticNearPassingCar(true), 0) << "without tracks: " << without_tracks;
 }
 
 }  // namespace
