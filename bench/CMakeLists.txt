@@ -13,3 +13,4 @@ fleetslam_benchmark(engine_bench SOURCES engine_bench.cc DEPS fleetslam_engine f
 fleetslam_benchmark(frontend_bench SOURCES frontend_bench.cc DEPS fleetslam_dataset fleetslam_ekf fleetslam_radar)
 fleetslam_benchmark(optimization_bench SOURCES optimization_bench.cc DEPS fleetslam_optimization)
 fleetslam_benchmark(scan_matching_bench SOURCES scan_matching_bench.cc DEPS fleetslam_scan_matching)
+fleetslam_benchmark(boundaries_bench SOURCES boundaries_bench.cc DEPS fleetslam_boundaries)
