@@ -67,6 +67,10 @@ engine:
     # EKF's velocity and yaw rate and odometry_dynamic_threshold_mps.
     static_dynamic_split: doppler
     odometry_dynamic_threshold_mps: 0.5
+    # While wheel speed is fused, a Doppler fit further than these from the EKF's motion is refused (a large
+    # mover won the consensus in a sparse scene) and the cycle is labelled with the EKF's motion instead.
+    max_prior_velocity_error_mps: 1.5
+    max_prior_yaw_rate_error_radps: 0.15
     # Map the detections that cannot be labelled (no range rate, or no ego motion in that cycle).
     insert_unclassified: true
     # Fuse each cycle's Doppler ego-velocity (with its covariance) into the EKF.
@@ -215,7 +219,7 @@ engine:
     # Length of the path segments a straight boundary line is fitted to, m.
     segment_length_m: 10.0
     # Lateral region of interest on each side of the path, m (inner: the vehicle's own width).
-    roi_inner_m: 1.2
+    roi_inner_m: 1.8
     roi_outer_m: 20.0
     # Width of the band template around a RANSAC line candidate, m (seed 000 Alg. 2's delta).
     band_width_m: 0.6

@@ -13,6 +13,13 @@ LineKalman::LineKalman(const LineKalmanOptions& options, double a, double b) : o
 
 void LineKalman::Predict(double distance_m) {
   const double d = std::max(0.0, distance_m);
+  if (options_.slope_reversion_m > 0.0) {
+    const double f = std::exp(-d / options_.slope_reversion_m);
+    x_(0) *= f;
+    P_(0, 0) *= f * f;
+    P_(0, 1) *= f;
+    P_(1, 0) *= f;
+  }
   P_(0, 0) += options_.walk_sigma_a_per_sqrt_m * options_.walk_sigma_a_per_sqrt_m * d;
   P_(1, 1) += options_.walk_sigma_b_per_sqrt_m * options_.walk_sigma_b_per_sqrt_m * d;
 }

@@ -46,7 +46,7 @@ Eigen::Vector2d PathFrame::ToWorld(double s, double d) const {
 }
 
 std::optional<PathFrame> MakePathFrame(const std::vector<Eigen::Vector3d>& poses, double curvature, double behind_m,
-                                       double ahead_m, double step_m) {
+                                       double ahead_m, double step_m, double curvature_rate, double max_curvature) {
   if (poses.empty()) return std::nullopt;
   // Behind: walk back along the poses, keeping a point every step_m of path length.
   std::vector<Eigen::Vector2d> back{poses.back().head<2>()};
@@ -62,18 +62,21 @@ std::optional<PathFrame> MakePathFrame(const std::vector<Eigen::Vector3d>& poses
   }
   std::vector<Eigen::Vector2d> points(back.rbegin(), back.rend());
   const std::size_t vehicle_index = points.size() - 1;
-  // Ahead: a constant-curvature arc.
-  const Eigen::Vector3d& now = poses.back();
-  for (double s = step_m; s <= ahead_m + 1e-9; s += step_m) {
-    const double k = curvature, yaw = now.z();
-    Eigen::Vector2d local;
-    if (std::abs(k) < 1e-6) {
-      local = {s, 0.0};
-    } else {
-      local = {std::sin(k * s) / k, (1.0 - std::cos(k * s)) / k};
+  // Ahead: the clothoid, integrated in sub-steps of at most 0.5 m (exact arcs within each).
+  Eigen::Vector2d p = poses.back().head<2>();
+  double yaw = poses.back().z(), s = 0.0;
+  const int sub = std::max(1, static_cast<int>(std::ceil(step_m / 0.5)));
+  const double h = step_m / sub;
+  while (s + step_m <= ahead_m + 1e-9) {
+    for (int i = 0; i < sub; ++i) {
+      const double k = std::clamp(curvature + curvature_rate * (s + 0.5 * h), -max_curvature, max_curvature);
+      const Eigen::Vector2d local = std::abs(k) < 1e-9 ? Eigen::Vector2d(h, 0.0)
+                                                        : Eigen::Vector2d(std::sin(k * h) / k, (1.0 - std::cos(k * h)) / k);
+      p += Eigen::Vector2d(std::cos(yaw) * local.x() - std::sin(yaw) * local.y(), std::sin(yaw) * local.x() + std::cos(yaw) * local.y());
+      yaw += k * h;
+      s += h;
     }
-    points.push_back(now.head<2>() + Eigen::Vector2d(std::cos(yaw) * local.x() - std::sin(yaw) * local.y(),
-                                                     std::sin(yaw) * local.x() + std::cos(yaw) * local.y()));
+    points.push_back(p);
   }
   if (points.size() < 2) return std::nullopt;
   return PathFrame(std::move(points), vehicle_index);

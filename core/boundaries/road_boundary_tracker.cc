@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "core/boundaries/path_frame.h"
 
 namespace fleetslam {
@@ -13,6 +15,7 @@ struct Scored {
   LineCandidate line;  // in the side's mirrored frame: u = sign * d
   BoundaryMass mass;
   bool accepted = false;
+  bool inner = false;  // accepted without the tracking sources, and inside the track beyond its gate
 };
 
 double UAt(const LineCandidate& c, double s) { return c.a * s + c.b; }
@@ -71,21 +74,34 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
   const double driven = since_frame_m_;
   since_frame_m_ = 0.0;
 
-  // Curvature ahead: the heading change over the last curvature_window_m of path.
-  double curvature = 0.0;
+  // The road ahead: a clothoid through the vehicle's heading over the last curvature_window_m of path, by
+  // least squares theta(s) = theta0 + kappa s + kappa' s^2 / 2 (s <= 0 behind the vehicle); a plain arc
+  // (kappa' = 0) when that stretch is shorter than half the window.
+  double curvature = 0.0, curvature_rate = 0.0;
   {
-    double len = 0.0;
-    std::size_t i = poses_.size() - 1;
-    while (i > 0 && len < o.curvature_window_m) {
-      len += (poses_[i].head<2>() - poses_[i - 1].head<2>()).norm();
-      --i;
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d y = Eigen::Vector3d::Zero();
+    double s = 0.0, unwrapped = 0.0;
+    for (std::size_t i = poses_.size(); i-- > 0;) {
+      if (i + 1 < poses_.size()) {
+        s -= (poses_[i + 1].head<2>() - poses_[i].head<2>()).norm();
+        unwrapped -= std::remainder(poses_[i + 1].z() - poses_[i].z(), 2.0 * M_PI);
+      }
+      if (-s > o.curvature_window_m) break;
+      const Eigen::Vector3d row(1.0, s, 0.5 * s * s);
+      A += row * row.transpose();
+      y += row * unwrapped;
     }
-    if (len > 0.5 * o.curvature_window_m) {
-      curvature = std::remainder(poses_.back().z() - poses_[i].z(), 2.0 * M_PI) / len;
+    if (-s > 0.5 * o.curvature_window_m) {
+      const Eigen::Vector3d x = A.ldlt().solve(y);
+      curvature = x(1);
+      curvature_rate = x(2);
+    } else if (-s > 2.0 * o.path_step_m) {
+      curvature = A.topLeftCorner<2, 2>().ldlt().solve(y.head<2>())(1);
     }
   }
   const std::vector<Eigen::Vector3d> poses(poses_.begin(), poses_.end());
-  const auto path = MakePathFrame(poses, curvature, o.behind_m, o.ahead_m, o.path_step_m);
+  const auto path = MakePathFrame(poses, curvature, o.behind_m, o.ahead_m, o.path_step_m, curvature_rate);
   if (!path) return frame;
 
   // Edge points in the path frame, split by side (mirrored: u = sign * d > 0).
@@ -158,6 +174,10 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
           if (!cands[1 - side][k].empty()) m = Combine(m, BoundaryMass::Hedged(rel * p));
         }
         if (o.use_tracking && track) {
+          const double tol0 = std::max(o.delta_distance_tolerance_m, 2.0 * track->kf.SigmaAt(s_mid));
+          const double thr0 = tol0 + (o.delta_distance_threshold_m - o.delta_distance_tolerance_m);
+          sc.inner = Decide(m) == BoundaryDecision::kBoundary && UAt(sc.line, seg_start[k]) < track->kf.At(seg_start[k]) - thr0 &&
+                     UAt(sc.line, seg_end(k)) < track->kf.At(seg_end(k)) - thr0;
           m = Combine(m, BoundaryMass::Decisive(rel * TrapezoidSupport(std::atan(sc.line.a) - std::atan(track->kf.a()),
                                                                  o.delta_direction_tolerance_rad, o.delta_direction_threshold_rad)));
           const double sigma = track->kf.SigmaAt(s_mid);
@@ -216,15 +236,24 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     }
   }
 
-  // Tracks: update with the accepted segments, start or drop.
+  // Tracks: update with the accepted segments inside the track's gate (the delta-distance tolerance: a line
+  // that other sources accepted but that lies off the track is output for its segment, not allowed to drag the
+  // track away), start or drop.
   for (int side = 0; side < 2; ++side) {
     std::vector<Eigen::Vector2d> pts;
+    auto& track = tracks_[side];
     for (std::size_t k = 0; k < n_seg && k < 64; ++k) {
       if (accepted_at[side][k] < 0) continue;
       const auto& line = cands[side][k][static_cast<std::size_t>(accepted_at[side][k])].line;
+      if (track && o.use_tracking) {
+        const double tol = std::max(o.delta_distance_tolerance_m, 2.0 * track->kf.SigmaAt(0.5 * (seg_start[k] + seg_end(k))));
+        const double gate = tol;
+        const double deviation = std::max(std::abs(UAt(line, seg_start[k]) - track->kf.At(seg_start[k])),
+                                          std::abs(UAt(line, seg_end(k)) - track->kf.At(seg_end(k))));
+        if (deviation > gate) continue;
+      }
       for (const auto& p : line.inliers) pts.push_back(p);
     }
-    auto& track = tracks_[side];
     if (pts.empty()) {
       if (track && track->since_evidence_m > o.drop_after_m) {
         track.reset();
@@ -256,6 +285,51 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     }
     track->kf.Update(pts, sigma);
     track->since_evidence_m = 0.0;
+  }
+
+  // Challengers: structure that the tracking sources reject because it lies inside the track, but that the
+  // other sources accept, is followed by a second filter; once it has been confirmed over challenge_after_m
+  // of driving it replaces the track (the road's own boundary is the innermost structure). A track started
+  // on clutter beyond the real boundary (trees behind sparse delineators) does not lock it out for good.
+  for (int side = 0; side < 2; ++side) {
+    auto& track = tracks_[side];
+    auto& ch = challengers_[side];
+    if (!track || !o.use_tracking) {
+      ch.reset();
+      continue;
+    }
+    if (ch) {
+      ch->kf.Predict(driven);
+      ch->since_evidence_m += driven;
+    }
+    const LineCandidate* innermost = nullptr;
+    std::vector<Eigen::Vector2d> pts;
+    for (std::size_t k = 0; k < n_seg && k < 64; ++k) {
+      for (const Scored& sc : cands[side][k]) {
+        if (!sc.inner) continue;
+        const double s_mid = 0.5 * (seg_start[k] + seg_end(k));
+        if (ch && std::abs(UAt(sc.line, s_mid) - ch->kf.At(s_mid)) <= std::max(o.delta_distance_tolerance_m, 2.0 * ch->kf.SigmaAt(s_mid))) {
+          for (const auto& p : sc.line.inliers) pts.push_back(p);
+        }
+        if (!innermost || sc.line.b < innermost->b) innermost = &sc.line;
+      }
+    }
+    if (!pts.empty()) {
+      ch->kf.Update(pts, o.point_sigma_m * std::sqrt(std::max(1.0, static_cast<double>(pts.size()) / (o.points_per_segment * 2.0))));
+      ch->evidence_m += driven;
+      ch->since_evidence_m = 0.0;
+    } else if (innermost && (!ch || ch->since_evidence_m > o.segment_length_m)) {
+      ch = Track{0, LineKalman(o.kalman, innermost->a, innermost->b), 0.0};
+      ch->kf.Update(innermost->inliers, o.point_sigma_m);
+    } else if (ch && ch->since_evidence_m > o.drop_after_m) {
+      ch.reset();
+    }
+    if (ch && ch->evidence_m >= o.challenge_after_m) {
+      track = Track{next_track_id_++, ch->kf, 0.0};
+      ch.reset();
+      ++counters_.tracks_started;
+      ++counters_.tracks_dropped;
+    }
   }
 
   // Output polylines.

@@ -38,9 +38,11 @@ struct RoadBoundaryOptions {
   double frame_interval_s = 0.2;
   double behind_m = 30.0, ahead_m = 30.0;  // along the path
   double path_step_m = 2.0;
-  double curvature_window_m = 15.0;        // path length behind the vehicle the curvature ahead is taken from
+  double curvature_window_m = 30.0;        // path behind the vehicle the clothoid ahead is fitted to
   double segment_length_m = 10.0;
-  double roi_inner_m = 1.2, roi_outer_m = 20.0;  // lateral region of interest on each side
+  // Lateral region of interest on each side of the path. Inside 1.8 m (0.9 m beside a car's flank) radar
+  // clutter, denser near each sensor, outnumbers any real boundary.
+  double roi_inner_m = 1.8, roi_outer_m = 20.0;
   EdgeMapOptions edges;
   BandRansacOptions ransac;
   double full_support_coverage = 0.5;  // coverage at which the support source is at its maximum
@@ -54,6 +56,7 @@ struct RoadBoundaryOptions {
   double point_sigma_m = 0.3;          // per inlier, with at most points_per_segment effective points
   double points_per_segment = 5.0;
   double drop_after_m = 80.0;
+  double challenge_after_m = 20.0;     // an inner structure confirmed over this replaces the track
   // Ablations (seed 002 Table 3).
   bool use_tracking = true, use_width = true, use_direction = true;
 
@@ -102,6 +105,7 @@ class RoadBoundaryTracker {
     uint64_t id = 0;
     LineKalman kf;
     double since_evidence_m = 0.0;
+    double evidence_m = 0.0;  // challengers: distance driven while confirmed
   };
   BoundaryFrameResult RunFrame(const StampedPose2d& node, const LiveGrid& grid);
 
@@ -110,7 +114,8 @@ class RoadBoundaryTracker {
   double path_length_m_ = 0.0;
   double since_frame_m_ = 0.0;
   std::optional<int64_t> last_frame_ns_;
-  std::optional<Track> tracks_[2];  // left, right
+  std::optional<Track> tracks_[2];       // left, right
+  std::optional<Track> challengers_[2];  // an inner structure that may replace the track
   std::optional<double> width_m_;
   uint64_t next_track_id_ = 1;
   RoadBoundaryCounters counters_;

@@ -87,6 +87,8 @@ Status ReadFrontend(YamlSection s, TrajectoryBuilderOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(tracker->Get("gate_chi2", &t->gate_chi2, 0.1, 1000.0));
   FLEETSLAM_RETURN_IF_ERROR(tracker->Get("max_coast_s", &t->max_coast_s, 0.0, 60.0));
   FLEETSLAM_RETURN_IF_ERROR(tracker->Get("static_in_tracks_is_dynamic", &f->static_in_tracks_is_dynamic));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_prior_velocity_error_mps", &f->max_prior_velocity_error_mps, 0.01, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_prior_yaw_rate_error_radps", &f->max_prior_yaw_rate_error_radps, 0.001, 10.0));
   FLEETSLAM_RETURN_IF_ERROR(tracker->Get("track_min_speed_mps", &f->track_min_speed_mps, 0.0, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(tracker->Get("track_margin_along_m", &f->track_margin_along_m, 0.0, 20.0));
   FLEETSLAM_RETURN_IF_ERROR(tracker->Get("track_margin_across_m", &f->track_margin_across_m, 0.0, 20.0));

@@ -108,6 +108,7 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
           return cycle_rays;
         } else if constexpr (std::is_same_v<T, WheelSpeed>) {
           ++counters_.wheel_speeds;
+          last_wheel_speed_ns_ = std::max(last_wheel_speed_ns_, message.stamp_ns);
           CountEkf(ekf_.AddWheelSpeed(message.stamp_ns, payload));
         } else if constexpr (std::is_same_v<T, Imu>) {
           ++counters_.imus;
@@ -187,7 +188,13 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
   for (size_t i = 0; i < open_cycle_.size(); ++i) scans.push_back({open_cycle_stamps_ns_[i], &open_cycle_[i]});
   std::optional<EgoVelocity> odometry;
   if (options_.split == StaticDynamicSplit::kOdometry) odometry = EkfVelocityAt(open_cycle_stamps_ns_.front());
-  auto result = frontend_.ProcessCycle(scans, odometry);
+  // The EKF's motion checks the Doppler fit while wheel speed is being fused (otherwise it is mostly the
+  // Doppler fits themselves).
+  std::optional<EgoVelocity> prior;
+  if (last_wheel_speed_ns_ > 0 && NanosToSeconds(open_cycle_stamps_ns_.front() - last_wheel_speed_ns_) < 1.0) {
+    prior = EkfVelocityAt(open_cycle_stamps_ns_.front());
+  }
+  auto result = frontend_.ProcessCycle(scans, odometry, prior);
   if (!result.ok()) {  // validation guarantees mounts and non-empty cycles; nothing to insert otherwise
     open_cycle_.clear();
     open_cycle_stamps_ns_.clear();

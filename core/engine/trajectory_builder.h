@@ -148,6 +148,7 @@ class TrajectoryBuilder {
   std::vector<StampedPose2d> trajectory_odom_;
   std::vector<WorldObject> objects_odom_;
   int64_t latest_stamp_ns_ = 0;
+  int64_t last_wheel_speed_ns_ = 0;
   double distance_travelled_m_ = 0.0;
   TrajectoryBuilderCounters counters_;
 };

@@ -45,7 +45,8 @@ StatusOr<RadarFrontend> RadarFrontend::Create(const SensorRig& rig, const RadarF
 }
 
 StatusOr<RadarCycleResult> RadarFrontend::ProcessCycle(const std::vector<StampedRadarScan>& scans,
-                                                       const std::optional<EgoVelocity>& odometry) {
+                                                    const std::optional<EgoVelocity>& odometry,
+                                                    const std::optional<EgoVelocity>& prior) {
   if (scans.empty()) return InvalidArgument("radar cycle: no scans");
   const int n = static_cast<int>(scans.size());
   std::vector<const RadarMount*> mounts(n);
@@ -87,19 +88,31 @@ StatusOr<RadarCycleResult> RadarFrontend::ProcessCycle(const std::vector<Stamped
     StatusOr<EgoVelocityEstimate> retry = EstimateEgoVelocity(observations, fallback);
     if (retry.ok()) estimate = std::move(retry);
   }
+  if (estimate.ok() && prior) {
+    const double dv = (estimate->velocity.velocity_vehicle_mps - prior->velocity_vehicle_mps).norm();
+    const double dw = std::abs(estimate->velocity.yaw_rate_radps - prior->yaw_rate_radps);
+    if (dv > options_.max_prior_velocity_error_mps || dw > options_.max_prior_yaw_rate_error_radps) {
+      estimate = FailedPrecondition("the Doppler fit (" + std::to_string(estimate->velocity.velocity_vehicle_mps.x()) +
+                                    " m/s) disagrees with the odometry (" + std::to_string(prior->velocity_vehicle_mps.x()) +
+                                    " m/s): a mover won the consensus");
+    }
+  }
   if (estimate.ok()) {
     out.ego_velocity = *estimate;
     out.ego_velocity->stamp_ns = out.stamp_ns;
   } else {
     out.ego_velocity_status = estimate.status();
   }
-  // 3. The motion that labels detections: odometry (seed 000 eq. 1) or the Doppler estimate.
+  // 3. The motion that labels detections: odometry (seed 000 eq. 1), the Doppler estimate, or the prior when
+  // the Doppler fit failed or was refused (otherwise every detection of the cycle would be unclassified, and
+  // mapped as it is, movers included).
   std::optional<EgoVelocity> motion = odometry;
   double threshold_mps = options_.odometry_dynamic_threshold_mps;
   if (!motion && out.ego_velocity) {
     motion = out.ego_velocity->velocity;
     threshold_mps = out.ego_velocity->static_threshold_mps;
   }
+  if (!motion) motion = prior;
   const EgoVelocity compensation = motion.value_or(last_motion_);
   // 4. Interference, labels, points at the cycle time.
   out.labels.resize(n);

@@ -71,6 +71,12 @@ struct RadarFrontendOptions {
   // Static-looking detections inside the box of a tracked mover faster than track_min_speed_mps (its largest
   // measured extent plus these margins) are labelled dynamic (ObjectTracker::InsideMovingTrack).
   bool static_in_tracks_is_dynamic = true;
+  // With a motion prior (ProcessCycle), a Doppler fit that differs from it by more than these is refused: in a
+  // sparse scene a large mover's reflections can outnumber the static ones and win the consensus (rural-bends:
+  // 29 m/s from a passing car at 22 m/s), labelling the mover static and the world dynamic. The cycle is then
+  // labelled with the prior (seed 000 eq. 1), as is a cycle whose Doppler fit failed.
+  double max_prior_velocity_error_mps = 1.5;
+  double max_prior_yaw_rate_error_radps = 0.15;
   double track_min_speed_mps = 2.0;
   double track_margin_along_m = 1.0;
   double track_margin_across_m = 0.5;
@@ -85,9 +91,12 @@ class RadarFrontend {
 
   // `odometry`: the vehicle's motion at the cycle time from wheel speed and gyro, when known; then the
   // static / dynamic split is seed 000 eq. 1 on it, and it carries the object tracker when the Doppler
-  // estimate fails. INVALID_ARGUMENT for an empty cycle, a null scan or a sensor the rig does not have.
+  // estimate fails. `prior`: the vehicle's motion from other sensors (wheel speed, gyro): it checks the Doppler
+  // fit (see max_prior_velocity_error_mps) and labels the cycle (seed 000 eq. 1) when there is no valid fit. INVALID_ARGUMENT for an empty cycle, a null scan or a
+  // sensor the rig does not have.
   StatusOr<RadarCycleResult> ProcessCycle(const std::vector<StampedRadarScan>& scans,
-                                          const std::optional<EgoVelocity>& odometry = std::nullopt);
+                                          const std::optional<EgoVelocity>& odometry = std::nullopt,
+                                          const std::optional<EgoVelocity>& prior = std::nullopt);
 
   // Vehicle pose at the last cycle in the front end's odometry frame (its integrated ego motion).
   const Rigid2d& T_odom_vehicle() const { return T_odom_vehicle_; }

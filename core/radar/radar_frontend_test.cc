@@ -232,5 +232,53 @@ TEST(RadarFrontendTest, ACarPassingBesideIsNotMappedAsStatic) {
   EXPECT_EQ(StaticNearPassingCar(true), 0) << "without tracks: " << without_tracks;
 }
 
+
+// A Doppler fit far from the odometry's motion (here: a prior of 12 m/s against the true 7) is refused, and
+// the cycle is labelled with the prior (seed 000 eq. 1), as when a mover wins the consensus in a sparse scene.
+TEST(RadarFrontendTest, ADopplerFitFarFromThePriorIsRefused) {
+  std::mt19937 rng(7);
+  const SensorRig rig = testing::NuScenesLikeRig();
+  const World world = MakeWorld(&rng);
+  const std::vector<double> offsets = {0.0, 0.0, 0.0, 0.0, 0.0};
+  const auto scans = world.Observe(rig, 0.0, offsets, &rng);
+  auto agreeing = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  const auto ok = agreeing->ProcessCycle(Stamped(scans, 0.0, offsets), std::nullopt, world.ego);
+  ASSERT_TRUE(ok.ok());
+  EXPECT_TRUE(ok->ego_velocity.has_value()) << "a fit that agrees with the prior is kept";
+  EgoVelocity wrong = world.ego;
+  wrong.velocity_vehicle_mps.x() = 12.0;
+  auto checked = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  const auto refused = checked->ProcessCycle(Stamped(scans, 0.0, offsets), std::nullopt, wrong);
+  ASSERT_TRUE(refused.ok());
+  EXPECT_FALSE(refused->ego_velocity.has_value());
+  EXPECT_NE(refused->ego_velocity_status.ToString().find("disagrees with the odometry"), std::string::npos);
+  // Labelled with the (wrong) prior: the static world no longer looks static.
+  EXPECT_LT(refused->static_detections.size(), ok->static_detections.size() / 2);
+  EXPECT_TRUE(refused->unclassified_detections.empty());
+}
+
+// Without a Doppler fit (too few static points for one), a prior labels the cycle instead of
+// leaving every detection unclassified.
+TEST(RadarFrontendTest, APriorLabelsACycleWithoutADopplerFit) {
+  std::mt19937 rng(8);
+  const SensorRig rig = testing::NuScenesLikeRig();
+  World world = MakeWorld(&rng);
+  world.static_world_m.resize(3);  // too few for a fit
+  const std::vector<double> offsets = {0.0, 0.0, 0.0, 0.0, 0.0};
+  const auto scans = world.Observe(rig, 0.0, offsets, &rng);
+  auto plain = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  const auto without = plain->ProcessCycle(Stamped(scans, 0.0, offsets));
+  ASSERT_TRUE(without.ok());
+  ASSERT_FALSE(without->ego_velocity.has_value());
+  EXPECT_TRUE(without->static_detections.empty());
+  EXPECT_FALSE(without->unclassified_detections.empty());
+  auto with_prior = RadarFrontend::Create(rig, RadarFrontendOptions{});
+  const auto with = with_prior->ProcessCycle(Stamped(scans, 0.0, offsets), std::nullopt, world.ego);
+  ASSERT_TRUE(with.ok());
+  EXPECT_TRUE(with->unclassified_detections.empty());
+  EXPECT_FALSE(with->static_detections.empty());
+  EXPECT_FALSE(with->dynamic_detections.empty());  // the car
+}
+
 }  // namespace
 }  // namespace fleetslam
