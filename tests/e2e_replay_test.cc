@@ -231,7 +231,38 @@ TEST(OfflineRunE2eTest, RunThenEvaluateAgainstTheTruth) {
   const auto m = nlohmann::json::parse(map.out);
   EXPECT_GT(m["recall"].get<double>(), 0.2);
   EXPECT_GT(m["precision"].get<double>(), 0.1);
-  EXPECT_EQ(RunCli({"eval", "boundaries", "--reference", dir + "/t.json", "--run", dir + "/run"}).exit_code, 1);
+  for (const char* f : {"/boundary_frames.json", "/boundaries.geojson"}) {
+    std::ifstream in(dir + "/run" + f);
+    ASSERT_TRUE(in.good()) << f;
+    EXPECT_TRUE(nlohmann::json::accept(in)) << f;
+  }
+}
+
+// Road boundaries from the offline runner, scored against the truth (docs/road-boundaries.md has the full
+// 150 s figures; this drive is 25 s of one car).
+TEST(OfflineRunE2eTest, RoadBoundariesOnTheHighway) {
+  const std::string dir = testing::MakeTempDir();
+  ASSERT_EQ(RunCli({"sim", "--scenario", "highway:only=1", "--seed", "3", "--duration", "25", "-o", dir + "/h.log",
+                    "--truth", dir + "/h.json"}).exit_code, 0);
+  const auto run = RunCli({"run", dir + "/h.log", "--out", dir + "/run", "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_GT(nlohmann::json::parse(run.out)["boundary_frames"].get<int>(), 50);
+  const auto eval = RunCli({"eval", "boundaries", "--reference", dir + "/h.json", "--run", dir + "/run", "--json"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.out;
+  const auto e = nlohmann::json::parse(eval.out);
+  for (const char* key : {"precision", "recall", "f_score", "detection_rate", "tpr", "fpr", "ms_per_frame"}) {
+    EXPECT_TRUE(e.contains(key)) << key;
+  }
+  EXPECT_GT(e["f_score"].get<double>(), 0.8);
+  EXPECT_GT(e["detection_rate"].get<double>(), 0.8);
+  // The fused lines as GeoJSON in WGS84, near the scenario's origin (48.3538 N, 11.7861 E).
+  std::ifstream in(dir + "/run/boundaries.geojson");
+  const auto g = nlohmann::json::parse(in);
+  EXPECT_EQ(g["type"], "FeatureCollection");
+  ASSERT_FALSE(g["features"].empty());
+  const auto& first = g["features"][0]["geometry"]["coordinates"][0];
+  EXPECT_NEAR(first[0].get<double>(), 11.7861, 0.1);
+  EXPECT_NEAR(first[1].get<double>(), 48.3538, 0.1);
 }
 
 }  // namespace
