@@ -43,7 +43,9 @@ echo "== querying results"
 "$cli" --server "$addr" export --out "$out"
 for v in $("$cli" --server "$addr" vehicles --json | python3 -c 'import json,sys; print(" ".join(v["vehicle_id"] for v in json.load(sys.stdin)))'); do
   "$cli" --server "$addr" pose "$v"
+  "$cli" --server "$addr" boundaries "$v"
 done
+"$cli" --server "$addr" boundaries --map default --format geojson -o "$out/boundaries.geojson"
 
 echo "== stopping the server"
 kill -TERM "$server_pid"
@@ -60,5 +62,5 @@ print(f"fleetslam demo: {s['vehicles']} vehicles, {s['scans_ingested']} radar sc
 print(f"map: {m['width']} x {m['height']} cells at {m['resolution_m']} m "
       f"(origin {m['origin_x_m']:.1f}, {m['origin_y_m']:.1f}); poses from {s['pose_source'].lower().replace('_', ' ')}")
 print("products in out/: map.png, map.pgm + map.yaml, " +
-      ", ".join(f"trajectory_{v}.tum" for v in s["per_vehicle"]) + ", summary.json")
+      ", ".join(f"trajectory_{v}.tum" for v in s["per_vehicle"]) + ", boundaries.geojson (WGS84), summary.json")
 PY
