@@ -30,6 +30,7 @@ bool RoadBoundaryOptions::IsValid(std::string* error) const {
   if (!(frame_interval_s >= 0.0)) return fail("frame_interval_s must be >= 0");
   if (!(behind_m >= 0.0) || !(ahead_m >= 0.0) || !(behind_m + ahead_m > 0.0)) return fail("behind_m and ahead_m must be >= 0, not both 0");
   if (!(path_step_m > 0.0) || !(segment_length_m >= path_step_m)) return fail("path_step_m must be > 0 and <= segment_length_m");
+  if ((behind_m + ahead_m) / segment_length_m > 200.0) return fail("(behind_m + ahead_m) / segment_length_m must be <= 200 segments");
   if (!(roi_inner_m >= 0.0) || !(roi_outer_m > roi_inner_m)) return fail("roi_outer_m must be > roi_inner_m >= 0");
   if (!(ransac.band_width_m > 0.0) || !(ransac.cell_m > 0.0) || !(ransac.max_slope > 0.0) || ransac.max_candidates < 1) {
     return fail("ransac: band_width_m, cell_m, max_slope must be > 0 and max_candidates >= 1");
@@ -150,11 +151,10 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
 
   // Evidence and decision.
   std::optional<BoundaryMass> near_mass[2];
-  int accepted_at[2][64];
-  for (auto& row : accepted_at) std::fill(std::begin(row), std::end(row), -1);
+  std::vector<int> accepted_at[2] = {std::vector<int>(n_seg, -1), std::vector<int>(n_seg, -1)};  // best per segment
   for (int side = 0; side < 2; ++side) {
     const auto& track = tracks_[side];
-    for (std::size_t k = 0; k < n_seg && k < 64; ++k) {
+    for (std::size_t k = 0; k < n_seg; ++k) {
       const double s_mid = 0.5 * (seg_start[k] + seg_end(k));
       int best = -1;
       for (std::size_t c = 0; c < cands[side][k].size(); ++c) {
@@ -225,7 +225,7 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
 
   // Width learning from confident pairs.
   if (o.road_width_m <= 0.0) {
-    for (std::size_t k = 0; k < n_seg && k < 64; ++k) {
+    for (std::size_t k = 0; k < n_seg; ++k) {
       if (accepted_at[0][k] < 0 || accepted_at[1][k] < 0) continue;
       const auto& l = cands[0][k][static_cast<std::size_t>(accepted_at[0][k])].line;
       const auto& r = cands[1][k][static_cast<std::size_t>(accepted_at[1][k])].line;
@@ -242,7 +242,7 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
   for (int side = 0; side < 2; ++side) {
     std::vector<Eigen::Vector2d> pts;
     auto& track = tracks_[side];
-    for (std::size_t k = 0; k < n_seg && k < 64; ++k) {
+    for (std::size_t k = 0; k < n_seg; ++k) {
       if (accepted_at[side][k] < 0) continue;
       const auto& line = cands[side][k][static_cast<std::size_t>(accepted_at[side][k])].line;
       if (track && o.use_tracking) {
@@ -304,7 +304,7 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     }
     const LineCandidate* innermost = nullptr;
     std::vector<Eigen::Vector2d> pts;
-    for (std::size_t k = 0; k < n_seg && k < 64; ++k) {
+    for (std::size_t k = 0; k < n_seg; ++k) {
       for (const Scored& sc : cands[side][k]) {
         if (!sc.inner) continue;
         const double s_mid = 0.5 * (seg_start[k] + seg_end(k));
@@ -337,13 +337,13 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     const double sign = side == 0 ? 1.0 : -1.0;
     const auto& track = tracks_[side];
     bool any_accepted = false;
-    for (std::size_t k = 0; k < n_seg && k < 64; ++k) any_accepted |= accepted_at[side][k] >= 0;
+    for (std::size_t k = 0; k < n_seg; ++k) any_accepted |= accepted_at[side][k] >= 0;
     if (!track && !any_accepted) continue;
     BoundaryEstimate est;
     est.track_id = track ? track->id : 0;
     est.side = side == 0 ? BoundarySideKind::kLeft : BoundarySideKind::kRight;
     est.measured = any_accepted;
-    for (std::size_t k = 0; k < n_seg && k < 64; ++k) {
+    for (std::size_t k = 0; k < n_seg; ++k) {
       const int best = accepted_at[side][k];
       const LineCandidate* line = best >= 0 ? &cands[side][k][static_cast<std::size_t>(best)].line : nullptr;
       if (!line && !track) continue;

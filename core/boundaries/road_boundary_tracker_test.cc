@@ -75,6 +75,11 @@ TEST(RoadBoundaryTrackerTest, OptionsAreValidated) {
   o.roi_outer_m = 0.5;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("roi_outer_m"), std::string::npos);
+  o = RoadBoundaryOptions{};
+  o.segment_length_m = 0.2;
+  o.path_step_m = 0.1;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("200 segments"), std::string::npos);
 }
 
 TEST(RoadBoundaryTrackerTest, GuardrailsOnAStraightRoad) {
