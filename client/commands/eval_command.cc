@@ -197,6 +197,10 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
   // truth does not know, or without a stamp, stay in the world frame.
   std::vector<BoundaryFrame> frames, carriageway_frames, world_frames;
   std::size_t frames_off_road = 0, frames_relative = 0;
+  // The reference lines (physical boundaries or carriageway edges) of the road(s) at a position.
+  const auto reference_at = [&](const std::vector<Polyline>& lines, const std::vector<std::size_t>& roads) {
+    return own_road ? LinesOfRoads(lines, truth->road_boundary_roads, roads) : lines;
+  };
   try {
     // [{"T_world_vehicle": {"x_m","y_m","yaw_rad"}, "boundaries": [[[x, y], ...], ...], "ms": 1.2}, ...]
     double ms_total = 0.0;
@@ -211,6 +215,8 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
         frame.estimated.push_back(std::move(line));
       }
       world_frames.push_back(frame);
+      world_frames.back().reference = reference_at(
+          truth->road_boundaries, own_road ? RoadsAt(truth->road_centrelines, frame.T_world_vehicle.translation()) : std::vector<std::size_t>{});
       const auto poses = truth->poses.find(fr.value("vehicle_id", std::string()));
       if (poses != truth->poses.end() && fr.contains("stamp_ns")) {
         if (const auto T_true = InterpolatePose(poses->second, fr.at("stamp_ns").get<int64_t>(), 0.5)) {
@@ -222,22 +228,11 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
         }
       }
       BoundaryFrame carriageway = frame;
-      if (own_road) {
-        const auto roads = RoadsAt(truth->road_centrelines, frame.T_world_vehicle.translation());
-        if (roads.empty()) ++frames_off_road;
-        frame.reference = LinesOfRoads(truth->road_boundaries, truth->road_boundary_roads, roads);
-        carriageway.reference = LinesOfRoads(edges, truth->road_boundary_roads, roads);
-      } else {
-        frame.reference = truth->road_boundaries;
-        carriageway.reference = edges;
-      }
+      const auto roads = own_road ? RoadsAt(truth->road_centrelines, frame.T_world_vehicle.translation()) : std::vector<std::size_t>{};
+      if (own_road && roads.empty()) ++frames_off_road;
+      frame.reference = reference_at(truth->road_boundaries, roads);
+      carriageway.reference = reference_at(edges, roads);
       ms_total += fr.value("ms", 0.0);
-      if (own_road) {
-        world_frames.back().reference = LinesOfRoads(truth->road_boundaries, truth->road_boundary_roads,
-                                                     RoadsAt(truth->road_centrelines, world_frames.back().T_world_vehicle.translation()));
-      } else {
-        world_frames.back().reference = truth->road_boundaries;
-      }
       frames.push_back(std::move(frame));
       carriageway_frames.push_back(std::move(carriageway));
     }

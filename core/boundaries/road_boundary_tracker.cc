@@ -20,6 +20,26 @@ struct Scored {
 
 double UAt(const LineCandidate& c, double s) { return c.a * s + c.b; }
 
+// How far a line strays from a track over a segment: its largest deviation at the segment's ends (a line
+// crossing the track at a slant differs from it there, not in the middle).
+double Deviation(const LineCandidate& line, const LineKalman& kf, double s0, double s1) {
+  return std::max(std::abs(UAt(line, s0) - kf.At(s0)), std::abs(UAt(line, s1) - kf.At(s1)));
+}
+
+// Eq. 27's tolerance for the distance variation at s: the configured one, widened to 2 sigma of the track.
+double DeltaTolerance(const RoadBoundaryOptions& o, const LineKalman& kf, double s) {
+  return std::max(o.delta_distance_tolerance_m, 2.0 * kf.SigmaAt(s));
+}
+// ... and its threshold, the configured margin beyond the tolerance.
+double DeltaThreshold(const RoadBoundaryOptions& o, double tolerance) {
+  return tolerance + (o.delta_distance_threshold_m - o.delta_distance_tolerance_m);
+}
+
+// The inliers of a frame count as about points_per_segment points per segment: their variance is inflated.
+double InlierSigma(const RoadBoundaryOptions& o, std::size_t n) {
+  return o.point_sigma_m * std::sqrt(std::max(1.0, static_cast<double>(n) / (o.points_per_segment * 2.0)));
+}
+
 }  // namespace
 
 bool RoadBoundaryOptions::IsValid(std::string* error) const {
@@ -174,20 +194,12 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
           if (!cands[1 - side][k].empty()) m = Combine(m, BoundaryMass::Hedged(rel * p));
         }
         if (o.use_tracking && track) {
-          const double tol0 = std::max(o.delta_distance_tolerance_m, 2.0 * track->kf.SigmaAt(s_mid));
-          const double thr0 = tol0 + (o.delta_distance_threshold_m - o.delta_distance_tolerance_m);
-          sc.inner = Decide(m) == BoundaryDecision::kBoundary && UAt(sc.line, seg_start[k]) < track->kf.At(seg_start[k]) - thr0 &&
-                     UAt(sc.line, seg_end(k)) < track->kf.At(seg_end(k)) - thr0;
+          const double tol = DeltaTolerance(o, track->kf, s_mid), thr = DeltaThreshold(o, tol);
+          sc.inner = Decide(m) == BoundaryDecision::kBoundary && UAt(sc.line, seg_start[k]) < track->kf.At(seg_start[k]) - thr &&
+                     UAt(sc.line, seg_end(k)) < track->kf.At(seg_end(k)) - thr;
           m = Combine(m, BoundaryMass::Decisive(rel * TrapezoidSupport(std::atan(sc.line.a) - std::atan(track->kf.a()),
                                                                  o.delta_direction_tolerance_rad, o.delta_direction_threshold_rad)));
-          const double sigma = track->kf.SigmaAt(s_mid);
-          const double tol = std::max(o.delta_distance_tolerance_m, 2.0 * sigma);
-          const double thr = tol + (o.delta_distance_threshold_m - o.delta_distance_tolerance_m);
-          // The distance variation over the whole segment (a line crossing the prediction at a slant differs
-          // from it at the segment's ends).
-          const double delta = std::max(std::abs(UAt(sc.line, seg_start[k]) - track->kf.At(seg_start[k])),
-                                        std::abs(UAt(sc.line, seg_end(k)) - track->kf.At(seg_end(k))));
-          m = Combine(m, BoundaryMass::Decisive(rel * TrapezoidSupport(delta, tol, thr)));
+          m = Combine(m, BoundaryMass::Decisive(rel * TrapezoidSupport(Deviation(sc.line, track->kf, seg_start[k], seg_end(k)), tol, thr)));
         }
         sc.mass = m;
         sc.accepted = Decide(m) == BoundaryDecision::kBoundary;
@@ -245,12 +257,9 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     for (std::size_t k = 0; k < n_seg; ++k) {
       if (accepted_at[side][k] < 0) continue;
       const auto& line = cands[side][k][static_cast<std::size_t>(accepted_at[side][k])].line;
-      if (track && o.use_tracking) {
-        const double tol = std::max(o.delta_distance_tolerance_m, 2.0 * track->kf.SigmaAt(0.5 * (seg_start[k] + seg_end(k))));
-        const double gate = tol;
-        const double deviation = std::max(std::abs(UAt(line, seg_start[k]) - track->kf.At(seg_start[k])),
-                                          std::abs(UAt(line, seg_end(k)) - track->kf.At(seg_end(k))));
-        if (deviation > gate) continue;
+      if (track && o.use_tracking &&
+          Deviation(line, track->kf, seg_start[k], seg_end(k)) > DeltaTolerance(o, track->kf, 0.5 * (seg_start[k] + seg_end(k)))) {
+        continue;
       }
       for (const auto& p : line.inliers) pts.push_back(p);
     }
@@ -261,8 +270,7 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       }
       continue;
     }
-    // The inliers count as about points_per_segment points per segment: their variance is inflated.
-    const double sigma = o.point_sigma_m * std::sqrt(std::max(1.0, static_cast<double>(pts.size()) / (o.points_per_segment * 2.0)));
+    const double sigma = InlierSigma(o, pts.size());
     if (!track || !o.use_tracking) {
       // Start from the least-squares line of the accepted evidence.
       double a = 0.0, b = 0.0;
@@ -308,14 +316,14 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       for (const Scored& sc : cands[side][k]) {
         if (!sc.inner) continue;
         const double s_mid = 0.5 * (seg_start[k] + seg_end(k));
-        if (ch && std::abs(UAt(sc.line, s_mid) - ch->kf.At(s_mid)) <= std::max(o.delta_distance_tolerance_m, 2.0 * ch->kf.SigmaAt(s_mid))) {
+        if (ch && std::abs(UAt(sc.line, s_mid) - ch->kf.At(s_mid)) <= DeltaTolerance(o, ch->kf, s_mid)) {
           for (const auto& p : sc.line.inliers) pts.push_back(p);
         }
         if (!innermost || sc.line.b < innermost->b) innermost = &sc.line;
       }
     }
     if (!pts.empty()) {
-      ch->kf.Update(pts, o.point_sigma_m * std::sqrt(std::max(1.0, static_cast<double>(pts.size()) / (o.points_per_segment * 2.0))));
+      ch->kf.Update(pts, InlierSigma(o, pts.size()));
       ch->evidence_m += driven;
       ch->since_evidence_m = 0.0;
     } else if (innermost && (!ch || ch->since_evidence_m > o.segment_length_m)) {

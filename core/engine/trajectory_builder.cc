@@ -186,14 +186,14 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
   std::vector<StampedRadarScan> scans;
   scans.reserve(open_cycle_.size());
   for (size_t i = 0; i < open_cycle_.size(); ++i) scans.push_back({open_cycle_stamps_ns_[i], &open_cycle_[i]});
-  std::optional<EgoVelocity> odometry;
-  if (options_.split == StaticDynamicSplit::kOdometry) odometry = EkfVelocityAt(open_cycle_stamps_ns_.front());
-  // The EKF's motion checks the Doppler fit while wheel speed is being fused (otherwise it is mostly the
-  // Doppler fits themselves).
-  std::optional<EgoVelocity> prior;
-  if (last_wheel_speed_ns_ > 0 && NanosToSeconds(open_cycle_stamps_ns_.front() - last_wheel_speed_ns_) < 1.0) {
-    prior = EkfVelocityAt(open_cycle_stamps_ns_.front());
-  }
+  // The EKF's motion: the labels under the odometry split, and the check of the Doppler fit while wheel speed
+  // is being fused (without wheel speed it is mostly the Doppler fits themselves).
+  const int64_t cycle_ns = open_cycle_stamps_ns_.front();
+  const bool odometry_split = options_.split == StaticDynamicSplit::kOdometry;
+  const bool wheel_recent = last_wheel_speed_ns_ > 0 && NanosToSeconds(cycle_ns - last_wheel_speed_ns_) < 1.0;
+  const std::optional<EgoVelocity> ekf_motion = odometry_split || wheel_recent ? EkfVelocityAt(cycle_ns) : std::nullopt;
+  const std::optional<EgoVelocity> odometry = odometry_split ? ekf_motion : std::nullopt;
+  const std::optional<EgoVelocity> prior = wheel_recent ? ekf_motion : std::nullopt;
   auto result = frontend_.ProcessCycle(scans, odometry, prior);
   if (!result.ok()) {  // validation guarantees mounts and non-empty cycles; nothing to insert otherwise
     open_cycle_.clear();

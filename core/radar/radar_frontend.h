@@ -73,7 +73,7 @@ struct RadarFrontendOptions {
   bool static_in_tracks_is_dynamic = true;
   // With a motion prior (ProcessCycle), a Doppler fit that differs from it by more than these is refused: in a
   // sparse scene a large mover's reflections can outnumber the static ones and win the consensus (rural-bends:
-  // 29 m/s from a passing car at 22 m/s), labelling the mover static and the world dynamic. The cycle is then
+  // fits of 29 m/s while the vehicle drove 22 m/s, next to a mover), labelling the mover static and the world dynamic. The cycle is then
   // labelled with the prior (seed 000 eq. 1), as is a cycle whose Doppler fit failed.
   double max_prior_velocity_error_mps = 1.5;
   double max_prior_yaw_rate_error_radps = 0.15;
