@@ -60,14 +60,32 @@ std::size_t CorrelativeScanMatcher::MemoryBytes() const {
   return fine_.MemoryBytes() + log_likelihood_.MemoryBytes() + (coarse_ ? coarse_->MemoryBytes() : 0);
 }
 
-StatusOr<CorrelativeMatch> CorrelativeScanMatcher::Match(const ScanPointCloud& scan,
-                                                         const Rigid2d& initial_T_grid_scan) const {
+StatusOr<CorrelativeScanMatcher::Search> CorrelativeScanMatcher::PrepareSearch(const ScanPointCloud& scan,
+                                                                               const Rigid2d& initial_T_grid_scan) const {
   FLEETSLAM_RETURN_IF_ERROR(ValidateScan(scan));
   FLEETSLAM_RETURN_IF_ERROR(ValidatePose(initial_T_grid_scan, "initial_T_grid_scan"));
-  const SearchSpace space = scan_matching_internal::MakeSearchSpace(
-      geometry_.resolution_m, MaxRange(scan), options_.linear_search_window_m, options_.angular_search_window_rad);
-  const std::vector<DiscreteScan> scans =
-      scan_matching_internal::DiscretizeAllAngles(geometry_, scan, initial_T_grid_scan, space);
+  Search search;
+  search.space = scan_matching_internal::MakeSearchSpace(geometry_.resolution_m, MaxRange(scan),
+                                                         options_.linear_search_window_m, options_.angular_search_window_rad);
+  search.scans = scan_matching_internal::DiscretizeAllAngles(geometry_, scan, initial_T_grid_scan, search.space);
+  return search;
+}
+
+CorrelativeMatch CorrelativeScanMatcher::ToMatch(const ScanPointCloud& scan, const Rigid2d& initial_T_grid_scan,
+                                                 const SearchSpace& space, const Candidate& best) const {
+  CorrelativeMatch match;
+  match.T_grid_scan = scan_matching_internal::CandidatePose(initial_T_grid_scan, space, best);
+  match.score = best.score;
+  match.covariance = Covariance(scan, initial_T_grid_scan, space, best);
+  return match;
+}
+
+StatusOr<CorrelativeMatch> CorrelativeScanMatcher::Match(const ScanPointCloud& scan,
+                                                         const Rigid2d& initial_T_grid_scan) const {
+  auto search = PrepareSearch(scan, initial_T_grid_scan);
+  if (!search.ok()) return search.status();
+  const SearchSpace& space = search->space;
+  const std::vector<DiscreteScan>& scans = search->scans;
   const ScanWeights weights(scan);
   const int n = space.linear_cells;
   const int f = coarse_cells_;
@@ -112,27 +130,18 @@ StatusOr<CorrelativeMatch> CorrelativeScanMatcher::Match(const ScanPointCloud& s
     }
   }
 
-  CorrelativeMatch match;
-  match.T_grid_scan = scan_matching_internal::CandidatePose(initial_T_grid_scan, space, best);
-  match.score = best.score;
-  match.covariance = Covariance(scan, initial_T_grid_scan, space, best);
+  CorrelativeMatch match = ToMatch(scan, initial_T_grid_scan, space, best);
   match.candidates_scored = scored;
   return match;
 }
 
 StatusOr<CorrelativeMatch> CorrelativeScanMatcher::MatchExhaustive(const ScanPointCloud& scan,
                                                                    const Rigid2d& initial_T_grid_scan) const {
-  FLEETSLAM_RETURN_IF_ERROR(ValidateScan(scan));
-  FLEETSLAM_RETURN_IF_ERROR(ValidatePose(initial_T_grid_scan, "initial_T_grid_scan"));
-  const SearchSpace space = scan_matching_internal::MakeSearchSpace(
-      geometry_.resolution_m, MaxRange(scan), options_.linear_search_window_m, options_.angular_search_window_rad);
-  const std::vector<DiscreteScan> scans =
-      scan_matching_internal::DiscretizeAllAngles(geometry_, scan, initial_T_grid_scan, space);
-  const Candidate best = scan_matching_internal::ExhaustiveSearch(fine_, scans, ScanWeights(scan), space, prior_);
-  CorrelativeMatch match;
-  match.T_grid_scan = scan_matching_internal::CandidatePose(initial_T_grid_scan, space, best);
-  match.score = best.score;
-  match.covariance = Covariance(scan, initial_T_grid_scan, space, best);
+  auto search = PrepareSearch(scan, initial_T_grid_scan);
+  if (!search.ok()) return search.status();
+  const SearchSpace& space = search->space;
+  const Candidate best = scan_matching_internal::ExhaustiveSearch(fine_, search->scans, ScanWeights(scan), space, prior_);
+  CorrelativeMatch match = ToMatch(scan, initial_T_grid_scan, space, best);
   match.candidates_scored = static_cast<int64_t>(2 * space.angle_steps + 1) * (2 * space.linear_cells + 1) *
                             (2 * space.linear_cells + 1);
   return match;

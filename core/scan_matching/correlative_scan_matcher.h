@@ -74,6 +74,16 @@ class CorrelativeScanMatcher {
 
  private:
   CorrelativeScanMatcher(const ScanMatchGrid& grid, const CorrelativeScanMatcherOptions& options);
+  // The search space around the guess and the scan rotated to each of its angles (inputs validated).
+  struct Search {
+    scan_matching_internal::SearchSpace space;
+    std::vector<scan_matching_internal::DiscreteScan> scans;
+  };
+  StatusOr<Search> PrepareSearch(const ScanPointCloud& scan, const Rigid2d& initial_T_grid_scan) const;
+  // The match of the best candidate (pose, score, covariance); candidates_scored left to the caller.
+  CorrelativeMatch ToMatch(const ScanPointCloud& scan, const Rigid2d& initial_T_grid_scan,
+                           const scan_matching_internal::SearchSpace& space,
+                           const scan_matching_internal::Candidate& best) const;
   Eigen::Matrix3d Covariance(const ScanPointCloud& scan, const Rigid2d& initial_T_grid_scan,
                              const scan_matching_internal::SearchSpace& space,
                              const scan_matching_internal::Candidate& best) const;
