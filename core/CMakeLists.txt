@@ -10,6 +10,7 @@ fleetslam_library(fleetslam_core
     mapping/probability_grid.cc
     mapping/ray_insertion.cc
     mapping/live_grid.cc
+    mapping/submap_2d.cc
     mapping/grid_raster.cc
     io/map_image.cc
     io/tum_trajectory.cc
@@ -41,6 +42,7 @@ if(FLEETSLAM_BUILD_TESTS)
       mapping/probability_grid_test.cc
       mapping/ray_insertion_test.cc
       mapping/live_grid_test.cc
+      mapping/submap_2d_test.cc
       mapping/grid_raster_test.cc
       io/map_image_test.cc
       io/tum_trajectory_test.cc

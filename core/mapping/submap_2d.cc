@@ -1,0 +1,88 @@
+#include "core/mapping/submap_2d.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fleetslam {
+
+Submap2d::Submap2d(int index, const Rigid2d& T_local_submap, const ProbabilityGridOptions& grid_options)
+    : index_(index), T_local_submap_(T_local_submap), grid_(grid_options) {}
+
+void Submap2d::InsertRays(const std::vector<Ray>& rays_local, const RayInsertionOptions& insertion) {
+  const Rigid2d T_submap_local = T_local_submap_.inverse();
+  std::vector<Ray> rays_submap = rays_local;
+  for (Ray& r : rays_submap) {
+    r.origin_world_m = T_submap_local * r.origin_world_m;
+    r.hit_world_m = T_submap_local * r.hit_world_m;
+  }
+  ::fleetslam::InsertRays(rays_submap, insertion, &grid_);
+  ++num_scans_;
+}
+
+bool SubmapOptions::IsValid(std::string* error) const {
+  if (scans_per_submap < 2 || scans_per_submap % 2 != 0) {
+    *error = "scans_per_submap: must be even and >= 2";
+    return false;
+  }
+  if (!(grid.resolution_m > 0.0)) {
+    *error = "resolution_m: must be > 0";
+    return false;
+  }
+  return true;
+}
+
+ActiveSubmaps2d::Insertion ActiveSubmaps2d::InsertScan(const Rigid2d& T_local_scan, const std::vector<Ray>& rays_local,
+                                                       const RayInsertionOptions& insertion) {
+  Insertion out;
+  const int half = options_.scans_per_submap / 2;
+  if (active_.empty() || active_.back()->num_scans() >= half) {
+    active_.push_back(std::make_shared<Submap2d>(next_index_++, T_local_scan, options_.grid));
+    out.started = active_.back();
+  }
+  for (const auto& submap : active_) {
+    submap->InsertRays(rays_local, insertion);
+    out.inserted_into.push_back(submap);
+  }
+  if (active_.front()->num_scans() >= options_.scans_per_submap) {
+    active_.front()->Finish();
+    out.finished.push_back(active_.front());
+    active_.erase(active_.begin());
+  }
+  return out;
+}
+
+std::optional<CellBounds> AddSubmapToGrid(const ProbabilityGrid& submap_grid, const Rigid2d& T_world_submap,
+                                          ProbabilityGrid* grid_world) {
+  const auto known = submap_grid.KnownBounds();
+  if (!known) return std::nullopt;
+  const double res_s = submap_grid.resolution_m();
+  // The submap's known area in the world frame: the bounding box of its four transformed corners.
+  const Eigen::Vector2d lo_s(static_cast<double>(known->min.x) * res_s, static_cast<double>(known->min.y) * res_s);
+  const Eigen::Vector2d hi_s(static_cast<double>(known->max.x + 1) * res_s, static_cast<double>(known->max.y + 1) * res_s);
+  Eigen::Vector2d lo_w = T_world_submap * lo_s, hi_w = lo_w;
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(hi_s.x(), lo_s.y()), Eigen::Vector2d(lo_s.x(), hi_s.y()), hi_s}) {
+    const Eigen::Vector2d w = T_world_submap * c;
+    lo_w = lo_w.cwiseMin(w);
+    hi_w = hi_w.cwiseMax(w);
+  }
+  const CellIndex min = grid_world->CellOf(lo_w), max = grid_world->CellOf(hi_w);
+  const Rigid2d T_submap_world = T_world_submap.inverse();
+  std::optional<CellBounds> touched;
+  for (int64_t y = min.y; y <= max.y; ++y) {
+    for (int64_t x = min.x; x <= max.x; ++x) {
+      const CellIndex cell{x, y};
+      const auto value = submap_grid.LogOdds(submap_grid.CellOf(T_submap_world * grid_world->CellCenter(cell)));
+      if (!value) continue;
+      grid_world->AddLogOdds(cell, *value);
+      if (!touched) {
+        touched = CellBounds{cell, cell};
+      } else {
+        touched->min = {std::min(touched->min.x, x), std::min(touched->min.y, y)};
+        touched->max = {std::max(touched->max.x, x), std::max(touched->max.y, y)};
+      }
+    }
+  }
+  return touched;
+}
+
+}  // namespace fleetslam
