@@ -20,6 +20,7 @@ bool LocalSlamOptions::IsValid(std::string* error) const {
   if (!(min_mean_probability >= 0.0 && min_mean_probability <= 1.0)) return fail("min_mean_probability: must be in [0, 1]");
   if (!(max_correction_m > 0.0)) return fail("max_correction_m: must be > 0");
   if (!(max_correction_rad > 0.0)) return fail("max_correction_rad: must be > 0");
+  if (scans_per_submap < 2 || scans_per_submap % 2 != 0) return fail("scans_per_submap: must be even and >= 2");
   std::string e;
   if (!ceres.IsValid(&e)) return fail("ceres." + e);
   return true;
@@ -39,20 +40,27 @@ LocalSlam::LocalSlam(const LocalSlamOptions& options, const RayInsertionOptions&
     : options_(options),
       insertion_(insertion),
       matcher_(std::move(matcher)),
-      map_([&] {
-        ProbabilityGridOptions g;
-        g.resolution_m = options.resolution_m;
-        return g;
+      submaps_([&] {
+        SubmapOptions s;
+        s.scans_per_submap = options.scans_per_submap;
+        s.grid.resolution_m = options.resolution_m;
+        return s;
       }()) {}
 
-const Rigid2d& LocalSlam::AddCycle(const Rigid2d& T_odom_vehicle, const std::vector<Ray>& rays_vehicle) {
-  if (!options_.enabled) return T_local_odom_;
-  pending_.push_back({T_odom_vehicle, rays_vehicle});
-  if (static_cast<int>(pending_.size()) >= options_.cycles_per_scan) MatchAndInsert();
-  return T_local_odom_;
+std::optional<LocalSlamNode> LocalSlam::AddCycle(int64_t stamp_ns, const Rigid2d& T_odom_vehicle,
+                                                 const std::vector<Ray>& rays_vehicle) {
+  if (!options_.enabled) return std::nullopt;
+  pending_.push_back({stamp_ns, T_odom_vehicle, rays_vehicle});
+  if (static_cast<int>(pending_.size()) < options_.cycles_per_scan) return std::nullopt;
+  return MatchAndInsert();
 }
 
-void LocalSlam::MatchAndInsert() {
+std::optional<LocalSlamNode> LocalSlam::Flush() {
+  if (!options_.enabled || pending_.empty()) return std::nullopt;
+  return MatchAndInsert();
+}
+
+LocalSlamNode LocalSlam::MatchAndInsert() {
   ++counters_.scans;
   // The scan: every pending cycle's points in the newest cycle's vehicle frame (EKF relative motion).
   const Rigid2d T_odom_newest = pending_.back().T_odom_vehicle;
@@ -69,42 +77,66 @@ void LocalSlam::MatchAndInsert() {
       if ((r.hit_world_m - r.origin_world_m).norm() <= options_.max_range_m) scan.points_scan_m.push_back(moved.hit_world_m);
     }
   }
+  LocalSlamNode node;
+  node.index = next_node_index_++;
+  node.stamp_ns = pending_.back().stamp_ns;
   pending_.clear();
   const Rigid2d guess = T_local_odom_ * T_odom_newest;
   Rigid2d T_local_newest = guess;
+  const Submap2d* target = submaps_.matching_submap();
+  std::optional<Eigen::Matrix3d> match_covariance;
   if (static_cast<int>(scan.points_scan_m.size()) < options_.min_points) {
     ++counters_.too_few_points;
-  } else if (map_.KnownBounds()) {
-    // The local map around the scan at the guess, with a margin for the correction.
-    Eigen::Vector2d lo = guess * scan.points_scan_m.front(), hi = lo;
+  } else if (target && target->grid().KnownBounds()) {
+    // The matching submap around the scan at the guess (submap frame), with a margin for the correction.
+    const ProbabilityGrid& map = target->grid();
+    const Rigid2d T_submap_local = target->T_local_submap().inverse();
+    const Rigid2d guess_submap = T_submap_local * guess;
+    Eigen::Vector2d lo = guess_submap * scan.points_scan_m.front(), hi = lo;
     for (const Eigen::Vector2d& p : scan.points_scan_m) {
-      const Eigen::Vector2d q = guess * p;
+      const Eigen::Vector2d q = guess_submap * p;
       lo = lo.cwiseMin(q);
       hi = hi.cwiseMax(q);
     }
     const Eigen::Vector2d margin = Eigen::Vector2d::Constant(options_.max_correction_m + 3.0 * options_.smoothing_sigma_m);
     ScanMatchGridOptions grid_options;
     grid_options.smoothing_sigma_m = options_.smoothing_sigma_m;
-    const auto grid = ScanMatchGrid::FromProbabilityGrid(map_, CellBounds{map_.CellOf(lo - margin), map_.CellOf(hi + margin)},
+    const auto grid = ScanMatchGrid::FromProbabilityGrid(map, CellBounds{map.CellOf(lo - margin), map.CellOf(hi + margin)},
                                                          grid_options);
-    const auto match = grid.ok() ? matcher_->Match(*grid, scan, guess) : StatusOr<CeresMatch>(grid.status());
+    const auto match = grid.ok() ? matcher_->Match(*grid, scan, guess_submap) : StatusOr<CeresMatch>(grid.status());
     const bool accepted =
         match.ok() && match->converged && match->mean_probability >= options_.min_mean_probability &&
-        (match->T_grid_scan.translation() - guess.translation()).norm() <= options_.max_correction_m &&
-        std::abs(NormalizeAngle(match->T_grid_scan.yaw_rad() - guess.yaw_rad())) <= options_.max_correction_rad;
+        (match->T_grid_scan.translation() - guess_submap.translation()).norm() <= options_.max_correction_m &&
+        std::abs(NormalizeAngle(match->T_grid_scan.yaw_rad() - guess_submap.yaw_rad())) <= options_.max_correction_rad;
     if (accepted) {
       ++counters_.matched;
-      T_local_newest = match->T_grid_scan;
+      T_local_newest = target->T_local_submap() * match->T_grid_scan;
       T_local_odom_ = T_local_newest * T_newest_odom;
+      match_covariance = match->covariance;
     } else {
       ++counters_.rejected;
     }
   }
+  const int matched_index = target ? target->index() : -1;
+  node.T_local_node = T_local_newest;
+  node.matched = match_covariance.has_value();
+  node.rays_node = std::make_shared<const std::vector<Ray>>(rays_newest);
+  node.scan_node = std::move(scan);
   for (Ray& r : rays_newest) {
     r.origin_world_m = T_local_newest * r.origin_world_m;
     r.hit_world_m = T_local_newest * r.hit_world_m;
   }
-  InsertRays(rays_newest, insertion_, &map_);
+  ActiveSubmaps2d::Insertion insertion = submaps_.InsertScan(T_local_newest, rays_newest, insertion_);
+  for (const auto& submap : insertion.inserted_into) {
+    LocalSlamNode::Insertion i;
+    i.submap_index = submap->index();
+    i.T_submap_node = submap->T_local_submap().inverse() * T_local_newest;
+    if (submap->index() == matched_index) i.covariance = match_covariance;
+    node.insertions.push_back(i);
+  }
+  if (insertion.started) node.started.push_back(insertion.started);
+  node.finished = std::move(insertion.finished);
+  return node;
 }
 
 }  // namespace fleetslam

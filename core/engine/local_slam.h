@@ -4,14 +4,17 @@
 //
 // Radar frames are sparse, so the static detections of `cycles_per_scan` consecutive cycles are accumulated
 // into one scan, each cycle's points moved into the newest cycle's vehicle frame with the EKF's relative
-// motion. The scan is matched (CeresScanMatcher on a Gaussian-smoothed copy of the local map around it) from
-// the guess T_local_odom * T_odom_vehicle, and an accepted match updates T_local_odom, the correction that
-// takes the EKF's odometry frame to the local SLAM frame. The scan's rays are then inserted into the local
-// map at the corrected pose. A match is accepted when Ceres converged, the scan's mean probability on the map
-// reaches min_mean_probability and the correction stays within max_correction_m / max_correction_rad (a
-// larger jump is more likely a wrong match than drift over one scan).
+// motion. The scan is matched (CeresScanMatcher on a Gaussian-smoothed copy of the matching submap around
+// it, core/mapping/submap_2d.h) from the guess T_local_odom * T_odom_vehicle, and an accepted match updates
+// T_local_odom, the correction that takes the EKF's odometry frame to the local SLAM frame. The scan's rays
+// are then inserted into the active submaps at the corrected pose. A match is accepted when Ceres converged,
+// the scan's mean probability on the submap reaches min_mean_probability and the correction stays within
+// max_correction_m / max_correction_rad (a larger jump is more likely a wrong match than drift over one scan).
 //
-// Not yet: finished submaps, loop closure and the pose graph (the local map is one growing grid).
+// Every scan becomes a trajectory node of the pose graph (LocalSlamNode): its local pose, the submaps it
+// went into with the relative poses (the scan-match factors; with the matcher's covariance when matched),
+// its points for loop closure and its rays for the map. The pose graph (trajectory_graph.h) places nodes and
+// submaps in the world; local SLAM itself never sees the optimised poses.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "core/mapping/probability_grid.h"
+#include "core/mapping/submap_2d.h"
 #include "core/mapping/ray_insertion.h"
 #include "core/scan_matching/ceres_scan_matcher.h"
 #include "core/scan_matching/scan_match_grid.h"
@@ -38,6 +42,7 @@ struct LocalSlamOptions {
   double min_mean_probability = 0.35;
   double max_correction_m = 1.0;
   double max_correction_rad = 0.05;
+  int scans_per_submap = 40;          // even: each submap receives this many scans, a new one every half
   CeresScanMatcherOptions ceres;
 
   bool IsValid(std::string* error) const;
@@ -50,6 +55,26 @@ struct LocalSlamCounters {
   uint64_t too_few_points = 0;
 };
 
+// One scan as a trajectory node.
+struct LocalSlamNode {
+  int index = 0;            // 0, 1, ... per trajectory
+  int64_t stamp_ns = 0;     // of the scan's newest cycle
+  Rigid2d T_local_node;     // corrected pose, local SLAM frame
+  bool matched = false;     // an accepted scan match placed it
+  struct Insertion {
+    int submap_index = 0;
+    Rigid2d T_submap_node;
+    // Of T_submap_node (x_m, y_m, yaw_rad, submap frame): the matcher's for the matching submap when
+    // matched; nullopt otherwise (the pose came from odometry, which the EKF factor already holds).
+    std::optional<Eigen::Matrix3d> covariance;
+  };
+  std::vector<Insertion> insertions;
+  std::shared_ptr<const std::vector<Ray>> rays_node;  // the scan's rays, node frame (for the map)
+  ScanPointCloud scan_node;                           // points within max_range_m, node frame (loop closure)
+  std::vector<std::shared_ptr<const Submap2d>> started;   // submaps this scan started (T_local_submap fixed)
+  std::vector<std::shared_ptr<const Submap2d>> finished;  // submaps this scan finished (immutable from now)
+};
+
 class LocalSlam {
  public:
   // INVALID_ARGUMENT for invalid options.
@@ -57,8 +82,13 @@ class LocalSlam {
                                                      const RayInsertionOptions& insertion);
 
   // One radar cycle: its static detections as rays in the vehicle frame (origin = the radar) and the EKF's
-  // pose at the cycle time. Returns the correction T_local_odom to apply to this and later poses.
-  const Rigid2d& AddCycle(const Rigid2d& T_odom_vehicle, const std::vector<Ray>& rays_vehicle);
+  // pose at the cycle time. Returns the node when the cycle completes a scan; T_local_odom() is then the
+  // correction to apply to this and later poses.
+  std::optional<LocalSlamNode> AddCycle(int64_t stamp_ns, const Rigid2d& T_odom_vehicle,
+                                        const std::vector<Ray>& rays_vehicle);
+
+  // The cycles not yet matched, as a last (shorter) scan; nullopt when there are none.
+  std::optional<LocalSlamNode> Flush();
 
   const Rigid2d& T_local_odom() const { return T_local_odom_; }
   const LocalSlamCounters& counters() const { return counters_; }
@@ -66,14 +96,16 @@ class LocalSlam {
  private:
   LocalSlam(const LocalSlamOptions& options, const RayInsertionOptions& insertion,
             std::unique_ptr<CeresScanMatcher> matcher);
-  void MatchAndInsert();
+  LocalSlamNode MatchAndInsert();
 
   LocalSlamOptions options_;
   RayInsertionOptions insertion_;
   std::unique_ptr<CeresScanMatcher> matcher_;
-  ProbabilityGrid map_;  // local SLAM frame
+  ActiveSubmaps2d submaps_;
   Rigid2d T_local_odom_;
+  int next_node_index_ = 0;
   struct Cycle {
+    int64_t stamp_ns;
     Rigid2d T_odom_vehicle;
     std::vector<Ray> rays_vehicle;
   };
