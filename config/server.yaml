@@ -195,8 +195,44 @@ engine:
     min_mean_probability: 0.35
     max_correction_m: 1.0
     max_correction_rad: 0.05
+    # Submaps (core/mapping/submap_2d.h): each receives this many scans (even) and a new one starts every
+    # half, so two are active; the older one is the matching target, finished ones are loop-closure targets.
+    scans_per_submap: 40
     translation_weight: 0.1
     rotation_weight: 0.1
+
+  pose_graph:
+    # Each vehicle's pose graph (core/engine/trajectory_graph.h; Ceres SPARSE_NORMAL_CHOLESKY on SuiteSparse):
+    # trajectory nodes (one per local-SLAM scan) and submap origins, with EKF relative-motion, scan-match,
+    # GNSS-prior and loop-closure factors. Needs local_slam.enabled. false: poses stay the EKF's corrected by
+    # local scan matching, and RunFinalOptimization / ExportPoseGraph answer FAILED_PRECONDITION.
+    enabled: true
+    # An incremental solve (warm start, incremental_max_iterations) after this many new nodes;
+    # RunFinalOptimization solves to convergence (full_max_iterations).
+    optimize_every_n_nodes: 20
+    incremental_max_iterations: 5
+    full_max_iterations: 200
+    # Floors added to the variances of the EKF's relative motion and of scan matches (m, rad).
+    min_odometry_sigma_m: 0.01
+    min_odometry_sigma_rad: 0.002
+    min_scan_match_sigma_m: 0.02
+    min_scan_match_sigma_rad: 0.002
+    # A scan that was not matched still ties its submaps to its node, this loosely (m, rad).
+    unmatched_insertion_sigma_m: 1.0
+    unmatched_insertion_sigma_rad: 0.1
+    # GNSS fixes as robust (Huber) position priors of the antenna at the next node.
+    gnss_priors: true
+    # Loop closure: every loop_closure_every_n_nodes-th node is searched (branch and bound within the linear
+    # and angular windows) against finished submaps whose centre lies within loop_search_radius_m of it;
+    # matches scoring below loop_min_score are dropped, and a closure enters the graph (robust Cauchy loss)
+    # only with loop_min_consistent mutually consistent closures to the same submap.
+    loop_closure: true
+    loop_closure_every_n_nodes: 3
+    loop_search_radius_m: 15.0
+    loop_linear_search_window_m: 7.0
+    loop_angular_search_window_rad: 0.5235987755982988
+    loop_min_score: 0.55
+    loop_min_consistent: 2
 
   live_grid:
     # Each vehicle's live grid (core/mapping/live_grid.h; seed 000 section 3.2 eq. 6): its static detections

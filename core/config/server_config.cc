@@ -52,6 +52,29 @@ Status ReadRoadBoundaries(YamlSection s, EngineOptions* e) {
   return s.CheckNoUnknownKeys();
 }
 
+// `engine.pose_graph` (core/engine/trajectory_graph.h): the keys a user tunes; the rest keep the code defaults.
+Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &o->enabled));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("optimize_every_n_nodes", &o->optimize_every_n_nodes, 1, 1000000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("incremental_max_iterations", &o->solver.incremental_max_iterations, 1, 1000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("full_max_iterations", &o->solver.full_max_iterations, 1, 100000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_m", &o->min_odometry_sigma_m, 1e-6, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_rad", &o->min_odometry_sigma_rad, 1e-7, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_m", &o->min_scan_match_sigma_m, 1e-6, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_rad", &o->min_scan_match_sigma_rad, 1e-7, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("unmatched_insertion_sigma_m", &o->unmatched_insertion_sigma_m, 1e-6, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("unmatched_insertion_sigma_rad", &o->unmatched_insertion_sigma_rad, 1e-7, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("gnss_priors", &o->gnss_priors));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_closure", &o->loop_closure));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_closure_every_n_nodes", &o->loop_closure_every_n_nodes, 1, 1000000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_search_radius_m", &o->loop_search_radius_m, 0.1, 10000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_linear_search_window_m", &o->matcher.search.linear_search_window_m, 0.1, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_angular_search_window_rad", &o->matcher.search.angular_search_window_rad, 0.001, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_min_score", &o->matcher.search.min_score, 0.0, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_min_consistent", &o->consistency.min_consistent, std::size_t{1}, std::size_t{1000}));
+  return s.CheckNoUnknownKeys();
+}
+
 Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("worker_threads", &o->worker_threads, 1, 256));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("queue_capacity_per_vehicle", &o->queue_capacity_per_vehicle, std::size_t{1},
@@ -105,7 +128,11 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   auto boundaries = s.Child("road_boundaries");
   FLEETSLAM_RETURN_IF_ERROR(boundaries.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadRoadBoundaries(*boundaries, o));
+  auto pose_graph = s.Child("pose_graph");
+  FLEETSLAM_RETURN_IF_ERROR(pose_graph.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadPoseGraph(*pose_graph, &o->pose_graph));
   std::string error;
+  if (!o->pose_graph.IsValid(&error)) return InvalidArgument(s.Where("pose_graph") + ": " + error);
   if (!o->live_grid.IsValid(&error)) return InvalidArgument(s.Where("live_grid") + ": " + error);
   if (!o->road_boundaries.IsValid(&error)) return InvalidArgument(s.Where("road_boundaries") + ": " + error);
   FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));

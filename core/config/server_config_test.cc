@@ -125,6 +125,29 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(s.local_slam.min_mean_probability, d.local_slam.min_mean_probability);
   EXPECT_EQ(s.local_slam.ceres.translation_weight, d.local_slam.ceres.translation_weight);
   EXPECT_EQ(s.alignment.max_first_fix_wait_s, d.alignment.max_first_fix_wait_s);
+  EXPECT_EQ(s.local_slam.scans_per_submap, d.local_slam.scans_per_submap);
+  {
+    const TrajectoryGraphOptions& p = shipped->engine.pose_graph;
+    const TrajectoryGraphOptions q;
+    EXPECT_EQ(p.enabled, q.enabled);
+    EXPECT_EQ(p.optimize_every_n_nodes, q.optimize_every_n_nodes);
+    EXPECT_EQ(p.solver.incremental_max_iterations, q.solver.incremental_max_iterations);
+    EXPECT_EQ(p.solver.full_max_iterations, q.solver.full_max_iterations);
+    EXPECT_EQ(p.min_odometry_sigma_m, q.min_odometry_sigma_m);
+    EXPECT_EQ(p.min_odometry_sigma_rad, q.min_odometry_sigma_rad);
+    EXPECT_EQ(p.min_scan_match_sigma_m, q.min_scan_match_sigma_m);
+    EXPECT_EQ(p.min_scan_match_sigma_rad, q.min_scan_match_sigma_rad);
+    EXPECT_EQ(p.unmatched_insertion_sigma_m, q.unmatched_insertion_sigma_m);
+    EXPECT_EQ(p.unmatched_insertion_sigma_rad, q.unmatched_insertion_sigma_rad);
+    EXPECT_EQ(p.gnss_priors, q.gnss_priors);
+    EXPECT_EQ(p.loop_closure, q.loop_closure);
+    EXPECT_EQ(p.loop_closure_every_n_nodes, q.loop_closure_every_n_nodes);
+    EXPECT_EQ(p.loop_search_radius_m, q.loop_search_radius_m);
+    EXPECT_EQ(p.matcher.search.linear_search_window_m, q.matcher.search.linear_search_window_m);
+    EXPECT_EQ(p.matcher.search.angular_search_window_rad, q.matcher.search.angular_search_window_rad);
+    EXPECT_EQ(p.matcher.search.min_score, q.matcher.search.min_score);
+    EXPECT_EQ(p.consistency.min_consistent, q.consistency.min_consistent);
+  }
   EXPECT_EQ(shipped->engine.grid.resolution_m, EngineOptions{}.grid.resolution_m);
   EXPECT_EQ(shipped->engine.insertion.p_hit, EngineOptions{}.insertion.p_hit);
   const EngineOptions e;

@@ -148,6 +148,7 @@ Status ReadLocalSlam(YamlSection s, LocalSlamOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_mean_probability", &o->min_mean_probability, 0.0, 1.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_correction_m", &o->max_correction_m, 0.001, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_correction_rad", &o->max_correction_rad, 0.0001, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("scans_per_submap", &o->scans_per_submap, 2, 100000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("translation_weight", &o->ceres.translation_weight, 0.0, 1e6));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("rotation_weight", &o->ceres.rotation_weight, 0.0, 1e6));
   return s.CheckNoUnknownKeys();

@@ -3,15 +3,17 @@ fleetslam_library(fleetslam_engine
   SOURCES
     gnss_alignment.cc
     local_slam.cc
+    trajectory_graph.cc
     trajectory_builder.cc
     fleet_engine.cc
-  DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_scan_matching fleetslam_boundaries)
+  DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_boundaries)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_engine_test
     SOURCES
       gnss_alignment_test.cc
       local_slam_test.cc
+      trajectory_graph_test.cc
       trajectory_builder_test.cc
       fleet_engine_test.cc
     DEPS fleetslam_engine)

@@ -7,6 +7,7 @@
 #include "core/boundaries/boundary_map.h"
 #include "core/boundaries/road_boundary_tracker.h"
 #include "core/engine/trajectory_builder.h"
+#include "core/engine/trajectory_graph.h"
 #include "core/geo/local_enu.h"
 #include "core/mapping/grid_raster.h"
 #include "core/mapping/live_grid.h"
@@ -34,6 +35,7 @@ struct EngineOptions {
   bool road_boundaries_enabled = true;            // section `engine.road_boundaries`
   RoadBoundaryOptions road_boundaries;
   BoundaryMapOptions boundary_map;
+  TrajectoryGraphOptions pose_graph;              // each vehicle's pose graph (section `engine.pose_graph`)
 };
 
 }  // namespace fleetslam

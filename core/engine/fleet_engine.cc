@@ -1,6 +1,9 @@
 #include "core/engine/fleet_engine.h"
 
 #include <algorithm>
+#include <chrono>
+
+#include "core/optimization/g2o_io.h"
 
 #include "core/engine/vehicle_session.h"
 #include "core/mapping/ray_insertion.h"
@@ -68,8 +71,16 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
   if (!builder.ok()) return builder.status().WithContext("vehicle \"" + vehicle.vehicle_id + "\"");
   auto& map = maps_[vehicle.map_id];
   if (!map) map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid, options_.boundary_map);
-  sessions_[vehicle.vehicle_id] =
+  std::unique_ptr<TrajectoryGraph> graph;
+  if (options_.pose_graph.enabled && options_.trajectory.local_slam.enabled) {
+    auto created = TrajectoryGraph::Create(options_.pose_graph);
+    if (!created.ok()) return created.status();
+    graph = std::move(*created);
+  }
+  auto session =
       std::make_shared<VehicleSession>(vehicle, map, std::move(*builder), options_.live_grid, options_.road_boundaries);
+  session->graph = std::move(graph);
+  sessions_[vehicle.vehicle_id] = std::move(session);
   return RegisterOutcome{true, 0};
 }
 
@@ -176,10 +187,23 @@ std::optional<BoundaryEvent> FleetEngine::UpdateSurroundings(VehicleSession& s, 
   if (rays.empty()) return std::nullopt;
   const std::optional<StampedPose2d> node = s.builder.LatestNode();
   if (!node) return std::nullopt;
-  s.live_grid.Update(node->stamp_ns, node->T_world_vehicle.translation(), rays);
+  // The live grid and the tracker work in the continuous (unoptimised) frame of LatestNode(): a solve that
+  // moves the trajectory must not smear the window. Their output is moved into the optimised world frame.
+  const Rigid2d T_world_continuous = s.builder.T_world_continuous();
+  const Rigid2d T_continuous_world = T_world_continuous.inverse();
+  std::vector<Ray> rays_continuous = rays;
+  for (Ray& r : rays_continuous) {
+    r.origin_world_m = T_continuous_world * r.origin_world_m;
+    r.hit_world_m = T_continuous_world * r.hit_world_m;
+  }
+  s.live_grid.Update(node->stamp_ns, node->T_world_vehicle.translation(), rays_continuous);
   if (!options_.road_boundaries_enabled) return std::nullopt;
   auto frame = s.boundary_tracker.AddNode(*node, s.live_grid);
   if (!frame) return std::nullopt;
+  frame->T_world_vehicle = T_world_continuous * frame->T_world_vehicle;
+  for (BoundaryEstimate& b : frame->boundaries) {
+    for (Eigen::Vector2d& p : b.points_world) p = T_world_continuous * p;
+  }
   s.latest_boundaries = *frame;
   {
     std::unique_lock<std::shared_mutex> lock(s.map->mutex);
@@ -208,6 +232,7 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
       boundary_event = UpdateSurroundings(*s, rays);
     }
     const std::optional<MapEvent> map_event = InsertIntoMap(*s, rays);
+    const std::optional<MapEvent> rebuild_event = AdvanceGraph(*s, /*full=*/false);
     {
       std::lock_guard<std::mutex> lock(s->mutex);
       s->counters.last_processed_seq = message.seq;
@@ -218,6 +243,7 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
     for (auto* l : listeners_) {
       l->OnPose(pose_event);
       if (map_event) l->OnMap(*map_event);
+      if (rebuild_event) l->OnMap(*rebuild_event);
       if (boundary_event) l->OnBoundaries(*boundary_event);
     }
   }
@@ -227,6 +253,170 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
   } else {
     pool_.Schedule([this, s] { ProcessSome(s); });  // yield to other vehicles, then continue
   }
+}
+
+std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) {
+  if (!s.graph) return std::nullopt;
+  std::lock_guard<std::mutex> graph_lock(s.graph_mutex);
+  std::vector<TrajectoryGraphNodeInput> nodes;
+  std::optional<Rigid2d> start;
+  {
+    std::lock_guard<std::mutex> lock(s.state_mutex);
+    nodes = s.builder.TakeGraphNodes();
+    start = s.builder.GraphWorldFromLocal();
+  }
+  if (nodes.empty() && !full && (s.graph->started() || !start)) return std::nullopt;
+  // What the map's grid needs from the new nodes, before the graph takes them.
+  std::vector<VehicleMapPart::RecentNode> recent;
+  std::vector<std::shared_ptr<const Submap2d>> finished, started;
+  for (const TrajectoryGraphNodeInput& input : nodes) {
+    VehicleMapPart::RecentNode r;
+    r.index = input.node.index;
+    r.T_local_node = input.node.T_local_node;
+    r.rays_node = input.node.rays_node;
+    for (const auto& i : input.node.insertions) {
+      if (i.submap_index % 2 == 0) r.partition_submap = i.submap_index;
+    }
+    recent.push_back(std::move(r));
+    for (const auto& f : input.node.finished) {
+      if (f->in_map_partition()) finished.push_back(f);
+    }
+    started.insert(started.end(), input.node.started.begin(), input.node.started.end());
+  }
+  const bool was_started = s.graph->started();
+  for (TrajectoryGraphNodeInput& input : nodes) s.graph->AddNode(std::move(input));
+  if (start && !was_started) {
+    if (Status st = s.graph->Start(*start); !st.ok()) return std::nullopt;
+  }
+  bool solved = false;
+  if (full) {
+    solved = s.graph->OptimizeFull().ok() && s.graph->started();
+  } else {
+    const auto due = s.graph->OptimizeIfDue();
+    solved = due.ok() && *due;
+  }
+  const TrajectoryGraphSnapshot snapshot = s.graph->Snapshot();
+  if (solved) {
+    std::lock_guard<std::mutex> lock(s.state_mutex);
+    s.builder.SetGraphSnapshot(snapshot);
+  }
+  std::unique_lock<std::shared_mutex> map_lock(s.map->mutex);
+  VehicleMapPart& part = s.map->parts[s.vehicle.vehicle_id];
+  for (const auto& st : started) part.T_local_submap[st->index()] = st->T_local_submap();
+  part.recent.insert(part.recent.end(), recent.begin(), recent.end());
+  for (const auto& f : finished) {
+    part.finished.push_back(f);
+    part.recent.erase(std::remove_if(part.recent.begin(), part.recent.end(),
+                                     [&](const VehicleMapPart::RecentNode& r) { return r.partition_submap == f->index(); }),
+                      part.recent.end());
+  }
+  part.snapshot = snapshot;
+  if (!solved) return std::nullopt;
+  return RebuildGrid(*s.map);
+}
+
+MapEvent FleetEngine::RebuildGrid(MapState& m) {
+  const auto start = std::chrono::steady_clock::now();
+  ProbabilityGrid grid(options_.grid);
+  for (const auto& [vehicle_id, part] : m.parts) {
+    const TrajectoryGraphSnapshot& snap = part.snapshot;
+    if (!snap.started) continue;  // its rays are still held back (world alignment undecided)
+    for (const auto& submap : part.finished) {
+      const auto solved = snap.T_world_submap.find(submap->index());
+      const Rigid2d T_world_submap =
+          solved != snap.T_world_submap.end() ? solved->second : snap.T_world_local * submap->T_local_submap();
+      AddSubmapToGrid(submap->grid(), T_world_submap, &grid);
+    }
+    for (const auto& node : part.recent) {
+      const Rigid2d T_world_node = static_cast<std::size_t>(node.index) < snap.T_world_node.size()
+                                       ? snap.T_world_node[static_cast<std::size_t>(node.index)]
+                                       : snap.T_world_local * node.T_local_node;
+      std::vector<Ray> rays = *node.rays_node;
+      for (Ray& r : rays) {
+        r.origin_world_m = T_world_node * r.origin_world_m;
+        r.hit_world_m = T_world_node * r.hit_world_m;
+      }
+      InsertRays(rays, options_.insertion, &grid);
+    }
+  }
+  m.grid = std::move(grid);
+  ++m.rebuilds;
+  m.last_rebuild_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  MapEvent event{m.map_id, WorldRegion{}, ++m.version};
+  if (const auto b = m.grid.KnownBounds()) event.changed_region = CellsToRegion(*b, m.grid.resolution_m());
+  return event;
+}
+
+void FleetEngine::Notify(const std::optional<MapEvent>& event) {
+  if (!event) return;
+  std::lock_guard<std::mutex> lock(listeners_mutex_);
+  for (auto* l : listeners_) l->OnMap(*event);
+}
+
+Status FleetEngine::RunFinalOptimization(const std::string& map_id, std::chrono::milliseconds timeout) {
+  if (!FindMap(map_id)) return NotFound("map \"" + map_id + "\" does not exist (no vehicle registered for it)");
+  if (!options_.pose_graph.enabled || !options_.trajectory.local_slam.enabled) {
+    return FailedPrecondition("the pose graph is disabled (engine.pose_graph.enabled, engine.local_slam.enabled)");
+  }
+  std::vector<std::shared_ptr<VehicleSession>> sessions;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, s] : sessions_) {
+      if (s->vehicle.map_id == map_id) sessions.push_back(s);
+    }
+  }
+  for (const auto& s : sessions) {
+    FLEETSLAM_RETURN_IF_ERROR(WaitProcessed(s->vehicle.vehicle_id, timeout).status());
+    Notify(AdvanceGraph(*s, /*full=*/true));
+  }
+  return Status::Ok();
+}
+
+StatusOr<std::string> FleetEngine::ExportPoseGraph(const std::string& map_id) const {
+  if (!FindMap(map_id)) return NotFound("map \"" + map_id + "\" does not exist (no vehicle registered for it)");
+  if (!options_.pose_graph.enabled || !options_.trajectory.local_slam.enabled) {
+    return FailedPrecondition("the pose graph is disabled (engine.pose_graph.enabled, engine.local_slam.enabled)");
+  }
+  std::vector<std::shared_ptr<VehicleSession>> sessions;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, s] : sessions_) {
+      if (s->vehicle.map_id == map_id) sessions.push_back(s);
+    }
+  }
+  std::string out = "# fleetslam pose graph of map " + map_id + ": trajectory nodes and submap origins (VERTEX_SE2), "
+                    "EKF, scan-match and loop-closure factors (EDGE_SE2); GNSS priors are not included\n";
+  PoseGraphNodeId next_id = 0;
+  for (const auto& s : sessions) {
+    PoseGraphData data;
+    {
+      std::lock_guard<std::mutex> lock(s->graph_mutex);
+      if (!s->graph || !s->graph->started()) continue;
+      data = s->graph->ToPoseGraphData();
+    }
+    // Consecutive ids over the file: trajectory nodes first, then submaps, in id order.
+    std::map<PoseGraphNodeId, PoseGraphNodeId> renumber;
+    for (const auto& [id, pose] : data.poses_2d) renumber[id] = next_id++;
+    PoseGraphData renumbered;
+    for (const auto& [id, pose] : data.poses_2d) renumbered.poses_2d[renumber[id]] = pose;
+    for (PoseGraphEdge2d e : data.edges_2d) {
+      e.from_id = renumber[e.from_id];
+      e.to_id = renumber[e.to_id];
+      renumbered.edges_2d.push_back(e);
+    }
+    for (PoseGraphNodeId id : data.fixed_ids) renumbered.fixed_ids.insert(renumber[id]);
+    std::size_t trajectory_nodes = 0;
+    for (const auto& [id, pose] : data.poses_2d) trajectory_nodes += id < TrajectoryGraph::kSubmapIdOffset ? 1 : 0;
+    if (!data.poses_2d.empty()) {
+      const PoseGraphNodeId first = renumber.begin()->second;
+      out += "# vehicle " + s->vehicle.vehicle_id + ": trajectory nodes " + std::to_string(first) + ".." +
+             std::to_string(first + static_cast<PoseGraphNodeId>(trajectory_nodes) - 1) + ", submaps " +
+             std::to_string(first + static_cast<PoseGraphNodeId>(trajectory_nodes)) + ".." +
+             std::to_string(next_id - 1) + "\n";
+    }
+    out += FormatG2o(renumbered);
+  }
+  return out;
 }
 
 StatusOr<SessionCounters> FleetEngine::GetCounters(const std::string& vehicle_id) const {
@@ -262,10 +452,11 @@ StatusOr<StampedPose2d> FleetEngine::GetPose(const std::string& vehicle_id, uint
   return s->builder.CurrentPose();
 }
 
-StatusOr<std::vector<StampedPose2d>> FleetEngine::GetTrajectory(const std::string& vehicle_id) const {
+StatusOr<std::vector<StampedPose2d>> FleetEngine::GetTrajectory(const std::string& vehicle_id, bool* optimized) const {
   auto s = FindSession(vehicle_id);
   if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
   std::lock_guard<std::mutex> lock(s->state_mutex);
+  if (optimized) *optimized = s->builder.optimized();
   return s->builder.trajectory();
 }
 
@@ -327,10 +518,15 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
       info.counters = s->counters;
       info.queue_depth = s->queue.size();
     }
+    if (s->graph) {
+      std::lock_guard<std::mutex> graph_lock(s->graph_mutex);
+      info.pose_graph = s->graph->counters();
+    }
     std::lock_guard<std::mutex> lock(s->state_mutex);
     info.builder = s->builder.counters();
     info.boundaries = s->boundary_tracker.counters();
     info.world_alignment = AlignmentStateName(s->builder.alignment().state());
+    info.optimized = s->builder.optimized();
     info.scans_processed = info.builder.scans;
     info.detections_inserted = info.builder.detections_inserted;
     info.distance_travelled_m = s->builder.distance_travelled_m();
@@ -350,6 +546,8 @@ std::vector<MapStatusInfo> FleetEngine::GetMapStatus() const {
     std::shared_lock<std::shared_mutex> lock(m->mutex);
     MapStatusInfo info{m->map_id, m->origin, m->grid.resolution_m(), m->grid.tile_count(), m->grid.MemoryBytes(), {}};
     if (const auto b = m->grid.KnownBounds()) info.extent = CellsToRegion(*b, m->grid.resolution_m());
+    info.rebuilds = m->rebuilds;
+    info.last_rebuild_wall_s = m->last_rebuild_wall_s;
     out.push_back(std::move(info));
   }
   return out;
@@ -370,10 +568,8 @@ StatusOr<SessionCounters> FleetEngine::FinishTrajectory(const std::string& vehic
     std::lock_guard<std::mutex> lock(s->state_mutex);
     rays = s->builder.Flush();
   }
-  if (const auto map_event = InsertIntoMap(*s, rays)) {
-    std::lock_guard<std::mutex> lock(listeners_mutex_);
-    for (auto* l : listeners_) l->OnMap(*map_event);
-  }
+  Notify(InsertIntoMap(*s, rays));
+  Notify(AdvanceGraph(*s, /*full=*/false));
   return counters;
 }
 

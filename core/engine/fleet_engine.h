@@ -67,6 +67,8 @@ struct VehicleStatusInfo {
   double distance_travelled_m = 0.0;
   TrajectoryBuilderCounters builder;  // front end and EKF counts
   RoadBoundaryCounters boundaries;
+  std::optional<TrajectoryGraphCounters> pose_graph;  // nullopt when the pose graph is disabled
+  bool optimized = false;             // poses come from the pose graph's solution
   std::string world_alignment;        // how the trajectory is placed in the map: AlignmentStateName()
 };
 
@@ -77,6 +79,8 @@ struct MapStatusInfo {
   std::size_t tiles = 0;
   std::size_t memory_bytes = 0;
   std::optional<WorldRegion> extent;
+  uint64_t rebuilds = 0;               // times the grid was assembled from submaps at optimised poses
+  double last_rebuild_wall_s = 0.0;
 };
 
 struct PoseEvent {
@@ -127,7 +131,8 @@ class FleetEngine {
   StatusOr<SessionCounters> WaitProcessed(const std::string& vehicle_id, std::chrono::milliseconds timeout);
 
   StatusOr<StampedPose2d> GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq) const;
-  StatusOr<std::vector<StampedPose2d>> GetTrajectory(const std::string& vehicle_id) const;
+  // `optimized` (optional) says whether the poses come from the pose graph's solution.
+  StatusOr<std::vector<StampedPose2d>> GetTrajectory(const std::string& vehicle_id, bool* optimized = nullptr) const;
   // The moving objects of the vehicle's latest radar cycle, in the world frame.
   StatusOr<std::vector<WorldObject>> GetDynamicObjects(const std::string& vehicle_id) const;
   StatusOr<GridRaster> GetMap(const std::string& map_id, const std::optional<WorldRegion>& region,
@@ -143,6 +148,15 @@ class FleetEngine {
 
   // Closes the vehicle for further data and waits (up to `timeout`) until its queue is processed.
   StatusOr<SessionCounters> FinishTrajectory(const std::string& vehicle_id, std::chrono::milliseconds timeout);
+
+  // Loop-closure search and a pose-graph solve to convergence for every vehicle of the map (in vehicle-id
+  // order), then the map's grid is assembled from the submaps at the solution. Waits (up to `timeout` per
+  // vehicle) for what was accepted before. NOT_FOUND for an unknown map, FAILED_PRECONDITION when the pose
+  // graph is disabled.
+  Status RunFinalOptimization(const std::string& map_id, std::chrono::milliseconds timeout);
+  // The map's pose graphs in g2o text: per vehicle (id order) its trajectory nodes and submap origins,
+  // numbered consecutively over the file, with a comment line naming the vehicle and its id range.
+  StatusOr<std::string> ExportPoseGraph(const std::string& map_id) const;
 
   // Stops accepting data (Accept answers UNAVAILABLE); queued messages are still processed.
   void BeginShutdown();
@@ -160,6 +174,12 @@ class FleetEngine {
   // The live grid and the road-boundary tracker after a cycle's rays (state_mutex held).
   std::optional<BoundaryEvent> UpdateSurroundings(VehicleSession& s, const std::vector<Ray>& rays);
   void ProcessSome(const std::shared_ptr<VehicleSession>& session);
+  // Hands the builder's new nodes to the vehicle's pose graph, solves when due (or fully), publishes the
+  // solution to the builder and the map, and reassembles the map's grid after a solve.
+  std::optional<MapEvent> AdvanceGraph(VehicleSession& s, bool full);
+  // The map's grid from every vehicle's partition submaps and recent nodes at their solved poses (map lock held).
+  MapEvent RebuildGrid(MapState& m);
+  void Notify(const std::optional<MapEvent>& event);
 
   const EngineOptions options_;
   mutable std::mutex mutex_;

@@ -5,6 +5,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/common/math.h"
 #include "core/common/time.h"
 
 namespace fleetslam {
@@ -128,6 +129,9 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
 
 std::vector<Ray> TrajectoryBuilder::Flush() {
   std::vector<Ray> rays = open_cycle_.empty() ? std::vector<Ray>{} : ProcessCycle();
+  if (local_slam_) {  // the cycles short of a full scan become the last node
+    if (std::optional<LocalSlamNode> node = local_slam_->Flush()) AddGraphNode(std::move(*node));
+  }
   if (alignment_.state() == AlignmentState::kWaiting) {
     alignment_.GiveUp();
     ReleasePending(&rays);
@@ -136,17 +140,67 @@ std::vector<Ray> TrajectoryBuilder::Flush() {
 }
 
 void TrajectoryBuilder::AddGnss(int64_t stamp_ns, const GnssFix& fix) {
-  if (!enu_ || alignment_.state() != AlignmentState::kWaiting) return;
-  if (fix.fix_type == GnssFixType::kNone) return;
-  const auto estimate = ekf_.EstimateAt(stamp_ns);
-  if (!estimate.ok()) return;  // no odometry yet at the fix time
-  const Eigen::Vector2d antenna_odom_m =
-      T_local_ekf_ * estimate->T_world_vehicle() * vehicle_.rig.gnss_antenna_vehicle_m.head<2>();
+  if (!enu_ || fix.fix_type == GnssFixType::kNone) return;
   const Eigen::Vector2d antenna_world_m =
       enu_->ToEnu(GeodeticPoint{fix.latitude_deg, fix.longitude_deg, fix.altitude_m}).head<2>();
   const double stddev_m =
       fix.horizontal_accuracy_m > 0.0 ? fix.horizontal_accuracy_m : options_.ekf.gnss_default_stddev_m;
+  pending_fixes_.push_back({stamp_ns, antenna_world_m, stddev_m});  // a position prior of the next node
+  if (alignment_.state() != AlignmentState::kWaiting) return;
+  const auto estimate = ekf_.EstimateAt(stamp_ns);
+  if (!estimate.ok()) return;  // no odometry yet at the fix time
+  const Eigen::Vector2d antenna_odom_m =
+      T_local_ekf_ * estimate->T_world_vehicle() * vehicle_.rig.gnss_antenna_vehicle_m.head<2>();
   alignment_.AddFix(stamp_ns, antenna_world_m, stddev_m, antenna_odom_m);
+}
+
+void TrajectoryBuilder::AddGraphNode(LocalSlamNode node) {
+  TrajectoryGraphNodeInput input;
+  if (!node_stamps_ns_.empty()) {
+    const auto motion = ekf_.RelativeMotion(node_stamps_ns_.back(), node.stamp_ns);
+    if (motion.ok()) input.odometry = *motion;
+  }
+  // Fixes up to the node's time: the antenna at the fix time in the node frame, through the EKF's motion.
+  const auto at_node = ekf_.EstimateAt(node.stamp_ns);
+  std::vector<PendingFix> later;
+  for (const PendingFix& fix : pending_fixes_) {
+    if (fix.stamp_ns > node.stamp_ns) {
+      later.push_back(fix);
+      continue;
+    }
+    const auto at_fix = ekf_.EstimateAt(fix.stamp_ns);
+    if (!at_node.ok() || !at_fix.ok()) continue;  // beyond the filter's history: dropped
+    TrajectoryGraphNodeInput::GnssPrior prior;
+    prior.p_world_antenna_m = fix.antenna_world_m;
+    prior.p_node_antenna_m = at_node->T_world_vehicle().inverse() * at_fix->T_world_vehicle() *
+                             vehicle_.rig.gnss_antenna_vehicle_m.head<2>();
+    prior.stddev_m = fix.stddev_m;
+    input.gnss.push_back(prior);
+  }
+  pending_fixes_ = std::move(later);
+  node_T_local_.push_back(node.T_local_node);
+  node_stamps_ns_.push_back(node.stamp_ns);
+  input.node = std::move(node);
+  graph_nodes_out_.push_back(std::move(input));
+}
+
+std::vector<TrajectoryGraphNodeInput> TrajectoryBuilder::TakeGraphNodes() {
+  std::vector<TrajectoryGraphNodeInput> out = std::move(graph_nodes_out_);
+  graph_nodes_out_.clear();
+  return out;
+}
+
+std::optional<Rigid2d> TrajectoryBuilder::GraphWorldFromLocal() const {
+  if (alignment_.state() == AlignmentState::kWaiting) return std::nullopt;
+  return alignment_.T_world_odom();
+}
+
+void TrajectoryBuilder::SetGraphSnapshot(TrajectoryGraphSnapshot snapshot) { snapshot_ = std::move(snapshot); }
+
+Rigid2d TrajectoryBuilder::T_world_continuous() const { return T_world_local() * alignment_.T_world_odom().inverse(); }
+
+Rigid2d TrajectoryBuilder::T_world_local() const {
+  return snapshot_.optimizations > 0 ? snapshot_.T_world_local : alignment_.T_world_odom();
 }
 
 void TrajectoryBuilder::ReleasePending(std::vector<Ray>* rays) {
@@ -230,14 +284,19 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
 
   // The EKF's pose, corrected by local scan matching: the "odometry" frame from here on is local SLAM's.
   const Rigid2d T_ekf_vehicle = EkfPoseAt(result->stamp_ns).T_world_vehicle;
-  if (local_slam_) T_local_ekf_ = local_slam_->AddCycle(T_ekf_vehicle, rays_vehicle);
+  if (local_slam_) {
+    std::optional<LocalSlamNode> node = local_slam_->AddCycle(result->stamp_ns, T_ekf_vehicle, rays_vehicle);
+    T_local_ekf_ = local_slam_->T_local_odom();
+    if (node) AddGraphNode(std::move(*node));
+  }
   const Rigid2d T_odom_vehicle = T_local_ekf_ * T_ekf_vehicle;
   if (!trajectory_odom_.empty()) {
     distance_travelled_m_ += (T_odom_vehicle.translation() - trajectory_odom_.back().T_world_vehicle.translation()).norm();
   }
   trajectory_odom_.push_back({result->stamp_ns, T_odom_vehicle});
+  trajectory_node_index_.push_back(static_cast<int>(node_T_local_.size()) - 1);
   const bool hold_back = alignment_.state() == AlignmentState::kWaiting;
-  const Rigid2d T_world_vehicle = alignment_.T_world_odom() * T_odom_vehicle;  // odometry frame while held back
+  const Rigid2d T_world_vehicle = T_world_local() * T_odom_vehicle;  // odometry frame while held back
   std::vector<Ray> rays = rays_vehicle;
   for (Ray& r : rays) {
     r.origin_world_m = T_world_vehicle * r.origin_world_m;
@@ -269,13 +328,38 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
 
 StampedPose2d TrajectoryBuilder::CurrentPose() const {
   StampedPose2d p = EkfPoseAt(latest_stamp_ns_);
-  p.T_world_vehicle = alignment_.T_world_odom() * T_local_ekf_ * p.T_world_vehicle;
+  p.T_world_vehicle = T_world_local() * T_local_ekf_ * p.T_world_vehicle;
   return p;
 }
 
 std::vector<StampedPose2d> TrajectoryBuilder::trajectory() const {
   std::vector<StampedPose2d> out = trajectory_odom_;
-  for (StampedPose2d& p : out) p.T_world_vehicle = alignment_.T_world_odom() * p.T_world_vehicle;
+  const Rigid2d T_world_local_newest = T_world_local();
+  const std::size_t solved = snapshot_.T_world_node.size();
+  // The solution's correction of the local frame at node n: T_world_node * T_local_node^-1.
+  auto correction = [&](std::size_t n) {
+    return snapshot_.T_world_node[n] * node_T_local_[n].inverse();
+  };
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const int node = std::max(trajectory_node_index_[i], 0);  // cycles before the first node ride on it
+    const auto n = static_cast<std::size_t>(node);
+    if (n >= solved) {
+      out[i].T_world_vehicle = T_world_local_newest * out[i].T_world_vehicle;
+      continue;
+    }
+    // Between two solved nodes the correction is interpolated in time, so a cycle does not jump where the
+    // node it rides on changes.
+    Rigid2d C = correction(n);
+    if (n + 1 < solved && out[i].stamp_ns > node_stamps_ns_[n]) {
+      const Rigid2d next = correction(n + 1);
+      const double f = std::clamp(static_cast<double>(out[i].stamp_ns - node_stamps_ns_[n]) /
+                                      static_cast<double>(std::max<int64_t>(1, node_stamps_ns_[n + 1] - node_stamps_ns_[n])),
+                                  0.0, 1.0);
+      C = Rigid2d((1.0 - f) * C.translation() + f * next.translation(),
+                  C.yaw_rad() + f * NormalizeAngle(next.yaw_rad() - C.yaw_rad()));
+    }
+    out[i].T_world_vehicle = C * out[i].T_world_vehicle;
+  }
   return out;
 }
 
@@ -288,7 +372,7 @@ std::optional<StampedPose2d> TrajectoryBuilder::LatestNode() const {
 
 std::vector<WorldObject> TrajectoryBuilder::objects() const {
   std::vector<WorldObject> out = objects_odom_;
-  const Rigid2d& T = alignment_.T_world_odom();
+  const Rigid2d T = T_world_local();
   for (WorldObject& o : out) {
     o.T_world_object = T * o.T_world_object;
     o.velocity_world_mps = T.rotation() * o.velocity_world_mps;

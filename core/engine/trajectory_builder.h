@@ -31,6 +31,7 @@
 #include "core/ekf/ekf_options.h"
 #include "core/engine/gnss_alignment.h"
 #include "core/engine/local_slam.h"
+#include "core/engine/trajectory_graph.h"
 #include "core/geo/local_enu.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/ray_insertion.h"
@@ -109,8 +110,20 @@ class TrajectoryBuilder {
   // One node per radar cycle, at the cycle time, in the world frame.
   std::vector<StampedPose2d> trajectory() const;
   std::size_t trajectory_size() const { return trajectory_odom_.size(); }
-  // The newest node in the world frame (nullopt before the first radar cycle).
+  // The newest node in the world frame before pose-graph optimisation (nullopt before the first radar cycle):
+  // continuous in time, for the live grid and the road-boundary tracker, which must not jump when the graph
+  // moves the trajectory.
   std::optional<StampedPose2d> LatestNode() const;
+
+  // Pose graph: the nodes local SLAM produced since the last call, with their EKF relative motion and GNSS
+  // priors (trajectory_graph.h), and the frame to start the graph in once the world alignment is decided.
+  std::vector<TrajectoryGraphNodeInput> TakeGraphNodes();
+  std::optional<Rigid2d> GraphWorldFromLocal() const;
+  // The graph's latest solution: trajectory(), CurrentPose(), objects and the rays for the map follow it.
+  void SetGraphSnapshot(TrajectoryGraphSnapshot snapshot);
+  bool optimized() const { return snapshot_.optimizations > 0; }
+  // The optimised world frame from LatestNode()'s (identity until the first solve).
+  Rigid2d T_world_continuous() const;
   const GnssAlignment& alignment() const { return alignment_; }
   // Local scan matching's counts; zero when it is disabled.
   LocalSlamCounters local_slam_counters() const { return local_slam_ ? local_slam_->counters() : LocalSlamCounters{}; }
@@ -133,6 +146,9 @@ class TrajectoryBuilder {
   void ReleasePending(std::vector<Ray>* rays);
   // The EKF's pose (odometry frame) at `stamp_ns`, or at the nearest time it can answer for (the stamp says which).
   StampedPose2d EkfPoseAt(int64_t stamp_ns) const;
+  // Local SLAM frame -> world: the graph's solution once it has one, the GNSS alignment before.
+  Rigid2d T_world_local() const;
+  void AddGraphNode(LocalSlamNode node);
 
   VehicleDescription vehicle_;
   TrajectoryBuilderOptions options_;
@@ -146,6 +162,17 @@ class TrajectoryBuilder {
   std::vector<RadarScan> open_cycle_;
   std::vector<int64_t> open_cycle_stamps_ns_;
   std::vector<StampedPose2d> trajectory_odom_;
+  std::vector<int> trajectory_node_index_;  // per cycle: the newest graph node at or before it (-1: none)
+  std::vector<Rigid2d> node_T_local_;       // by graph node index
+  std::vector<int64_t> node_stamps_ns_;
+  std::vector<TrajectoryGraphNodeInput> graph_nodes_out_;
+  struct PendingFix {
+    int64_t stamp_ns;
+    Eigen::Vector2d antenna_world_m;
+    double stddev_m;
+  };
+  std::vector<PendingFix> pending_fixes_;  // GNSS fixes waiting for the next node
+  TrajectoryGraphSnapshot snapshot_;
   std::vector<WorldObject> objects_odom_;
   int64_t latest_stamp_ns_ = 0;
   int64_t last_wheel_speed_ns_ = 0;

@@ -1,0 +1,277 @@
+#include "core/engine/trajectory_graph.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/optimization/information_matrix.h"
+
+namespace fleetslam {
+namespace {
+
+PoseGraphNodeId SubmapId(int index) { return TrajectoryGraph::kSubmapIdOffset + index; }
+
+Eigen::Matrix3d DiagonalInformation(double sigma_m, double sigma_rad) {
+  return Eigen::Vector3d(1.0 / (sigma_m * sigma_m), 1.0 / (sigma_m * sigma_m), 1.0 / (sigma_rad * sigma_rad))
+      .asDiagonal();
+}
+
+// The covariance with its translation and rotation variances raised to at least the floors.
+Eigen::Matrix3d Floored(Eigen::Matrix3d covariance, double min_sigma_m, double min_sigma_rad) {
+  covariance = 0.5 * (covariance + covariance.transpose());
+  covariance(0, 0) += min_sigma_m * min_sigma_m;
+  covariance(1, 1) += min_sigma_m * min_sigma_m;
+  covariance(2, 2) += min_sigma_rad * min_sigma_rad;
+  return covariance;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+bool TrajectoryGraphOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& e) {
+    *error = e;
+    return false;
+  };
+  if (optimize_every_n_nodes < 1) return fail("optimize_every_n_nodes: must be >= 1");
+  std::string e;
+  if (!solver.IsValid(&e)) return fail("solver." + e);
+  for (const auto& [name, v] : {std::pair<const char*, double>{"min_odometry_sigma_m", min_odometry_sigma_m},
+                                {"min_odometry_sigma_rad", min_odometry_sigma_rad},
+                                {"fallback_odometry_sigma_m", fallback_odometry_sigma_m},
+                                {"fallback_odometry_sigma_rad", fallback_odometry_sigma_rad},
+                                {"min_scan_match_sigma_m", min_scan_match_sigma_m},
+                                {"min_scan_match_sigma_rad", min_scan_match_sigma_rad},
+                                {"unmatched_insertion_sigma_m", unmatched_insertion_sigma_m},
+                                {"unmatched_insertion_sigma_rad", unmatched_insertion_sigma_rad},
+                                {"loop_search_radius_m", loop_search_radius_m},
+                                {"loop_refinement_smoothing_sigma_m", loop_refinement_smoothing_sigma_m}}) {
+    if (!(v > 0.0) || !std::isfinite(v)) return fail(std::string(name) + ": must be > 0");
+  }
+  if (loop_closure_every_n_nodes < 1) return fail("loop_closure_every_n_nodes: must be >= 1");
+  if (loop_exclude_recent_submaps < 1) return fail("loop_exclude_recent_submaps: must be >= 1 (a node's own submaps)");
+  if (max_cached_matchers < 1) return fail("max_cached_matchers: must be >= 1");
+  if (!matcher.IsValid(&e)) return fail("loop_closure." + e);
+  if (!consistency.IsValid(&e)) return fail("loop_closure_consistency." + e);
+  return true;
+}
+
+StatusOr<std::unique_ptr<TrajectoryGraph>> TrajectoryGraph::Create(const TrajectoryGraphOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return InvalidArgument("pose_graph." + error);
+  auto graph = PoseGraph2d::Create(options.solver);
+  FLEETSLAM_RETURN_IF_ERROR(graph.status());
+  return std::unique_ptr<TrajectoryGraph>(new TrajectoryGraph(options, std::move(*graph)));
+}
+
+TrajectoryGraph::TrajectoryGraph(const TrajectoryGraphOptions& options, std::unique_ptr<PoseGraph2d> graph)
+    : options_(options), graph_(std::move(graph)) {}
+
+void TrajectoryGraph::AddNode(TrajectoryGraphNodeInput input) {
+  for (const auto& s : input.node.started) submaps_[s->index()].submap = s;
+  for (const auto& s : input.node.finished) {
+    SubmapEntry& entry = submaps_[s->index()];
+    entry.submap = s;
+    if (const auto b = s->grid().KnownBounds()) {
+      entry.center_submap_m = 0.5 * (s->grid().CellCenter(b->min) + s->grid().CellCenter(b->max));
+    }
+  }
+  counters_.submaps = submaps_.size();
+  ++counters_.nodes;
+  nodes_.push_back(std::move(input));
+  if (started_) {
+    const Status added = AddToGraph(nodes_.back());
+    (void)added;  // inputs come from local SLAM and the EKF, which only produce finite poses
+  }
+}
+
+Status TrajectoryGraph::Start(const Rigid2d& T_world_local) {
+  if (started_) return Status::Ok();
+  started_ = true;
+  T_world_local_ = T_world_local;
+  for (const auto& input : nodes_) FLEETSLAM_RETURN_IF_ERROR(AddToGraph(input));
+  return Status::Ok();
+}
+
+Status TrajectoryGraph::AddToGraph(const TrajectoryGraphNodeInput& input) {
+  const LocalSlamNode& node = input.node;
+  // The graph's current idea of the local frame: new poses enter where the newest solution puts them.
+  for (const auto& s : node.started) {
+    FLEETSLAM_RETURN_IF_ERROR(
+        graph_->AddNode(SubmapId(s->index()), T_world_local_ * s->T_local_submap(), PoseGraphNodeKind::kSubmapOrigin));
+  }
+  FLEETSLAM_RETURN_IF_ERROR(graph_->AddNode(node.index, T_world_local_ * node.T_local_node));
+  if (node.index > 0) {
+    const Rigid2d T_local_previous = nodes_[static_cast<std::size_t>(node.index - 1)].node.T_local_node;
+    if (input.odometry) {
+      auto information = InformationFromCovariance<3>(
+          Floored(input.odometry->covariance, options_.min_odometry_sigma_m, options_.min_odometry_sigma_rad),
+          "EKF relative motion");
+      FLEETSLAM_RETURN_IF_ERROR(information.status());
+      FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kOdometry, node.index - 1, node.index,
+                                                        input.odometry->T_0_1, *information));
+    } else {
+      FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(
+          RelativePoseKind::kOdometry, node.index - 1, node.index, T_local_previous.inverse() * node.T_local_node,
+          DiagonalInformation(options_.fallback_odometry_sigma_m, options_.fallback_odometry_sigma_rad)));
+    }
+  }
+  for (const auto& insertion : node.insertions) {
+    Eigen::Matrix3d information =
+        DiagonalInformation(options_.unmatched_insertion_sigma_m, options_.unmatched_insertion_sigma_rad);
+    if (insertion.covariance) {
+      auto from_match = InformationFromCovariance<3>(
+          Floored(*insertion.covariance, options_.min_scan_match_sigma_m, options_.min_scan_match_sigma_rad),
+          "scan match");
+      if (from_match.ok()) information = *from_match;
+    }
+    FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kScanMatch, SubmapId(insertion.submap_index),
+                                                      node.index, insertion.T_submap_node, information));
+  }
+  if (options_.gnss_priors) {
+    for (const auto& fix : input.gnss) {
+      const double w = 1.0 / (fix.stddev_m * fix.stddev_m);
+      FLEETSLAM_RETURN_IF_ERROR(graph_->AddPositionPrior(node.index, fix.p_world_antenna_m,
+                                                         Eigen::Matrix2d::Identity() * w, fix.p_node_antenna_m,
+                                                         options_.gnss_loss));
+      ++counters_.gnss_priors;
+    }
+  }
+  ++nodes_in_graph_;
+  return Status::Ok();
+}
+
+Rigid2d TrajectoryGraph::WorldPoseOfNode(int index) const {
+  const auto it = solution_.find(index);
+  if (it != solution_.end()) return it->second;
+  return T_world_local_ * nodes_[static_cast<std::size_t>(index)].node.T_local_node;
+}
+
+Rigid2d TrajectoryGraph::WorldPoseOfSubmap(int index) const {
+  const auto it = solution_.find(SubmapId(index));
+  if (it != solution_.end()) return it->second;
+  return T_world_local_ * submaps_.at(index).submap->T_local_submap();
+}
+
+const LoopClosureMatcher* TrajectoryGraph::MatcherFor(int submap_index) {
+  for (auto it = matchers_.begin(); it != matchers_.end(); ++it) {
+    if (it->first == submap_index) {
+      matchers_.splice(matchers_.begin(), matchers_, it);
+      return matchers_.front().second.get();
+    }
+  }
+  const Submap2d& submap = *submaps_.at(submap_index).submap;
+  ScanMatchGridOptions search_options;
+  auto search_grid = ScanMatchGrid::FromProbabilityGrid(submap.grid(), std::nullopt, search_options);
+  ScanMatchGridOptions refinement_options;
+  refinement_options.smoothing_sigma_m = options_.loop_refinement_smoothing_sigma_m;
+  auto refinement_grid = ScanMatchGrid::FromProbabilityGrid(submap.grid(), std::nullopt, refinement_options);
+  if (!search_grid.ok() || !refinement_grid.ok()) return nullptr;
+  auto matcher = LoopClosureMatcher::Create(*search_grid, std::move(*refinement_grid), options_.matcher);
+  if (!matcher.ok()) return nullptr;
+  matchers_.emplace_front(submap_index, std::move(*matcher));
+  if (static_cast<int>(matchers_.size()) > options_.max_cached_matchers) matchers_.pop_back();
+  return matchers_.front().second.get();
+}
+
+Status TrajectoryGraph::SearchLoopClosures() {
+  if (!options_.loop_closure) {
+    nodes_searched_ = nodes_in_graph_;
+    return Status::Ok();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::map<int, bool> touched;  // submaps with new candidates
+  for (; nodes_searched_ < nodes_in_graph_; ++nodes_searched_) {
+    const TrajectoryGraphNodeInput& input = nodes_[nodes_searched_];
+    const LocalSlamNode& node = input.node;
+    if (node.index % options_.loop_closure_every_n_nodes != 0 || node.scan_node.points_scan_m.size() < 3) continue;
+    int own_submap = 0;
+    for (const auto& i : node.insertions) own_submap = std::max(own_submap, i.submap_index);
+    const Rigid2d T_world_node = WorldPoseOfNode(node.index);
+    for (const auto& [index, entry] : submaps_) {
+      if (!entry.submap->finished() || index > own_submap - options_.loop_exclude_recent_submaps) continue;
+      const Rigid2d T_world_submap = WorldPoseOfSubmap(index);
+      if ((T_world_submap * entry.center_submap_m - T_world_node.translation()).norm() > options_.loop_search_radius_m) {
+        continue;
+      }
+      const LoopClosureMatcher* matcher = MatcherFor(index);
+      if (!matcher) continue;
+      ++counters_.loop_searches;
+      const auto match = matcher->Match(node.scan_node, T_world_submap.inverse() * T_world_node);
+      if (!match.ok() || !match->has_value()) continue;
+      ++counters_.loop_candidates_matched;
+      pending_closures_[index].push_back({node.index, **match, T_world_node});
+      touched[index] = true;
+    }
+  }
+  for (const auto& [index, unused] : touched) {
+    std::vector<PendingClosure>& pending = pending_closures_[index];
+    std::vector<LoopClosureHypothesis> hypotheses;
+    for (const auto& p : pending) hypotheses.push_back({p.T_world_node_at_search, p.closure.T_grid_scan});
+    const auto keep = ConsistentLoopClosures(hypotheses, options_.consistency);
+    FLEETSLAM_RETURN_IF_ERROR(keep.status());
+    if (keep->empty()) continue;
+    for (std::size_t k : *keep) {
+      const PendingClosure& p = pending[k];
+      auto information = InformationFromCovariance<3>(
+          Floored(p.closure.covariance, options_.min_scan_match_sigma_m, options_.min_scan_match_sigma_rad),
+          "loop closure");
+      if (!information.ok()) continue;
+      FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kLoopClosure, SubmapId(index), p.node_index,
+                                                        p.closure.T_grid_scan, *information, p.closure.loss));
+      ++counters_.loop_closures_added;
+    }
+    // Later closures to this submap are checked against each other afresh.
+    pending.clear();
+  }
+  counters_.last_loop_search_wall_s = Seconds(start);
+  return Status::Ok();
+}
+
+Status TrajectoryGraph::Solve(bool full) {
+  if (nodes_in_graph_ == 0) return Status::Ok();
+  const auto start = std::chrono::steady_clock::now();
+  auto report = full ? graph_->OptimizeFull() : graph_->OptimizeIncremental();
+  FLEETSLAM_RETURN_IF_ERROR(report.status());
+  solution_ = graph_->Poses();
+  const int newest = static_cast<int>(nodes_in_graph_) - 1;
+  T_world_local_ = solution_.at(newest) * nodes_[static_cast<std::size_t>(newest)].node.T_local_node.inverse();
+  nodes_at_last_solve_ = nodes_in_graph_;
+  ++counters_.optimizations;
+  counters_.last_optimization_wall_s = Seconds(start);
+  return Status::Ok();
+}
+
+StatusOr<bool> TrajectoryGraph::OptimizeIfDue() {
+  if (!started_ || nodes_in_graph_ < nodes_at_last_solve_ + static_cast<std::size_t>(options_.optimize_every_n_nodes)) {
+    return false;
+  }
+  FLEETSLAM_RETURN_IF_ERROR(SearchLoopClosures());
+  FLEETSLAM_RETURN_IF_ERROR(Solve(false));
+  return true;
+}
+
+Status TrajectoryGraph::OptimizeFull() {
+  if (!started_) return Status::Ok();
+  FLEETSLAM_RETURN_IF_ERROR(SearchLoopClosures());
+  return Solve(true);
+}
+
+TrajectoryGraphSnapshot TrajectoryGraph::Snapshot() const {
+  TrajectoryGraphSnapshot s;
+  s.started = started_;
+  s.T_world_local = T_world_local_;
+  s.optimizations = counters_.optimizations;
+  for (std::size_t i = 0; i < nodes_at_last_solve_; ++i) s.T_world_node.push_back(solution_.at(static_cast<PoseGraphNodeId>(i)));
+  for (const auto& [id, pose] : solution_) {
+    if (id >= kSubmapIdOffset) s.T_world_submap[static_cast<int>(id - kSubmapIdOffset)] = pose;
+  }
+  return s;
+}
+
+PoseGraphData TrajectoryGraph::ToPoseGraphData() const { return graph_->ToPoseGraphData(); }
+
+}  // namespace fleetslam

@@ -1,0 +1,143 @@
+#include "core/engine/trajectory_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/common/math.h"
+
+namespace fleetslam {
+namespace {
+
+// A square room 20 m x 20 m with a few pillars, seen from T_room_vehicle: rays within 12 m.
+std::vector<Ray> SeeRoom(const Rigid2d& T_room_vehicle, std::mt19937* rng) {
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<Eigen::Vector2d> points;
+  for (double t = -10.0; t <= 10.0; t += 0.25) {
+    points.push_back({t, -10.0});
+    points.push_back({t, 10.0});
+    points.push_back({-10.0, t});
+    points.push_back({10.0, t});
+  }
+  for (const Eigen::Vector2d c : {Eigen::Vector2d(3.0, 4.0), Eigen::Vector2d(-4.0, -2.0), Eigen::Vector2d(5.0, -5.0)}) {
+    for (double a = 0.0; a < 2 * kPi; a += 0.3) points.push_back(c + 0.5 * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  const Rigid2d T_vehicle_room = T_room_vehicle.inverse();
+  std::vector<Ray> rays;
+  for (const auto& p : points) {
+    const Eigen::Vector2d q = T_vehicle_room * p;
+    if (q.norm() > 12.0) continue;
+    Ray r;
+    r.origin_world_m = Eigen::Vector2d::Zero();
+    r.hit_world_m = q + Eigen::Vector2d(noise(*rng), noise(*rng));
+    r.range_sigma_m = 0.05;
+    rays.push_back(r);
+  }
+  return rays;
+}
+
+// The truth drives a circle of radius 6 m twice; local SLAM alone is replaced by a drifting "local" frame
+// (each node's local pose is the truth with a heading drift that grows with time), as local SLAM drifts
+// without loop closure. The graph's loop closures against the first lap's submaps must remove the drift.
+TEST(TrajectoryGraphTest, LoopClosuresRemoveTheDriftOfASecondLap) {
+  std::mt19937 rng(7);
+  TrajectoryGraphOptions options;
+  options.optimize_every_n_nodes = 10;
+  options.loop_closure_every_n_nodes = 2;
+  options.loop_search_radius_m = 12.0;
+  options.matcher.search.linear_search_window_m = 3.0;
+  options.matcher.search.angular_search_window_rad = 0.3;
+  auto graph = TrajectoryGraph::Create(options);
+  ASSERT_TRUE(graph.ok()) << graph.status().ToString();
+  SubmapOptions submap_options;
+  submap_options.scans_per_submap = 10;
+  submap_options.grid.resolution_m = 0.2;
+  ActiveSubmaps2d submaps(submap_options);
+  const int n = 120;  // two laps of 60 nodes
+  std::vector<Rigid2d> truth, local;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * kPi * k / 60.0;
+    truth.push_back(Rigid2d({6.0 * std::cos(a), 6.0 * std::sin(a)}, a + kPi / 2));
+    // Drift: 0.1 deg per node about the start, so 12 deg and about 1.3 m by the end.
+    const Rigid2d drift({0.0, 0.0}, 0.1 * kPi / 180.0 * k);
+    local.push_back(drift * truth.back());
+  }
+  for (int k = 0; k < n; ++k) {
+    TrajectoryGraphNodeInput input;
+    LocalSlamNode& node = input.node;
+    node.index = k;
+    node.stamp_ns = int64_t{100000000} * k;
+    node.T_local_node = local[static_cast<std::size_t>(k)];
+    const auto rays_node = SeeRoom(truth[static_cast<std::size_t>(k)], &rng);
+    std::vector<Ray> rays_local = rays_node;
+    for (Ray& r : rays_local) {
+      r.origin_world_m = node.T_local_node * r.origin_world_m;
+      r.hit_world_m = node.T_local_node * r.hit_world_m;
+    }
+    for (const Ray& r : rays_node) node.scan_node.points_scan_m.push_back(r.hit_world_m);
+    node.rays_node = std::make_shared<const std::vector<Ray>>(rays_node);
+    const auto insertion = submaps.InsertScan(node.T_local_node, rays_local, {});
+    for (const auto& s : insertion.inserted_into) {
+      LocalSlamNode::Insertion i;
+      i.submap_index = s->index();
+      i.T_submap_node = s->T_local_submap().inverse() * node.T_local_node;
+      i.covariance = Eigen::Vector3d(1e-4, 1e-4, 1e-6).asDiagonal().toDenseMatrix();
+      node.insertions.push_back(i);
+    }
+    if (insertion.started) node.started.push_back(insertion.started);
+    node.finished = insertion.finished;
+    if (k > 0) {  // the odometry: the truth's relative motion (drift-free), loosely
+      RelativeMotionEstimate odometry;
+      odometry.T_0_1 = truth[static_cast<std::size_t>(k - 1)].inverse() * truth[static_cast<std::size_t>(k)];
+      odometry.covariance = Eigen::Vector3d(0.05, 0.05, 0.01).asDiagonal();
+      input.odometry = odometry;
+    }
+    (*graph)->AddNode(std::move(input));
+    if (k == 0) ASSERT_TRUE((*graph)->Start(Rigid2d::Identity()).ok());
+    ASSERT_TRUE((*graph)->OptimizeIfDue().ok());
+  }
+  ASSERT_TRUE((*graph)->OptimizeFull().ok());
+  const TrajectoryGraphCounters& c = (*graph)->counters();
+  EXPECT_GT(c.loop_closures_added, 5u);
+  EXPECT_EQ(c.nodes, static_cast<uint64_t>(n));
+  const TrajectoryGraphSnapshot snapshot = (*graph)->Snapshot();
+  ASSERT_EQ(snapshot.T_world_node.size(), static_cast<std::size_t>(n));
+  // The frame is fixed by the first submap (at the first node): compare the last node with the truth in
+  // the first node's frame, before and after.
+  const Rigid2d T0 = truth[0];
+  auto error = [&](const Rigid2d& estimate_in_first, std::size_t k) {
+    return (estimate_in_first.translation() - (T0.inverse() * truth[k]).translation()).norm();
+  };
+  const std::size_t last = static_cast<std::size_t>(n - 1);
+  const double before = error(local[0].inverse() * local[last], last);
+  const double after = error(snapshot.T_world_node[0].inverse() * snapshot.T_world_node[last], last);
+  EXPECT_GT(before, 1.0);
+  EXPECT_LT(after, 0.25) << "before " << before << ", searches " << c.loop_searches << ", matched " << c.loop_candidates_matched;
+  // The g2o export holds every node and submap, and the loop closures as edges.
+  const PoseGraphData data = (*graph)->ToPoseGraphData();
+  EXPECT_EQ(data.poses_2d.size(), static_cast<std::size_t>(n) + c.submaps);
+}
+
+TEST(TrajectoryGraphTest, BuffersNodesUntilStartedAndRejectsBadOptions) {
+  auto graph = TrajectoryGraph::Create(TrajectoryGraphOptions{});
+  ASSERT_TRUE(graph.ok());
+  TrajectoryGraphNodeInput input;
+  input.node.T_local_node = Rigid2d({1.0, 2.0}, 0.3);
+  input.node.rays_node = std::make_shared<const std::vector<Ray>>();
+  (*graph)->AddNode(input);
+  EXPECT_FALSE((*graph)->Snapshot().started);
+  ASSERT_TRUE((*graph)->Start(Rigid2d({100.0, 0.0}, 0.0)).ok());
+  ASSERT_TRUE((*graph)->OptimizeFull().ok());
+  const auto snapshot = (*graph)->Snapshot();
+  ASSERT_EQ(snapshot.T_world_node.size(), 1u);
+  EXPECT_NEAR(snapshot.T_world_node[0].translation().x(), 101.0, 1e-9);
+  TrajectoryGraphOptions bad;
+  bad.optimize_every_n_nodes = 0;
+  const auto b = TrajectoryGraph::Create(bad);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.status().message().find("optimize_every_n_nodes"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fleetslam
