@@ -55,6 +55,16 @@ int main(int argc, char** argv) {
   pose->add_flag("--json", g.json, "machine-readable output");
   pose->callback([&] { rc = Pose(g, vehicle_id); });
 
+  std::string graph_map_id = "default", graph_out;
+  auto* optimize = app.add_subcommand("optimize", "run the final pose-graph optimisation of a map (RunFinalOptimization)");
+  optimize->add_option("--map", graph_map_id, "map id (default: default)");
+  optimize->add_flag("--json", g.json, "machine-readable output");
+  optimize->callback([&] { rc = Optimize(g, graph_map_id); });
+  auto* export_graph = app.add_subcommand("export-pose-graph", "write a map's pose graph as g2o (ExportPoseGraph)");
+  export_graph->add_option("--map", graph_map_id, "map id (default: default)");
+  export_graph->add_option("-o,--out", graph_out, "output .g2o file")->required();
+  export_graph->add_flag("--json", g.json, "machine-readable output");
+  export_graph->callback([&] { rc = ExportPoseGraph(g, graph_map_id, graph_out); });
   auto* objects = app.add_subcommand("objects", "the moving objects a vehicle's radars see (latest cycle)");
   objects->add_option("vehicle", vehicle_id, "vehicle id")->required();
   objects->add_flag("--json", g.json, "machine-readable output");

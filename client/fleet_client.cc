@@ -99,6 +99,21 @@ StatusOr<v1::FinishTrajectoryResponse> FleetClient::FinishTrajectory(const std::
       [&](grpc::ClientContext* c, v1::FinishTrajectoryResponse* r) { return stub_->FinishTrajectory(c, request, r); });
 }
 
+StatusOr<v1::RunFinalOptimizationResponse> FleetClient::RunFinalOptimization(const std::string& map_id) {
+  v1::RunFinalOptimizationRequest request;
+  request.set_map_id(map_id);
+  return Unary<v1::RunFinalOptimizationResponse>([&](grpc::ClientContext* c, v1::RunFinalOptimizationResponse* r) {
+    return stub_->RunFinalOptimization(c, request, r);
+  });
+}
+
+StatusOr<v1::ExportPoseGraphResponse> FleetClient::ExportPoseGraph(const std::string& map_id) {
+  v1::ExportPoseGraphRequest request;
+  request.set_map_id(map_id);
+  return Unary<v1::ExportPoseGraphResponse>(
+      [&](grpc::ClientContext* c, v1::ExportPoseGraphResponse* r) { return stub_->ExportPoseGraph(c, request, r); });
+}
+
 StatusOr<bool> FleetClient::CheckHealth() {
   auto health = grpc::health::v1::Health::NewStub(channel_);
   const auto r = Unary<grpc::health::v1::HealthCheckResponse>(

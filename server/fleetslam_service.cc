@@ -65,14 +65,15 @@ grpc::Status FleetSlamService::GetPose(grpc::ServerContext*, const v1::GetPoseRe
 
 grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext*, const v1::GetTrajectoryRequest* request,
                                              v1::GetTrajectoryResponse* response) {
-  const auto trajectory = engine_->GetTrajectory(request->vehicle_id());
+  bool optimized = false;
+  const auto trajectory = engine_->GetTrajectory(request->vehicle_id(), &optimized);
   if (!trajectory.ok()) return ToGrpcStatus(trajectory.status());
   for (const auto& node : *trajectory) {
     auto* n = response->add_nodes();
     n->set_stamp_ns(node.stamp_ns);
     *n->mutable_t_world_vehicle() = ToProto(node.T_world_vehicle);
   }
-  response->set_source(v1::POSE_SOURCE_EKF);
+  response->set_source(optimized ? v1::POSE_SOURCE_OPTIMIZED : v1::POSE_SOURCE_EKF);
   return grpc::Status::OK;
 }
 
@@ -214,9 +215,10 @@ grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest*,
+grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest* request,
                                                     v1::RunFinalOptimizationResponse*) {
-  return NotYet("RunFinalOptimization", "the pose graph (SLAM core)");
+  return ToGrpcStatus(engine_->RunFinalOptimization(MapIdOrDefault(request->map_id()),
+                                                    std::chrono::milliseconds(options_.processing_timeout_ms)));
 }
 
 grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::ExportOctoMapRequest*,
@@ -224,9 +226,12 @@ grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::Exp
   return NotYet("ExportOctoMap", "3D mapping (OctoMap)");
 }
 
-grpc::Status FleetSlamService::ExportPoseGraph(grpc::ServerContext*, const v1::ExportPoseGraphRequest*,
-                                               v1::ExportPoseGraphResponse*) {
-  return NotYet("ExportPoseGraph", "the pose graph (SLAM core)");
+grpc::Status FleetSlamService::ExportPoseGraph(grpc::ServerContext*, const v1::ExportPoseGraphRequest* request,
+                                               v1::ExportPoseGraphResponse* response) {
+  auto g2o = engine_->ExportPoseGraph(MapIdOrDefault(request->map_id()));
+  if (!g2o.ok()) return ToGrpcStatus(g2o.status());
+  response->set_g2o(std::move(*g2o));
+  return grpc::Status::OK;
 }
 
 grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveStateRequest*, v1::SaveStateResponse*) {

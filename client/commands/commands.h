@@ -21,6 +21,10 @@ int Vehicles(const Global& g, const std::string& map_id);
 int Register(const Global& g, const std::string& vehicle_file, const std::string& from_log);
 int Pose(const Global& g, const std::string& vehicle_id);
 int Objects(const Global& g, const std::string& vehicle_id);
+// RunFinalOptimization of a map.
+int Optimize(const Global& g, const std::string& map_id);
+// ExportPoseGraph of a map, written to `out` (g2o text).
+int ExportPoseGraph(const Global& g, const std::string& map_id, const std::string& out);
 int Trajectory(const Global& g, const std::string& vehicle_id, const std::string& format, const std::string& out);
 struct MapOptions {
   std::string map_id;

@@ -1,6 +1,8 @@
 // Query commands: status, vehicles, pose, trajectory, map, boundaries, finish, export.
 #include <cmath>
 #include <cstdio>
+#include <chrono>
+#include <fstream>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -246,6 +248,43 @@ int Objects(const Global& g, const std::string& vehicle_id) {
     std::printf("  object %llu at x %.1f m, y %.1f m, %.1f x %.1f m, velocity (%.1f, %.1f) m/s, %u detections\n",
                 static_cast<unsigned long long>(o.object_id()), o.t_world_object().x_m(), o.t_world_object().y_m(),
                 o.length_m(), o.width_m(), o.velocity_x_mps(), o.velocity_y_mps(), o.detections());
+  }
+  return 0;
+}
+
+int Optimize(const Global& g, const std::string& map_id) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = client->RunFinalOptimization(map_id);
+  if (!r.ok()) return Fail("optimize " + map_id, r.status());
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (g.json) {
+    PrintJson({{"map_id", map_id}, {"wall_s", wall_s}});
+  } else {
+    std::printf("map %s: final optimisation done in %.2f s\n", map_id.c_str(), wall_s);
+  }
+  return 0;
+}
+
+int ExportPoseGraph(const Global& g, const std::string& map_id, const std::string& out) {
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto r = client->ExportPoseGraph(map_id);
+  if (!r.ok()) return Fail("export-pose-graph " + map_id, r.status());
+  std::ofstream file(out, std::ios::binary);
+  file << r->g2o();
+  if (!file.good()) return Fail("export-pose-graph", Status(StatusCode::kUnavailable, "cannot write " + out));
+  std::size_t vertices = 0, edges = 0;
+  std::istringstream lines(r->g2o());
+  for (std::string line; std::getline(lines, line);) {
+    vertices += line.rfind("VERTEX_SE2", 0) == 0 ? 1 : 0;
+    edges += line.rfind("EDGE_SE2", 0) == 0 ? 1 : 0;
+  }
+  if (g.json) {
+    PrintJson({{"map_id", map_id}, {"file", out}, {"vertices", vertices}, {"edges", edges}});
+  } else {
+    std::printf("map %s: %zu vertices, %zu edges written to %s\n", map_id.c_str(), vertices, edges, out.c_str());
   }
   return 0;
 }

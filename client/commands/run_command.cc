@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <set>
 
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
@@ -124,11 +125,24 @@ int Run(const Global& g, const RunOptions& o) {
   if (!(*reader)->status().ok()) return Fail("run", (*reader)->status());
   Trajectories trajectories;
   uint64_t scans = 0;
+  std::set<std::string> map_ids;
   for (const auto& id : vehicle_ids) {
     // The end of the log ends each trajectory (as `replay --finish` does): the open radar cycle is processed.
     const auto c = engine.FinishTrajectory(id, std::chrono::hours(1));
     if (!c.ok()) return Fail("run", c.status());
-    trajectories[id] = *engine.GetTrajectory(id);
+  }
+  for (const auto& v : engine.ListVehicles("")) map_ids.insert(v.map_id);
+  const bool pose_graph = config.engine.pose_graph.enabled && config.engine.trajectory.local_slam.enabled;
+  if (pose_graph) {  // as RunFinalOptimization does in the server
+    for (const auto& m : map_ids) {
+      if (auto st = engine.RunFinalOptimization(m, std::chrono::hours(1)); !st.ok()) return Fail("run: final optimisation", st);
+    }
+  }
+  bool all_optimized = !vehicle_ids.empty();
+  for (const auto& id : vehicle_ids) {
+    bool optimized = false;
+    trajectories[id] = *engine.GetTrajectory(id, &optimized);
+    all_optimized = all_optimized && optimized;
   }
   for (const auto& v : engine.GetVehicleStatus()) scans += v.scans_processed;
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -173,10 +187,23 @@ int Run(const Global& g, const RunOptions& o) {
                                   {"rejected", rejected}, {"scans", scans}, {"scans_ingested", scans}, {"poses", poses},
                                   {"wall_s", wall_s}, {"data_duration_s", data_duration_s},
                                   {"realtime_factor", wall_s > 0 ? data_duration_s / wall_s : 0.0},
-                                  {"worker_threads", config.engine.worker_threads}, {"pose_source", "EKF"},
+                                  {"worker_threads", config.engine.worker_threads}, {"pose_source", all_optimized ? "OPTIMIZED" : "EKF"},
                                   {"boundary_frames", boundary_frames.size()}, {"map_resolution_m", map_resolution_m}};
-  if (auto s = WriteJson(o.out + "/summary.json", summary); !s.ok()) return Fail("run", s);
-  if (g.json) PrintJson(summary);
+  nlohmann::json with_graph = summary;
+  for (const auto& v : engine.GetVehicleStatus()) {
+    if (!v.pose_graph) continue;
+    const TrajectoryGraphCounters& c = *v.pose_graph;
+    with_graph["pose_graph"][v.vehicle.vehicle_id] = {
+        {"nodes", c.nodes}, {"submaps", c.submaps}, {"optimizations", c.optimizations},
+        {"loop_searches", c.loop_searches}, {"loop_candidates_matched", c.loop_candidates_matched},
+        {"loop_closures_added", c.loop_closures_added}, {"gnss_priors", c.gnss_priors},
+        {"last_optimization_wall_s", c.last_optimization_wall_s}, {"last_loop_search_wall_s", c.last_loop_search_wall_s}};
+  }
+  for (const auto& m : engine.GetMapStatus()) {
+    with_graph["map_rebuilds"][m.map_id] = {{"rebuilds", m.rebuilds}, {"last_rebuild_wall_s", m.last_rebuild_wall_s}};
+  }
+  if (auto s = WriteJson(o.out + "/summary.json", with_graph); !s.ok()) return Fail("run", s);
+  if (g.json) PrintJson(with_graph);
   else std::printf("processed %llu messages (%llu scans) of %.1f s of data in %.2f s; products in %s/\n",
                    static_cast<unsigned long long>(records), static_cast<unsigned long long>(scans), data_duration_s,
                    wall_s, o.out.c_str());
