@@ -34,6 +34,8 @@ find_package(CLI11 REQUIRED CONFIG)
 # Debian ships GeographicLib's find module outside CMake's default module path.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+# OctoMap's targets are `octomap` and `octomath`, without a namespace.
+find_package(octomap REQUIRED CONFIG)
 
 if(FLEETSLAM_BUILD_TESTS)
   enable_testing()

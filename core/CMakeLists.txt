@@ -11,6 +11,7 @@ fleetslam_library(fleetslam_core
     mapping/ray_insertion.cc
     mapping/live_grid.cc
     mapping/grid_raster.cc
+    mapping/octo_map_3d.cc
     io/map_image.cc
     io/tum_trajectory.cc
     runtime/thread_pool.cc
@@ -18,7 +19,7 @@ fleetslam_library(fleetslam_core
     eval/trajectory_metrics.cc
     eval/map_metrics.cc
     eval/boundary_metrics.cc
-  DEPS Eigen3::Eigen yaml-cpp PNG::PNG Threads::Threads ${GeographicLib_LIBRARIES})
+  DEPS Eigen3::Eigen yaml-cpp PNG::PNG Threads::Threads ${GeographicLib_LIBRARIES} octomap octomath)
 target_include_directories(fleetslam_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 
 # Modules still being developed build only when named here (e.g. -DFLEETSLAM_STAGED_MODULES="optimization");
@@ -42,6 +43,7 @@ if(FLEETSLAM_BUILD_TESTS)
       mapping/ray_insertion_test.cc
       mapping/live_grid_test.cc
       mapping/grid_raster_test.cc
+      mapping/octo_map_3d_test.cc
       io/map_image_test.cc
       io/tum_trajectory_test.cc
       runtime/thread_pool_test.cc

@@ -1,0 +1,111 @@
+#include "core/mapping/octo_map_3d.h"
+
+#include <octomap/OcTree.h>
+
+#include <sstream>
+
+namespace fleetslam {
+namespace {
+
+octomap::point3d ToOcto(const Eigen::Vector3d& p) {
+  return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+}
+
+}  // namespace
+
+bool OctoMap3dOptions::IsValid(std::string* error) const {
+  // Below 1 mm OctoMap's float coordinates no longer resolve voxels; above 10 m a voxel is larger than a car.
+  if (!(resolution_m >= 0.001 && resolution_m <= 10.0)) {
+    *error = "octomap: resolution_m must be in [0.001, 10] m, got " + std::to_string(resolution_m);
+    return false;
+  }
+  if (!(max_range_m > 0.0 && max_range_m <= 1000.0)) {
+    *error = "octomap: max_range_m must be in (0, 1000] m, got " + std::to_string(max_range_m);
+    return false;
+  }
+  if (!(p_hit > 0.5 && p_hit < 1.0)) {
+    *error = "octomap: p_hit must be in (0.5, 1), got " + std::to_string(p_hit);
+    return false;
+  }
+  if (!(p_miss > 0.0 && p_miss < 0.5)) {
+    *error = "octomap: p_miss must be in (0, 0.5), got " + std::to_string(p_miss);
+    return false;
+  }
+  if (!(clamp_min_probability > 0.0 && clamp_min_probability < 0.5)) {
+    *error = "octomap: clamp_min_probability must be in (0, 0.5), got " + std::to_string(clamp_min_probability);
+    return false;
+  }
+  if (!(clamp_max_probability > 0.5 && clamp_max_probability < 1.0)) {
+    *error = "octomap: clamp_max_probability must be in (0.5, 1), got " + std::to_string(clamp_max_probability);
+    return false;
+  }
+  return true;
+}
+
+OctoMap3d::OctoMap3d(const OctoMap3dOptions& options)
+    : options_(options), tree_(std::make_unique<octomap::OcTree>(options.resolution_m)) {
+  tree_->setProbHit(options.p_hit);
+  tree_->setProbMiss(options.p_miss);
+  tree_->setClampingThresMin(options.clamp_min_probability);
+  tree_->setClampingThresMax(options.clamp_max_probability);
+}
+
+OctoMap3d::~OctoMap3d() = default;
+OctoMap3d::OctoMap3d(OctoMap3d&&) noexcept = default;
+OctoMap3d& OctoMap3d::operator=(OctoMap3d&&) noexcept = default;
+
+OctoInsertCounts OctoMap3d::InsertPointCloud(const Eigen::Vector3d& origin_world_m,
+                                             const std::vector<Eigen::Vector3d>& points_world_m) {
+  OctoInsertCounts counts;
+  octomap::OcTreeKey key;
+  if (!origin_world_m.allFinite() || !tree_->coordToKeyChecked(ToOcto(origin_world_m), key)) {
+    counts.points_out_of_bounds = points_world_m.size();
+    return counts;
+  }
+  // OctoMap warns on stderr for every ray leaving its cube; such rays are dropped here, counted, in silence.
+  octomap::Pointcloud cloud;
+  cloud.reserve(points_world_m.size());
+  for (const Eigen::Vector3d& p : points_world_m) {
+    Eigen::Vector3d end = p;
+    const double range_m = (p - origin_world_m).norm();
+    if (range_m > options_.max_range_m) end = origin_world_m + (p - origin_world_m) * (options_.max_range_m / range_m);
+    if (!end.allFinite() || !tree_->coordToKeyChecked(ToOcto(end), key)) {
+      ++counts.points_out_of_bounds;
+      continue;
+    }
+    cloud.push_back(ToOcto(p));
+  }
+  counts.points_inserted = cloud.size();
+  if (cloud.size() > 0) {
+    tree_->insertPointCloud(cloud, ToOcto(origin_world_m), options_.max_range_m, /*lazy_eval=*/false,
+                            /*discretize=*/false);
+  }
+  return counts;
+}
+
+std::optional<double> OctoMap3d::OccupancyProbability(const Eigen::Vector3d& p_world_m) const {
+  octomap::OcTreeKey key;
+  if (!p_world_m.allFinite() || !tree_->coordToKeyChecked(ToOcto(p_world_m), key)) return std::nullopt;
+  const octomap::OcTreeNode* node = tree_->search(key);
+  if (node == nullptr) return std::nullopt;
+  return node->getOccupancy();
+}
+
+bool OctoMap3d::IsOccupied(const Eigen::Vector3d& p_world_m) const {
+  octomap::OcTreeKey key;
+  if (!p_world_m.allFinite() || !tree_->coordToKeyChecked(ToOcto(p_world_m), key)) return false;
+  const octomap::OcTreeNode* node = tree_->search(key);
+  return node != nullptr && tree_->isNodeOccupied(node);
+}
+
+std::string OctoMap3d::WriteBinary() const {
+  std::ostringstream out(std::ios::binary);
+  tree_->writeBinaryConst(out);
+  return out.str();
+}
+
+bool OctoMap3d::empty() const { return tree_->size() == 0; }
+std::size_t OctoMap3d::node_count() const { return tree_->size(); }
+std::size_t OctoMap3d::MemoryBytes() const { return tree_->memoryUsage(); }
+
+}  // namespace fleetslam
