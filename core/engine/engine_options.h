@@ -10,6 +10,7 @@
 #include "core/geo/local_enu.h"
 #include "core/mapping/grid_raster.h"
 #include "core/mapping/live_grid.h"
+#include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/ray_insertion.h"
 #include "core/sensor/message_validation.h"
@@ -34,6 +35,8 @@ struct EngineOptions {
   bool road_boundaries_enabled = true;            // section `engine.road_boundaries`
   RoadBoundaryOptions road_boundaries;
   BoundaryMapOptions boundary_map;
+  bool octomap_enabled = true;                    // section `engine.octomap`: point clouds into each map's OctoMap
+  OctoMap3dOptions octomap;
 };
 
 }  // namespace fleetslam

@@ -33,6 +33,14 @@ bool SameDescription(const VehicleDescription& a, const VehicleDescription& b) {
   return true;
 }
 
+// The planar pose as a 3D one: the vehicle frame's origin on the world's z = 0 plane, rotated by yaw about z.
+Eigen::Isometry3d To3d(const Rigid2d& T) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translate(Eigen::Vector3d(T.x_m(), T.y_m(), 0.0));
+  out.rotate(Eigen::AngleAxisd(T.yaw_rad(), Eigen::Vector3d::UnitZ()));
+  return out;
+}
+
 WorldRegion CellsToRegion(const CellBounds& b, double res) {
   return {static_cast<double>(b.min.x) * res, static_cast<double>(b.min.y) * res,
           static_cast<double>(b.max.x + 1) * res, static_cast<double>(b.max.y + 1) * res};
@@ -67,7 +75,10 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
   auto builder = TrajectoryBuilder::Create(vehicle, options_.trajectory, origin, options_.insertion);
   if (!builder.ok()) return builder.status().WithContext("vehicle \"" + vehicle.vehicle_id + "\"");
   auto& map = maps_[vehicle.map_id];
-  if (!map) map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid, options_.boundary_map);
+  if (!map) {
+    map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid, options_.boundary_map);
+    if (options_.octomap_enabled) map->octomap = std::make_unique<OctoMap3d>(options_.octomap);
+  }
   sessions_[vehicle.vehicle_id] =
       std::make_shared<VehicleSession>(vehicle, map, std::move(*builder), options_.live_grid, options_.road_boundaries);
   return RegisterOutcome{true, 0};
@@ -172,6 +183,18 @@ std::optional<MapEvent> FleetEngine::InsertIntoMap(VehicleSession& s, const std:
   return MapEvent{s.map->map_id, CellsToRegion(*touched, s.map->grid.resolution_m()), ++s.map->version};
 }
 
+OctoInsertCounts FleetEngine::InsertIntoOctoMap(VehicleSession& s, const PointCloud& cloud,
+                                               const Rigid2d& T_world_vehicle) {
+  const PointCloudMount* mount = s.vehicle.rig.FindPointCloud(cloud.sensor_id);  // Accept validated the id
+  if (mount == nullptr || !s.map->octomap) return {};
+  const Eigen::Isometry3d T_world_sensor = To3d(T_world_vehicle) * mount->T_vehicle_sensor;
+  std::vector<Eigen::Vector3d> points_world_m;
+  points_world_m.reserve(cloud.points_m.size());
+  for (const Eigen::Vector3f& p_sensor_m : cloud.points_m) points_world_m.push_back(T_world_sensor * p_sensor_m.cast<double>());
+  std::unique_lock<std::shared_mutex> lock(s.map->mutex);
+  return s.map->octomap->InsertPointCloud(T_world_sensor.translation(), points_world_m);
+}
+
 std::optional<BoundaryEvent> FleetEngine::UpdateSurroundings(VehicleSession& s, const std::vector<Ray>& rays) {
   if (rays.empty()) return std::nullopt;
   const std::optional<StampedPose2d> node = s.builder.LatestNode();
@@ -201,13 +224,29 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
     PoseEvent pose_event;
     std::vector<Ray> rays;
     std::optional<BoundaryEvent> boundary_event;
+    const auto* cloud = std::get_if<PointCloud>(&message.payload);
+    bool map_cloud = false;
     {
       std::lock_guard<std::mutex> lock(s->state_mutex);
       rays = s->builder.AddMessage(message);
       pose_event = {s->vehicle.vehicle_id, s->builder.CurrentPose(), message.seq};
       boundary_event = UpdateSurroundings(*s, rays);
+      // Until the world alignment is decided the pose is in the odometry frame, not the map's (the builder
+      // holds its radar rays back then; clouds, being large, are not kept but counted).
+      if (cloud != nullptr && options_.octomap_enabled) {
+        map_cloud = s->builder.alignment().state() != AlignmentState::kWaiting;
+        if (!map_cloud) ++s->point_cloud_map.clouds_waiting_for_alignment;
+      }
     }
     const std::optional<MapEvent> map_event = InsertIntoMap(*s, rays);
+    if (map_cloud) {
+      // The vehicle's pose at the cloud's stamp (the newest message): CurrentPose() after AddMessage.
+      const OctoInsertCounts counts = InsertIntoOctoMap(*s, *cloud, pose_event.pose.T_world_vehicle);
+      std::lock_guard<std::mutex> lock(s->state_mutex);
+      ++s->point_cloud_map.clouds_inserted;
+      s->point_cloud_map.points_inserted += counts.points_inserted;
+      s->point_cloud_map.points_out_of_bounds += counts.points_out_of_bounds;
+    }
     {
       std::lock_guard<std::mutex> lock(s->mutex);
       s->counters.last_processed_seq = message.seq;
@@ -284,6 +323,15 @@ StatusOr<GridRaster> FleetEngine::GetMap(const std::string& map_id, const std::o
   return Rasterize(m->grid, region, resolution_m, options_.raster);
 }
 
+StatusOr<std::string> FleetEngine::ExportOctoMap(const std::string& map_id) const {
+  auto m = FindMap(map_id);
+  if (!m) return NotFound("map \"" + map_id + "\" does not exist (no vehicle registered for it)");
+  if (!options_.octomap_enabled) return FailedPrecondition("3D mapping is disabled (engine.octomap.enabled)");
+  std::shared_lock<std::shared_mutex> lock(m->mutex);
+  if (m->octomap->empty()) return FailedPrecondition("map \"" + map_id + "\" has no 3D data yet (point clouds)");
+  return m->octomap->WriteBinary();
+}
+
 StatusOr<GridRaster> FleetEngine::GetLiveMap(const std::string& vehicle_id) const {
   auto s = FindSession(vehicle_id);
   if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
@@ -330,6 +378,7 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
     std::lock_guard<std::mutex> lock(s->state_mutex);
     info.builder = s->builder.counters();
     info.boundaries = s->boundary_tracker.counters();
+    info.point_cloud_map = s->point_cloud_map;
     info.world_alignment = AlignmentStateName(s->builder.alignment().state());
     info.scans_processed = info.builder.scans;
     info.detections_inserted = info.builder.detections_inserted;
@@ -348,8 +397,12 @@ std::vector<MapStatusInfo> FleetEngine::GetMapStatus() const {
   std::vector<MapStatusInfo> out;
   for (const auto& m : maps) {
     std::shared_lock<std::shared_mutex> lock(m->mutex);
-    MapStatusInfo info{m->map_id, m->origin, m->grid.resolution_m(), m->grid.tile_count(), m->grid.MemoryBytes(), {}};
+    MapStatusInfo info{m->map_id, m->origin, m->grid.resolution_m(), m->grid.tile_count(), m->grid.MemoryBytes(), {}, 0, 0};
     if (const auto b = m->grid.KnownBounds()) info.extent = CellsToRegion(*b, m->grid.resolution_m());
+    if (m->octomap) {
+      info.octomap_nodes = m->octomap->node_count();
+      info.octomap_memory_bytes = m->octomap->MemoryBytes();
+    }
     out.push_back(std::move(info));
   }
   return out;

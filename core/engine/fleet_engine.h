@@ -56,6 +56,14 @@ struct SessionCounters {
   uint64_t last_processed_seq = 0;
 };
 
+// What became of a vehicle's point clouds in its map's OctoMap (engine.octomap).
+struct PointCloudMapCounters {
+  uint64_t clouds_inserted = 0;
+  uint64_t clouds_waiting_for_alignment = 0;  // arrived while the world alignment was undecided: not mapped
+  uint64_t points_inserted = 0;
+  uint64_t points_out_of_bounds = 0;          // outside the OctoMap's cube (core/mapping/octo_map_3d.h)
+};
+
 struct VehicleStatusInfo {
   VehicleDescription vehicle;
   bool finished = false;
@@ -67,6 +75,7 @@ struct VehicleStatusInfo {
   double distance_travelled_m = 0.0;
   TrajectoryBuilderCounters builder;  // front end and EKF counts
   RoadBoundaryCounters boundaries;
+  PointCloudMapCounters point_cloud_map;
   std::string world_alignment;        // how the trajectory is placed in the map: AlignmentStateName()
 };
 
@@ -77,6 +86,8 @@ struct MapStatusInfo {
   std::size_t tiles = 0;
   std::size_t memory_bytes = 0;
   std::optional<WorldRegion> extent;
+  std::size_t octomap_nodes = 0;         // 0 without 3D data (or with engine.octomap.enabled false)
+  std::size_t octomap_memory_bytes = 0;
 };
 
 struct PoseEvent {
@@ -138,6 +149,8 @@ class FleetEngine {
   StatusOr<BoundaryFrameResult> GetRoadBoundaries(const std::string& vehicle_id) const;
   // A map's boundaries fused over its vehicles, in `region` (everything when nullopt).
   StatusOr<std::vector<FusedBoundary>> GetMapBoundaries(const std::string& map_id, const std::optional<WorldRegion>& region) const;
+  // The map's OctoMap as a `.bt` file (core/mapping/octo_map_3d.h); FAILED_PRECONDITION while it has no 3D data.
+  StatusOr<std::string> ExportOctoMap(const std::string& map_id) const;
   std::vector<VehicleStatusInfo> GetVehicleStatus() const;
   std::vector<MapStatusInfo> GetMapStatus() const;
 
@@ -159,6 +172,8 @@ class FleetEngine {
   std::optional<MapEvent> InsertIntoMap(VehicleSession& s, const std::vector<Ray>& rays);
   // The live grid and the road-boundary tracker after a cycle's rays (state_mutex held).
   std::optional<BoundaryEvent> UpdateSurroundings(VehicleSession& s, const std::vector<Ray>& rays);
+  // Casts a point cloud into the map's OctoMap at the vehicle's pose (takes the map's lock).
+  OctoInsertCounts InsertIntoOctoMap(VehicleSession& s, const PointCloud& cloud, const Rigid2d& T_world_vehicle);
   void ProcessSome(const std::shared_ptr<VehicleSession>& session);
 
   const EngineOptions options_;

@@ -1,8 +1,10 @@
 #include "core/engine/fleet_engine.h"
 
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <atomic>
+#include <sstream>
 #include <thread>
 
 #include "core/common/time.h"
@@ -150,6 +152,106 @@ TEST(FleetEngineConcurrencyTest, VehiclesIngestInParallelWhileQueriesRun) {
   }
   done = true;
   reader.join();
+}
+
+// A lidar on the roof looking left (yaw +90 deg, 2 m up, 1 m ahead of the rear axle) sees a wall 6.1 m away.
+VehicleDescription LidarVehicle() {
+  VehicleDescription v = testing::TestVehicle("lidar-car");
+  v.map_id = "lidar-map";
+  PointCloudMount lidar;
+  lidar.sensor_id = "roof";
+  lidar.T_vehicle_sensor.translation() = Eigen::Vector3d(1.0, 0.0, 2.0);
+  lidar.T_vehicle_sensor.linear() = Eigen::AngleAxisd(kPi / 2.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  lidar.max_range_m = 50.0;
+  v.rig.point_clouds.push_back(lidar);
+  return v;
+}
+
+PointCloud WallCloud() {
+  PointCloud c{"roof", {}, {}};
+  for (int i = -10; i <= 10; ++i) {
+    for (int j = -10; j <= 10; ++j) c.points_m.emplace_back(6.1f, 0.1f * static_cast<float>(i), 0.1f * static_cast<float>(j));
+  }
+  return c;
+}
+
+TEST(FleetEngineOctoMapTest, PointCloudsAreCastFromTheMountAtTheVehiclePoseAndExported) {
+  EngineOptions options;
+  options.trajectory.alignment.enabled = false;  // no GNSS: the odometry frame is the world frame at once
+  FleetEngine engine(options);
+  ASSERT_TRUE(engine.RegisterVehicle(LidarVehicle(), std::nullopt).ok());
+  EXPECT_EQ(engine.ExportOctoMap("nowhere").status().code(), StatusCode::kNotFound);
+  const auto empty = engine.ExportOctoMap("lidar-map");
+  EXPECT_EQ(empty.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(empty.status().message().find("has no 3D data yet (point clouds)"), std::string::npos);
+
+  // 5 m/s along x for 1 s: at t = 2 s the vehicle is at x = 5 m, the lidar at (6, 0, 2) looking along +y.
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(1, 1.0, WheelSpeed{5.0})).kind, Kind::kAccepted);
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(2, 1.5, WheelSpeed{5.0})).kind, Kind::kAccepted);
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(3, 2.0, WheelSpeed{5.0})).kind, Kind::kAccepted);
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(4, 2.0, WallCloud())).kind, Kind::kAccepted);
+  ASSERT_TRUE(engine.WaitProcessed("lidar-car", 5s).ok());
+
+  const auto bt = engine.ExportOctoMap("lidar-map");
+  ASSERT_TRUE(bt.ok()) << bt.status().ToString();
+  octomap::OcTree tree(1.0);
+  std::istringstream in(*bt);
+  ASSERT_TRUE(tree.readBinary(in));
+  const auto occupied = [&](double x, double y, double z) {
+    const octomap::OcTreeNode* n = tree.search(x, y, z);
+    return n != nullptr && tree.isNodeOccupied(n);
+  };
+  const auto known = [&](double x, double y, double z) { return tree.search(x, y, z) != nullptr; };
+  for (const double x : {5.3, 6.1, 6.9}) {
+    for (const double z : {1.3, 2.1, 2.9}) EXPECT_TRUE(occupied(x, 6.1, z)) << x << " " << z;
+  }
+  EXPECT_TRUE(known(6.1, 3.1, 2.1));      // in front of the wall: free
+  EXPECT_FALSE(occupied(6.1, 3.1, 2.1));
+  EXPECT_FALSE(known(6.1, 8.1, 2.1));     // behind it
+  EXPECT_FALSE(known(6.1, -6.1, 2.1));    // on the right: the mount's yaw is applied
+  EXPECT_FALSE(known(12.1, 0.1, 2.1));    // ahead: likewise
+  EXPECT_FALSE(known(6.1, 6.1, 0.1));     // on the ground: the mount's height is applied
+
+  const auto status = engine.GetVehicleStatus();
+  ASSERT_EQ(status.size(), 1u);
+  EXPECT_EQ(status[0].point_cloud_map.clouds_inserted, 1u);
+  EXPECT_EQ(status[0].point_cloud_map.points_inserted, 441u);
+  EXPECT_EQ(status[0].point_cloud_map.clouds_waiting_for_alignment, 0u);
+  const auto maps = engine.GetMapStatus();
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_GT(maps[0].octomap_nodes, 441u);
+  EXPECT_GT(maps[0].octomap_memory_bytes, 0u);
+}
+
+TEST(FleetEngineOctoMapTest, CloudsWhileWaitingForTheWorldAlignmentAreCountedNotMapped) {
+  FleetEngine engine{EngineOptions{}};  // alignment on: without fixes it waits max_first_fix_wait_s (10 s)
+  ASSERT_TRUE(engine.RegisterVehicle(LidarVehicle(), std::nullopt).ok());
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(1, 1.0, WheelSpeed{0.0})).kind, Kind::kAccepted);
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(2, 2.0, WallCloud())).kind, Kind::kAccepted);
+  ASSERT_TRUE(engine.WaitProcessed("lidar-car", 5s).ok());
+  EXPECT_EQ(engine.ExportOctoMap("lidar-map").status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(engine.GetVehicleStatus()[0].point_cloud_map.clouds_waiting_for_alignment, 1u);
+  // After 10 s without a fix the vehicle maps in its odometry frame.
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(3, 12.0, WheelSpeed{0.0})).kind, Kind::kAccepted);
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(4, 12.0, WallCloud())).kind, Kind::kAccepted);
+  ASSERT_TRUE(engine.WaitProcessed("lidar-car", 5s).ok());
+  EXPECT_TRUE(engine.ExportOctoMap("lidar-map").ok());
+  EXPECT_EQ(engine.GetVehicleStatus()[0].point_cloud_map.clouds_inserted, 1u);
+}
+
+TEST(FleetEngineOctoMapTest, DisabledOctoMapIsFailedPreconditionNamingTheKey) {
+  EngineOptions options;
+  options.octomap_enabled = false;
+  options.trajectory.alignment.enabled = false;
+  FleetEngine engine(options);
+  ASSERT_TRUE(engine.RegisterVehicle(LidarVehicle(), std::nullopt).ok());
+  ASSERT_EQ(engine.Accept("lidar-car", Msg(1, 1.0, WallCloud())).kind, Kind::kAccepted);
+  ASSERT_TRUE(engine.WaitProcessed("lidar-car", 5s).ok());
+  const auto bt = engine.ExportOctoMap("lidar-map");
+  EXPECT_EQ(bt.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(bt.status().message().find("engine.octomap.enabled"), std::string::npos);
+  EXPECT_EQ(engine.GetVehicleStatus()[0].point_cloud_map.clouds_inserted, 0u);
+  EXPECT_EQ(engine.GetMapStatus()[0].octomap_nodes, 0u);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <shared_mutex>
@@ -14,6 +15,7 @@
 #include "core/engine/fleet_engine.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/mapping/live_grid.h"
+#include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
 
 namespace fleetslam {
@@ -29,6 +31,7 @@ struct MapState {
   ProbabilityGrid grid;             // guarded by mutex
   uint64_t version = 0;             // guarded by mutex
   BoundaryMap boundaries;           // guarded by mutex
+  std::unique_ptr<OctoMap3d> octomap;  // guarded by mutex; null when engine.octomap.enabled is false
 };
 
 struct VehicleSession {
@@ -55,6 +58,7 @@ struct VehicleSession {
   LiveGrid live_grid;                    // guarded by state_mutex
   RoadBoundaryTracker boundary_tracker;  // guarded by state_mutex
   std::optional<BoundaryFrameResult> latest_boundaries;  // guarded by state_mutex
+  PointCloudMapCounters point_cloud_map;                 // guarded by state_mutex
 };
 
 }  // namespace fleetslam
