@@ -234,6 +234,25 @@ engine:
     use_width: true
     use_direction: true
 
+  octomap:
+    # The 3D occupancy of each map (core/mapping/octo_map_3d.h; OctoMap, Hornung et al. 2013): every point of
+    # a vehicle's point clouds is a ray from its sensor, cast at the vehicle's current pose (planar: z = 0 at
+    # the world origin's height, the mount gives the sensor's height), with the binary Bayes filter of seed 003
+    # section 4.1.1 per voxel. Exported by ExportOctoMap / `fleetslam export-octomap` as a `.bt` file.
+    # Clouds that arrive while the vehicle waits for its world alignment are counted, not mapped. The map
+    # covers +-32768 voxels around the world origin on each axis (6.5 km at 0.2 m); points beyond are skipped.
+    # Radar detections are not inserted (they map into the 2D grid only).
+    enabled: true
+    resolution_m: 0.2
+    # Rays longer than this are cut here: free space up to it, no occupied end voxel.
+    max_range_m: 80.0
+    # Occupancy probability of a ray's end voxel (> 0.5) and of the voxels it crossed (< 0.5).
+    p_hit: 0.7
+    p_miss: 0.4
+    # Clamping of each voxel's probability, so that it can still change (OctoMap's defaults).
+    clamp_min_probability: 0.1192
+    clamp_max_probability: 0.971
+
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.
     geodetic_origin:

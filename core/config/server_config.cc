@@ -52,6 +52,20 @@ Status ReadRoadBoundaries(YamlSection s, EngineOptions* e) {
   return s.CheckNoUnknownKeys();
 }
 
+// `engine.octomap`: the 3D occupancy of each map from point clouds (core/mapping/octo_map_3d.h). Ranges here
+// are the keys' own; OctoMap3dOptions::IsValid states the exact bounds.
+Status ReadOctoMap(YamlSection s, EngineOptions* e) {
+  OctoMap3dOptions* o = &e->octomap;
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &e->octomap_enabled));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("resolution_m", &o->resolution_m, 0.001, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_range_m", &o->max_range_m, 0.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("p_hit", &o->p_hit, 0.5, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("p_miss", &o->p_miss, 0.0, 0.5));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("clamp_min_probability", &o->clamp_min_probability, 0.0, 0.5));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("clamp_max_probability", &o->clamp_max_probability, 0.5, 1.0));
+  return s.CheckNoUnknownKeys();
+}
+
 Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("worker_threads", &o->worker_threads, 1, 256));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("queue_capacity_per_vehicle", &o->queue_capacity_per_vehicle, std::size_t{1},
@@ -105,7 +119,11 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   auto boundaries = s.Child("road_boundaries");
   FLEETSLAM_RETURN_IF_ERROR(boundaries.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadRoadBoundaries(*boundaries, o));
+  auto octomap = s.Child("octomap");
+  FLEETSLAM_RETURN_IF_ERROR(octomap.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadOctoMap(*octomap, o));
   std::string error;
+  if (!o->octomap.IsValid(&error)) return InvalidArgument(s.Where("octomap") + ": " + error);
   if (!o->live_grid.IsValid(&error)) return InvalidArgument(s.Where("live_grid") + ": " + error);
   if (!o->road_boundaries.IsValid(&error)) return InvalidArgument(s.Where("road_boundaries") + ": " + error);
   FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));

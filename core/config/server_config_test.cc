@@ -145,6 +145,43 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(rb.use_tracking, e.road_boundaries.use_tracking);
   EXPECT_EQ(rb.use_width, e.road_boundaries.use_width);
   EXPECT_EQ(rb.use_direction, e.road_boundaries.use_direction);
+  EXPECT_EQ(shipped->engine.octomap_enabled, e.octomap_enabled);
+  EXPECT_EQ(shipped->engine.octomap.resolution_m, e.octomap.resolution_m);
+  EXPECT_EQ(shipped->engine.octomap.max_range_m, e.octomap.max_range_m);
+  EXPECT_EQ(shipped->engine.octomap.p_hit, e.octomap.p_hit);
+  EXPECT_EQ(shipped->engine.octomap.p_miss, e.octomap.p_miss);
+  EXPECT_EQ(shipped->engine.octomap.clamp_min_probability, e.octomap.clamp_min_probability);
+  EXPECT_EQ(shipped->engine.octomap.clamp_max_probability, e.octomap.clamp_max_probability);
+}
+
+TEST(ServerConfigTest, OctoMapSectionIsReadAndChecked) {
+  const auto config = ParseServerConfig(
+      "engine:\n  octomap:\n    enabled: false\n    resolution_m: 0.1\n    max_range_m: 40.0\n    p_hit: 0.8\n"
+      "    p_miss: 0.3\n    clamp_min_probability: 0.2\n    clamp_max_probability: 0.9\n",
+      "o.yaml");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_FALSE(config->engine.octomap_enabled);
+  EXPECT_DOUBLE_EQ(config->engine.octomap.resolution_m, 0.1);
+  EXPECT_DOUBLE_EQ(config->engine.octomap.max_range_m, 40.0);
+  EXPECT_DOUBLE_EQ(config->engine.octomap.p_hit, 0.8);
+  EXPECT_DOUBLE_EQ(config->engine.octomap.p_miss, 0.3);
+  EXPECT_DOUBLE_EQ(config->engine.octomap.clamp_min_probability, 0.2);
+  EXPECT_DOUBLE_EQ(config->engine.octomap.clamp_max_probability, 0.9);
+
+  auto c = ParseServerConfig("engine:\n  octomap:\n    resolution: 0.1\n", "u.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("u.yaml:3: engine.octomap.resolution: unknown key"), std::string::npos)
+      << c.status().message();
+  c = ParseServerConfig("engine:\n  octomap: {p_miss: 0.7}\n", "r.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("engine.octomap.p_miss"), std::string::npos) << c.status().message();
+  // IsValid: the open ends of the ranges.
+  c = ParseServerConfig("engine:\n  octomap: {p_hit: 0.5}\n", "v.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("engine.octomap"), std::string::npos) << c.status().message();
+  EXPECT_NE(c.status().message().find("p_hit must be in (0.5, 1)"), std::string::npos) << c.status().message();
+  c = ParseServerConfig("engine:\n  octomap: {max_range_m: 0.0}\n", "v.yaml");
+  EXPECT_NE(c.status().message().find("max_range_m"), std::string::npos) << c.status().message();
 }
 
 TEST(ServerConfigTest, LiveGridAndRoadBoundarySectionsAreReadAndChecked) {
