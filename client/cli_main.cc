@@ -98,6 +98,14 @@ int main(int argc, char** argv) {
   fin->add_flag("--json", g.json, "machine-readable output");
   fin->callback([&] { rc = Finish(g, vehicle_id); });
 
+  std::string octomap_map_id, octomap_out;
+  auto* octo = app.add_subcommand("export-octomap", "write a map's 3D occupancy from point clouds as an OctoMap .bt "
+                                                    "file (octovis, octomap_server, octomap::OcTree::readBinary)");
+  octo->add_option("--map,--map-id", octomap_map_id, "map id (default: default)");
+  octo->add_option("-o,--out", octomap_out, "output file, e.g. map.bt")->required();
+  octo->add_flag("--json", g.json, "machine-readable output");
+  octo->callback([&] { rc = ExportOctoMap(g, octomap_map_id, octomap_out); });
+
   std::string out_dir;
   auto* exp = app.add_subcommand("export", "write map.png, map.pgm/.yaml, trajectories (TUM) and summary.json");
   exp->add_option("--map-id", map_id, "map id (default: default)");

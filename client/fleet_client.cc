@@ -92,6 +92,13 @@ StatusOr<v1::GetRoadBoundariesResponse> FleetClient::GetRoadBoundaries(const v1:
       [&](grpc::ClientContext* c, v1::GetRoadBoundariesResponse* r) { return stub_->GetRoadBoundaries(c, request, r); });
 }
 
+StatusOr<v1::ExportOctoMapResponse> FleetClient::ExportOctoMap(const std::string& map_id) {
+  v1::ExportOctoMapRequest request;
+  request.set_map_id(map_id);
+  return Unary<v1::ExportOctoMapResponse>(
+      [&](grpc::ClientContext* c, v1::ExportOctoMapResponse* r) { return stub_->ExportOctoMap(c, request, r); });
+}
+
 StatusOr<v1::FinishTrajectoryResponse> FleetClient::FinishTrajectory(const std::string& vehicle_id) {
   v1::FinishTrajectoryRequest request;
   request.set_vehicle_id(vehicle_id);

@@ -70,6 +70,8 @@ class FleetClient {
   StatusOr<v1::GetMapResponse> GetMap(const v1::GetMapRequest& request);
   StatusOr<v1::GetRoadBoundariesResponse> GetRoadBoundaries(const v1::GetRoadBoundariesRequest& request);
   StatusOr<v1::FinishTrajectoryResponse> FinishTrajectory(const std::string& vehicle_id);
+  // The map's OctoMap `.bt` file (empty map_id: "default").
+  StatusOr<v1::ExportOctoMapResponse> ExportOctoMap(const std::string& map_id);
   // The standard grpc.health.v1 check of the whole server: true when SERVING.
   StatusOr<bool> CheckHealth();
 

@@ -193,6 +193,11 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
     *v->mutable_frontend() = ToProto(info.builder);
     v->set_world_alignment(info.world_alignment);
     *v->mutable_boundaries() = ToProto(info.boundaries);
+    auto* clouds = v->mutable_point_clouds();
+    clouds->set_clouds_inserted(info.point_cloud_map.clouds_inserted);
+    clouds->set_clouds_waiting_for_alignment(info.point_cloud_map.clouds_waiting_for_alignment);
+    clouds->set_points_inserted(info.point_cloud_map.points_inserted);
+    clouds->set_points_out_of_bounds(info.point_cloud_map.points_out_of_bounds);
   }
   for (const auto& info : engine_->GetMapStatus()) {
     auto* m = response->add_maps();
@@ -201,6 +206,8 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
     m->set_resolution_m(info.resolution_m);
     m->set_tiles(info.tiles);
     if (info.extent) *m->mutable_extent() = ToProto(*info.extent);
+    m->set_octomap_nodes(info.octomap_nodes);
+    m->set_octomap_memory_bytes(info.octomap_memory_bytes);
   }
   return grpc::Status::OK;
 }
@@ -219,9 +226,17 @@ grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const 
   return NotYet("RunFinalOptimization", "the pose graph (SLAM core)");
 }
 
-grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::ExportOctoMapRequest*,
-                                             v1::ExportOctoMapResponse*) {
-  return NotYet("ExportOctoMap", "3D mapping (OctoMap)");
+grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::ExportOctoMapRequest* request,
+                                             v1::ExportOctoMapResponse* response) {
+  auto bt = engine_->ExportOctoMap(MapIdOrDefault(request->map_id()));
+  if (!bt.ok()) return ToGrpcStatus(bt.status());
+  if (bt->size() + 1024 > static_cast<std::size_t>(options_.max_message_bytes)) {
+    return ToGrpcStatus(ResourceExhausted("map \"" + MapIdOrDefault(request->map_id()) + "\": the OctoMap file is " +
+                                          std::to_string(bt->size()) + " bytes, above server.max_message_bytes (" +
+                                          std::to_string(options_.max_message_bytes) + ")"));
+  }
+  response->set_octomap_bt(std::move(*bt));
+  return grpc::Status::OK;
 }
 
 grpc::Status FleetSlamService::ExportPoseGraph(grpc::ServerContext*, const v1::ExportPoseGraphRequest*,

@@ -41,6 +41,8 @@ struct BoundariesOptions {
 };
 int Boundaries(const Global& g, const BoundariesOptions& o);
 int Finish(const Global& g, const std::string& vehicle_id);
+// `export-octomap --map MAP -o FILE.bt`: the map's 3D occupancy (ExportOctoMap) as an OctoMap binary file.
+int ExportOctoMap(const Global& g, const std::string& map_id, const std::string& out);
 int Export(const Global& g, const std::string& map_id, const std::string& out_dir);
 
 struct ReplayOptions {

@@ -1,4 +1,4 @@
-// Query commands: status, vehicles, pose, trajectory, map, boundaries, finish, export.
+// Query commands: status, vehicles, pose, trajectory, map, boundaries, finish, export, export-octomap.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -147,10 +147,15 @@ int ShowStatus(const Global& g) {
                                                {"segments_accepted", v.boundaries().segments_accepted()},
                                                {"segments_predicted", v.boundaries().segments_predicted()},
                                                {"tracks_started", v.boundaries().tracks_started()},
-                                               {"tracks_dropped", v.boundaries().tracks_dropped()}}}});
+                                               {"tracks_dropped", v.boundaries().tracks_dropped()}}},
+                               {"point_clouds", {{"clouds_inserted", v.point_clouds().clouds_inserted()},
+                                                 {"clouds_waiting_for_alignment", v.point_clouds().clouds_waiting_for_alignment()},
+                                                 {"points_inserted", v.point_clouds().points_inserted()},
+                                                 {"points_out_of_bounds", v.point_clouds().points_out_of_bounds()}}}});
     }
     for (const auto& m : s->maps()) {
       nlohmann::json mj = {{"map_id", m.map_id()}, {"resolution_m", m.resolution_m()}, {"tiles", m.tiles()},
+                           {"octomap_nodes", m.octomap_nodes()}, {"octomap_memory_bytes", m.octomap_memory_bytes()},
                            {"geodetic_origin", {{"latitude_deg", m.geodetic_origin().latitude_deg()},
                                                 {"longitude_deg", m.geodetic_origin().longitude_deg()},
                                                 {"altitude_m", m.geodetic_origin().altitude_m()}}}};
@@ -174,8 +179,8 @@ int ShowStatus(const Global& g) {
                 static_cast<unsigned long long>(v.scans_processed()), v.queue_depth(), v.distance_travelled_m());
   }
   for (const auto& m : s->maps()) {
-    std::printf("  map %-10s %.2f m cells, %llu tiles\n", m.map_id().c_str(), m.resolution_m(),
-                static_cast<unsigned long long>(m.tiles()));
+    std::printf("  map %-10s %.2f m cells, %llu tiles, OctoMap %llu nodes\n", m.map_id().c_str(), m.resolution_m(),
+                static_cast<unsigned long long>(m.tiles()), static_cast<unsigned long long>(m.octomap_nodes()));
   }
   return 0;
 }
@@ -388,6 +393,19 @@ int Finish(const Global& g, const std::string& vehicle_id) {
   if (!r.ok()) return Fail("finish " + vehicle_id, r.status());
   if (g.json) PrintJson({{"vehicle_id", vehicle_id}, {"last_processed_seq", r->last_processed_seq()}});
   else std::printf("%s finished (last processed seq %llu)\n", vehicle_id.c_str(), static_cast<unsigned long long>(r->last_processed_seq()));
+  return 0;
+}
+
+int ExportOctoMap(const Global& g, const std::string& map_id_in, const std::string& out) {
+  const std::string map_id = map_id_in.empty() ? "default" : map_id_in;
+  auto client = ConnectOrReport(g);
+  if (!client) return 1;
+  const auto r = client->ExportOctoMap(map_id);
+  if (!r.ok()) return Fail("export-octomap " + map_id, r.status());
+  const fleetslam::Status w = WriteFile(out, r->octomap_bt());
+  if (!w.ok()) return Fail("export-octomap", w);
+  if (g.json) PrintJson({{"map_id", map_id}, {"file", out}, {"bytes", r->octomap_bt().size()}});
+  else std::fprintf(stderr, "wrote the OctoMap of map %s (%zu bytes) to %s\n", map_id.c_str(), r->octomap_bt().size(), out.c_str());
   return 0;
 }
 
