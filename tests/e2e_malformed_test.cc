@@ -235,13 +235,20 @@ TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {
   map.mutable_region()->set_max_y_m(5.0);
   EXPECT_EQ(client_->GetMap(map).status().code(), StatusCode::kInvalidArgument);
 
-  grpc::ClientContext c1, c2, c3;
+  grpc::ClientContext c1, c2, c3, c4, c5;
   v1::GetRoadBoundariesResponse boundaries;
   EXPECT_EQ(client_->stub()->GetRoadBoundaries(&c1, v1::GetRoadBoundariesRequest(), &boundaries).error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);  // neither vehicle_id nor map_id (tests/e2e_boundaries_test.cc)
   v1::RunFinalOptimizationResponse optimized;
-  EXPECT_EQ(client_->stub()->RunFinalOptimization(&c2, v1::RunFinalOptimizationRequest(), &optimized).error_code(),
-            grpc::StatusCode::UNIMPLEMENTED);
+  v1::RunFinalOptimizationRequest unknown_map;
+  unknown_map.set_map_id("nowhere");
+  EXPECT_EQ(client_->stub()->RunFinalOptimization(&c2, unknown_map, &optimized).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(client_->stub()->RunFinalOptimization(&c4, v1::RunFinalOptimizationRequest(), &optimized).error_code(),
+            grpc::StatusCode::OK);  // the default map, with a registered vehicle that sent nothing yet
+  v1::ExportPoseGraphRequest unknown_graph;
+  unknown_graph.set_map_id("nowhere");
+  v1::ExportPoseGraphResponse graph;
+  EXPECT_EQ(client_->stub()->ExportPoseGraph(&c5, unknown_graph, &graph).error_code(), grpc::StatusCode::NOT_FOUND);
   v1::GetMergedViewResponse merged;
   const auto s = client_->stub()->GetMergedView(&c3, v1::GetMergedViewRequest(), &merged);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);

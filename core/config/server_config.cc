@@ -58,6 +58,7 @@ Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("optimize_every_n_nodes", &o->optimize_every_n_nodes, 1, 1000000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("incremental_max_iterations", &o->solver.incremental_max_iterations, 1, 1000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("full_max_iterations", &o->solver.full_max_iterations, 1, 100000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("map_rebuild_interval_s", &o->map_rebuild_interval_s, 0.0, 86400.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_m", &o->min_odometry_sigma_m, 1e-6, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_rad", &o->min_odometry_sigma_rad, 1e-7, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_m", &o->min_scan_match_sigma_m, 1e-6, 100.0));
@@ -72,6 +73,20 @@ Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_angular_search_window_rad", &o->matcher.search.angular_search_window_rad, 0.001, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_min_score", &o->matcher.search.min_score, 0.0, 1.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_min_consistent", &o->consistency.min_consistent, std::size_t{1}, std::size_t{1000}));
+  return s.CheckNoUnknownKeys();
+}
+
+// `engine.octomap`: the 3D occupancy of each map from point clouds (core/mapping/octo_map_3d.h). Ranges here
+// are the keys' own; OctoMap3dOptions::IsValid states the exact bounds.
+Status ReadOctoMap(YamlSection s, EngineOptions* e) {
+  OctoMap3dOptions* o = &e->octomap;
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &e->octomap_enabled));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("resolution_m", &o->resolution_m, 0.001, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_range_m", &o->max_range_m, 0.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("p_hit", &o->p_hit, 0.5, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("p_miss", &o->p_miss, 0.0, 0.5));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("clamp_min_probability", &o->clamp_min_probability, 0.0, 0.5));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("clamp_max_probability", &o->clamp_max_probability, 0.5, 1.0));
   return s.CheckNoUnknownKeys();
 }
 
@@ -128,10 +143,14 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   auto boundaries = s.Child("road_boundaries");
   FLEETSLAM_RETURN_IF_ERROR(boundaries.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadRoadBoundaries(*boundaries, o));
+  auto octomap = s.Child("octomap");
+  FLEETSLAM_RETURN_IF_ERROR(octomap.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadOctoMap(*octomap, o));
+  std::string error;
+  if (!o->octomap.IsValid(&error)) return InvalidArgument(s.Where("octomap") + ": " + error);
   auto pose_graph = s.Child("pose_graph");
   FLEETSLAM_RETURN_IF_ERROR(pose_graph.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadPoseGraph(*pose_graph, &o->pose_graph));
-  std::string error;
   if (!o->pose_graph.IsValid(&error)) return InvalidArgument(s.Where("pose_graph") + ": " + error);
   if (!o->live_grid.IsValid(&error)) return InvalidArgument(s.Where("live_grid") + ": " + error);
   if (!o->road_boundaries.IsValid(&error)) return InvalidArgument(s.Where("road_boundaries") + ": " + error);

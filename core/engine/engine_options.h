@@ -11,6 +11,7 @@
 #include "core/geo/local_enu.h"
 #include "core/mapping/grid_raster.h"
 #include "core/mapping/live_grid.h"
+#include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/ray_insertion.h"
 #include "core/sensor/message_validation.h"
@@ -36,6 +37,8 @@ struct EngineOptions {
   RoadBoundaryOptions road_boundaries;
   BoundaryMapOptions boundary_map;
   TrajectoryGraphOptions pose_graph;              // each vehicle's pose graph (section `engine.pose_graph`)
+  bool octomap_enabled = true;                    // section `engine.octomap`: point clouds into each map's OctoMap
+  OctoMap3dOptions octomap;
 };
 
 }  // namespace fleetslam

@@ -37,6 +37,9 @@ bool TrajectoryGraphOptions::IsValid(std::string* error) const {
     return false;
   };
   if (optimize_every_n_nodes < 1) return fail("optimize_every_n_nodes: must be >= 1");
+  if (!(map_rebuild_interval_s >= 0.0) || !std::isfinite(map_rebuild_interval_s)) {
+    return fail("map_rebuild_interval_s: must be >= 0");
+  }
   std::string e;
   if (!solver.IsValid(&e)) return fail("solver." + e);
   for (const auto& [name, v] : {std::pair<const char*, double>{"min_odometry_sigma_m", min_odometry_sigma_m},

@@ -43,6 +43,9 @@ namespace fleetslam {
 struct TrajectoryGraphOptions {
   bool enabled = true;
   int optimize_every_n_nodes = 20;
+  // The map's grid is reassembled from submaps after a solve at most this often (data time; always after a
+  // full solve): one assembly costs about as much as inserting every submap once.
+  double map_rebuild_interval_s = 10.0;
   PoseGraphSolverOptions solver;
   // Floors on the EKF relative-motion standard deviations (the filter can be over-confident over 0.3 s).
   double min_odometry_sigma_m = 0.01;

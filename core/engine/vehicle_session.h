@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <shared_mutex>
@@ -15,6 +16,7 @@
 #include "core/engine/trajectory_builder.h"
 #include "core/engine/trajectory_graph.h"
 #include "core/mapping/live_grid.h"
+#include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/submap_2d.h"
 
@@ -49,6 +51,7 @@ struct MapState {
   std::map<std::string, VehicleMapPart> parts;  // by vehicle id (sorted: rebuilds are deterministic); guarded by mutex
   uint64_t rebuilds = 0;                        // guarded by mutex
   double last_rebuild_wall_s = 0.0;             // guarded by mutex
+  std::unique_ptr<OctoMap3d> octomap;  // guarded by mutex; null when engine.octomap.enabled is false
 };
 
 struct VehicleSession {
@@ -80,6 +83,8 @@ struct VehicleSession {
   // the builder's previous snapshot meanwhile. Lock order: graph_mutex, then state_mutex, then the map's.
   mutable std::mutex graph_mutex;
   std::unique_ptr<TrajectoryGraph> graph;  // guarded by graph_mutex; null when disabled
+  int64_t last_rebuild_stamp_ns = 0;       // guarded by graph_mutex: newest node stamp at the last map rebuild
+  PointCloudMapCounters point_cloud_map;                 // guarded by state_mutex
 };
 
 }  // namespace fleetslam

@@ -54,6 +54,20 @@ class ProbabilityGrid {
   std::size_t tile_count() const { return tiles_.size(); }
   std::size_t MemoryBytes() const;
 
+  int tile_size_cells() const { return options_.tile_size_cells; }
+  // Calls visit(first_cell, log_odds) for every allocated tile, where log_odds holds tile_size_cells()^2
+  // values (NaN = unknown), row-major (row = y) from first_cell. For whole-grid passes without a lookup per
+  // cell (e.g. placing a submap in the world, submap_2d.h).
+  template <typename Visit>
+  void ForEachTile(Visit&& visit) const {
+    const int64_t n = options_.tile_size_cells;
+    for (const auto& [key, tile] : tiles_) {
+      const auto tx = static_cast<int32_t>(static_cast<uint32_t>(key >> 32));
+      const auto ty = static_cast<int32_t>(static_cast<uint32_t>(key & 0xffffffffu));
+      visit(CellIndex{tx * n, ty * n}, static_cast<const float*>(tile->log_odds.data()));
+    }
+  }
+
  private:
   struct Tile {
     std::vector<float> log_odds;  // NaN = unknown

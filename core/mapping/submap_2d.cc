@@ -53,35 +53,40 @@ ActiveSubmaps2d::Insertion ActiveSubmaps2d::InsertScan(const Rigid2d& T_local_sc
 
 std::optional<CellBounds> AddSubmapToGrid(const ProbabilityGrid& submap_grid, const Rigid2d& T_world_submap,
                                           ProbabilityGrid* grid_world) {
-  const auto known = submap_grid.KnownBounds();
-  if (!known) return std::nullopt;
   const double res_s = submap_grid.resolution_m();
-  // The submap's known area in the world frame: the bounding box of its four transformed corners.
-  const Eigen::Vector2d lo_s(static_cast<double>(known->min.x) * res_s, static_cast<double>(known->min.y) * res_s);
-  const Eigen::Vector2d hi_s(static_cast<double>(known->max.x + 1) * res_s, static_cast<double>(known->max.y + 1) * res_s);
-  Eigen::Vector2d lo_w = T_world_submap * lo_s, hi_w = lo_w;
-  for (const Eigen::Vector2d& c : {Eigen::Vector2d(hi_s.x(), lo_s.y()), Eigen::Vector2d(lo_s.x(), hi_s.y()), hi_s}) {
-    const Eigen::Vector2d w = T_world_submap * c;
-    lo_w = lo_w.cwiseMin(w);
-    hi_w = hi_w.cwiseMax(w);
-  }
-  const CellIndex min = grid_world->CellOf(lo_w), max = grid_world->CellOf(hi_w);
+  const int64_t n = submap_grid.tile_size_cells();
   const Rigid2d T_submap_world = T_world_submap.inverse();
   std::optional<CellBounds> touched;
-  for (int64_t y = min.y; y <= max.y; ++y) {
-    for (int64_t x = min.x; x <= max.x; ++x) {
-      const CellIndex cell{x, y};
-      const auto value = submap_grid.LogOdds(submap_grid.CellOf(T_submap_world * grid_world->CellCenter(cell)));
-      if (!value) continue;
-      grid_world->AddLogOdds(cell, *value);
-      if (!touched) {
-        touched = CellBounds{cell, cell};
-      } else {
-        touched->min = {std::min(touched->min.x, x), std::min(touched->min.y, y)};
-        touched->max = {std::max(touched->max.x, x), std::max(touched->max.y, y)};
+  // Tile by tile: the world cells over the tile's rotated footprint whose centres fall back into this tile
+  // take its value, so every world cell is decided by exactly one submap tile, with no per-cell lookup.
+  submap_grid.ForEachTile([&](const CellIndex& first, const float* log_odds) {
+    const Eigen::Vector2d lo_s(static_cast<double>(first.x) * res_s, static_cast<double>(first.y) * res_s);
+    const Eigen::Vector2d hi_s = lo_s + Eigen::Vector2d::Constant(static_cast<double>(n) * res_s);
+    Eigen::Vector2d lo_w = T_world_submap * lo_s, hi_w = lo_w;
+    for (const Eigen::Vector2d& c : {Eigen::Vector2d(hi_s.x(), lo_s.y()), Eigen::Vector2d(lo_s.x(), hi_s.y()), hi_s}) {
+      const Eigen::Vector2d w = T_world_submap * c;
+      lo_w = lo_w.cwiseMin(w);
+      hi_w = hi_w.cwiseMax(w);
+    }
+    const CellIndex min = grid_world->CellOf(lo_w), max = grid_world->CellOf(hi_w);
+    for (int64_t y = min.y; y <= max.y; ++y) {
+      for (int64_t x = min.x; x <= max.x; ++x) {
+        const CellIndex cell{x, y};
+        const CellIndex c = submap_grid.CellOf(T_submap_world * grid_world->CellCenter(cell));
+        const int64_t ix = c.x - first.x, iy = c.y - first.y;
+        if (ix < 0 || iy < 0 || ix >= n || iy >= n) continue;  // another tile's
+        const float v = log_odds[iy * n + ix];
+        if (std::isnan(v)) continue;
+        grid_world->AddLogOdds(cell, v);
+        if (!touched) {
+          touched = CellBounds{cell, cell};
+        } else {
+          touched->min = {std::min(touched->min.x, x), std::min(touched->min.y, y)};
+          touched->max = {std::max(touched->max.x, x), std::max(touched->max.y, y)};
+        }
       }
     }
-  }
+  });
   return touched;
 }
 
