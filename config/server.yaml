@@ -215,6 +215,9 @@ engine:
     # After a solve the map's grid is reassembled from the submaps at the solution, at most this often
     # (seconds of data; always after RunFinalOptimization). Between assemblies new scans are inserted directly.
     map_rebuild_interval_s: 10.0
+    # ... and at most this share of the wall-clock time (an assembly waits its own duration / this fraction
+    # after the previous one). Final results do not depend on it: RunFinalOptimization always reassembles.
+    map_rebuild_max_busy_fraction: 0.1
     # Floors added to the variances of the EKF's relative motion and of scan matches (m, rad).
     min_odometry_sigma_m: 0.01
     min_odometry_sigma_rad: 0.002

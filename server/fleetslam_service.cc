@@ -54,11 +54,12 @@ grpc::Status FleetSlamService::ListVehicles(grpc::ServerContext*, const v1::List
 grpc::Status FleetSlamService::GetPose(grpc::ServerContext*, const v1::GetPoseRequest* request,
                                        v1::GetPoseResponse* response) {
   uint64_t last_processed_seq = 0;
-  const auto pose = engine_->GetPose(request->vehicle_id(), &last_processed_seq);
+  bool optimized = false;
+  const auto pose = engine_->GetPose(request->vehicle_id(), &last_processed_seq, &optimized);
   if (!pose.ok()) return ToGrpcStatus(pose.status());
   response->set_stamp_ns(pose->stamp_ns);
   *response->mutable_t_world_vehicle() = ToProto(pose->T_world_vehicle);
-  response->set_source(v1::POSE_SOURCE_EKF);
+  response->set_source(optimized ? v1::POSE_SOURCE_OPTIMIZED : v1::POSE_SOURCE_EKF);
   response->set_last_processed_seq(last_processed_seq);
   return grpc::Status::OK;
 }

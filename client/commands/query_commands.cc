@@ -464,10 +464,12 @@ int Export(const Global& g, const std::string& map_id_in, const std::string& out
   const auto status = client->GetStatus();
   if (!status.ok()) return Fail("export: status", status.status());
   Trajectories trajectories;
+  bool all_optimized = vehicles->vehicles_size() > 0;
   for (const auto& v : vehicles->vehicles()) {
     const auto t = client->GetTrajectory(v.vehicle_id());
     if (!t.ok()) return Fail("export: trajectory " + v.vehicle_id(), t.status());
     trajectories[v.vehicle_id()] = ToPoses(*t);
+    all_optimized = all_optimized && t->source() == v1::POSE_SOURCE_OPTIMIZED;
   }
   w = WriteTrajectoryProducts(out_dir, trajectories);
   if (!w.ok()) return Fail("export", w);
@@ -491,7 +493,8 @@ int Export(const Global& g, const std::string& map_id_in, const std::string& out
       {"detections_inserted", detections}, {"distance_travelled_m", distance_m},
       {"map", {{"width", raster.width}, {"height", raster.height}, {"resolution_m", raster.resolution_m},
                {"origin_x_m", raster.origin_x_m}, {"origin_y_m", raster.origin_y_m}}},
-      {"per_vehicle", per_vehicle}, {"server_version", status->version()}, {"pose_source", "EKF"}};
+      {"per_vehicle", per_vehicle}, {"server_version", status->version()},
+      {"pose_source", all_optimized ? "OPTIMIZED" : "EKF"}};
   w = WriteJson(out_dir + "/summary.json", summary);
   if (!w.ok()) return Fail("export", w);
   if (g.json) PrintJson(summary);

@@ -196,7 +196,8 @@ int Run(const Global& g, const RunOptions& o) {
     with_graph["pose_graph"][v.vehicle.vehicle_id] = {
         {"nodes", c.nodes}, {"submaps", c.submaps}, {"optimizations", c.optimizations},
         {"loop_searches", c.loop_searches}, {"loop_candidates_matched", c.loop_candidates_matched},
-        {"loop_closures_added", c.loop_closures_added}, {"gnss_priors", c.gnss_priors},
+        {"loop_closures_added", c.loop_closures_added}, {"gnss_priors", c.gnss_priors}, {"odometry_fallbacks", c.odometry_fallbacks},
+        {"nodes_rejected", c.nodes_rejected},
         {"last_optimization_wall_s", c.last_optimization_wall_s}, {"last_loop_search_wall_s", c.last_loop_search_wall_s}};
   }
   for (const auto& m : engine.GetMapStatus()) {

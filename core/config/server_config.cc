@@ -59,6 +59,7 @@ Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("incremental_max_iterations", &o->solver.incremental_max_iterations, 1, 1000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("full_max_iterations", &o->solver.full_max_iterations, 1, 100000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("map_rebuild_interval_s", &o->map_rebuild_interval_s, 0.0, 86400.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("map_rebuild_max_busy_fraction", &o->map_rebuild_max_busy_fraction, 0.001, 1.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_m", &o->min_odometry_sigma_m, 1e-6, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_rad", &o->min_odometry_sigma_rad, 1e-7, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_m", &o->min_scan_match_sigma_m, 1e-6, 100.0));

@@ -132,6 +132,7 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
     EXPECT_EQ(p.enabled, q.enabled);
     EXPECT_EQ(p.optimize_every_n_nodes, q.optimize_every_n_nodes);
     EXPECT_EQ(p.map_rebuild_interval_s, q.map_rebuild_interval_s);
+    EXPECT_EQ(p.map_rebuild_max_busy_fraction, q.map_rebuild_max_busy_fraction);
     EXPECT_EQ(p.solver.incremental_max_iterations, q.solver.incremental_max_iterations);
     EXPECT_EQ(p.solver.full_max_iterations, q.solver.full_max_iterations);
     EXPECT_EQ(p.min_odometry_sigma_m, q.min_odometry_sigma_m);

@@ -355,8 +355,15 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
   part.snapshot = snapshot;
   if (!solved) return std::nullopt;
   const int64_t newest_ns = nodes.empty() ? s.last_rebuild_stamp_ns : newest_node_ns;
-  if (!full && NanosToSeconds(newest_ns - s.last_rebuild_stamp_ns) < options_.pose_graph.map_rebuild_interval_s) {
-    return std::nullopt;
+  if (!full) {
+    if (NanosToSeconds(newest_ns - s.last_rebuild_stamp_ns) < options_.pose_graph.map_rebuild_interval_s) {
+      return std::nullopt;
+    }
+    const double since_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - s.map->last_rebuild_end).count();
+    if (s.map->rebuilds > 0 && since_s * options_.pose_graph.map_rebuild_max_busy_fraction < s.map->last_rebuild_wall_s) {
+      return std::nullopt;
+    }
   }
   s.last_rebuild_stamp_ns = newest_ns;
   return RebuildGrid(*s.map);
@@ -388,7 +395,8 @@ MapEvent FleetEngine::RebuildGrid(MapState& m) {
   }
   m.grid = std::move(grid);
   ++m.rebuilds;
-  m.last_rebuild_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  m.last_rebuild_end = std::chrono::steady_clock::now();
+  m.last_rebuild_wall_s = std::chrono::duration<double>(m.last_rebuild_end - start).count();
   MapEvent event{m.map_id, WorldRegion{}, ++m.version};
   if (const auto b = m.grid.KnownBounds()) event.changed_region = CellsToRegion(*b, m.grid.resolution_m());
   return event;
@@ -485,7 +493,8 @@ StatusOr<SessionCounters> FleetEngine::WaitProcessed(const std::string& vehicle_
   return s->counters;
 }
 
-StatusOr<StampedPose2d> FleetEngine::GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq) const {
+StatusOr<StampedPose2d> FleetEngine::GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq,
+                                             bool* optimized) const {
   auto s = FindSession(vehicle_id);
   if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
   {
@@ -496,6 +505,7 @@ StatusOr<StampedPose2d> FleetEngine::GetPose(const std::string& vehicle_id, uint
     if (last_processed_seq) *last_processed_seq = s->counters.last_processed_seq;
   }
   std::lock_guard<std::mutex> lock(s->state_mutex);
+  if (optimized) *optimized = s->builder.optimized();
   return s->builder.CurrentPose();
 }
 

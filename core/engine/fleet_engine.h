@@ -141,7 +141,10 @@ class FleetEngine {
   // Waits until every message accepted before the call is processed; returns the counters then.
   StatusOr<SessionCounters> WaitProcessed(const std::string& vehicle_id, std::chrono::milliseconds timeout);
 
-  StatusOr<StampedPose2d> GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq) const;
+  // `optimized` (optional): whether the pose is placed by the pose graph's solution (else the EKF's, corrected
+  // by local scan matching and the GNSS alignment).
+  StatusOr<StampedPose2d> GetPose(const std::string& vehicle_id, uint64_t* last_processed_seq,
+                                  bool* optimized = nullptr) const;
   // `optimized` (optional) says whether the poses come from the pose graph's solution.
   StatusOr<std::vector<StampedPose2d>> GetTrajectory(const std::string& vehicle_id, bool* optimized = nullptr) const;
   // The moving objects of the vehicle's latest radar cycle, in the world frame.

@@ -76,7 +76,7 @@ struct TrajectoryBuilderCounters {
   uint64_t wheel_speeds = 0;
   uint64_t imus = 0;
   uint64_t gnss_fixes = 0;
-  uint64_t point_clouds = 0;       // accepted; 3D mapping is not built yet, so they are not inserted
+  uint64_t point_clouds = 0;       // accepted (the engine casts them into the map's OctoMap)
   uint64_t ekf_refused = 0;        // messages the EKF refused (older than its replay window)
   uint64_t ekf_gated = 0;          // measurements the EKF rejected by innovation gating
   uint64_t detections_held_back = 0;  // rays waiting for the GNSS alignment (inserted once it is decided)

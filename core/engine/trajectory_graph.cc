@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/optimization/information_matrix.h"
 
 namespace fleetslam {
@@ -16,9 +18,13 @@ Eigen::Matrix3d DiagonalInformation(double sigma_m, double sigma_rad) {
       .asDiagonal();
 }
 
-// The covariance with its translation and rotation variances raised to at least the floors.
-Eigen::Matrix3d Floored(Eigen::Matrix3d covariance, double min_sigma_m, double min_sigma_rad) {
-  covariance = 0.5 * (covariance + covariance.transpose());
+// The covariance made positive semi-definite (the EKF's relative-motion covariance is a difference of
+// products and can come out slightly indefinite), then the floors' variances added to its diagonal.
+Eigen::Matrix3d Floored(const Eigen::Matrix3d& raw, double min_sigma_m, double min_sigma_rad) {
+  Eigen::Matrix3d covariance = 0.5 * (raw + raw.transpose());
+  if (!covariance.allFinite()) covariance.setZero();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+  covariance = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
   covariance(0, 0) += min_sigma_m * min_sigma_m;
   covariance(1, 1) += min_sigma_m * min_sigma_m;
   covariance(2, 2) += min_sigma_rad * min_sigma_rad;
@@ -39,6 +45,9 @@ bool TrajectoryGraphOptions::IsValid(std::string* error) const {
   if (optimize_every_n_nodes < 1) return fail("optimize_every_n_nodes: must be >= 1");
   if (!(map_rebuild_interval_s >= 0.0) || !std::isfinite(map_rebuild_interval_s)) {
     return fail("map_rebuild_interval_s: must be >= 0");
+  }
+  if (!(map_rebuild_max_busy_fraction > 0.0 && map_rebuild_max_busy_fraction <= 1.0)) {
+    return fail("map_rebuild_max_busy_fraction: must be in (0, 1]");
   }
   std::string e;
   if (!solver.IsValid(&e)) return fail("solver." + e);
@@ -85,17 +94,16 @@ void TrajectoryGraph::AddNode(TrajectoryGraphNodeInput input) {
   counters_.submaps = submaps_.size();
   ++counters_.nodes;
   nodes_.push_back(std::move(input));
-  if (started_) {
-    const Status added = AddToGraph(nodes_.back());
-    (void)added;  // inputs come from local SLAM and the EKF, which only produce finite poses
-  }
+  if (started_ && !AddToGraph(nodes_.back()).ok()) ++counters_.nodes_rejected;
 }
 
 Status TrajectoryGraph::Start(const Rigid2d& T_world_local) {
   if (started_) return Status::Ok();
   started_ = true;
   T_world_local_ = T_world_local;
-  for (const auto& input : nodes_) FLEETSLAM_RETURN_IF_ERROR(AddToGraph(input));
+  for (const auto& input : nodes_) {
+    if (!AddToGraph(input).ok()) ++counters_.nodes_rejected;
+  }
   return Status::Ok();
 }
 
@@ -107,16 +115,19 @@ Status TrajectoryGraph::AddToGraph(const TrajectoryGraphNodeInput& input) {
         graph_->AddNode(SubmapId(s->index()), T_world_local_ * s->T_local_submap(), PoseGraphNodeKind::kSubmapOrigin));
   }
   FLEETSLAM_RETURN_IF_ERROR(graph_->AddNode(node.index, T_world_local_ * node.T_local_node));
+  ++nodes_in_graph_;  // from here on a refused factor leaves the node in the graph (and is counted)
   if (node.index > 0) {
     const Rigid2d T_local_previous = nodes_[static_cast<std::size_t>(node.index - 1)].node.T_local_node;
-    if (input.odometry) {
-      auto information = InformationFromCovariance<3>(
-          Floored(input.odometry->covariance, options_.min_odometry_sigma_m, options_.min_odometry_sigma_rad),
-          "EKF relative motion");
-      FLEETSLAM_RETURN_IF_ERROR(information.status());
+    const auto information =
+        input.odometry ? InformationFromCovariance<3>(Floored(input.odometry->covariance, options_.min_odometry_sigma_m,
+                                                              options_.min_odometry_sigma_rad),
+                                                      "EKF relative motion")
+                       : StatusOr<Eigen::Matrix3d>(NotFound("no EKF relative motion"));
+    if (information.ok()) {
       FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kOdometry, node.index - 1, node.index,
                                                         input.odometry->T_0_1, *information));
     } else {
+      ++counters_.odometry_fallbacks;
       FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(
           RelativePoseKind::kOdometry, node.index - 1, node.index, T_local_previous.inverse() * node.T_local_node,
           DiagonalInformation(options_.fallback_odometry_sigma_m, options_.fallback_odometry_sigma_rad)));
@@ -143,7 +154,6 @@ Status TrajectoryGraph::AddToGraph(const TrajectoryGraphNodeInput& input) {
       ++counters_.gnss_priors;
     }
   }
-  ++nodes_in_graph_;
   return Status::Ok();
 }
 

@@ -46,6 +46,10 @@ struct TrajectoryGraphOptions {
   // The map's grid is reassembled from submaps after a solve at most this often (data time; always after a
   // full solve): one assembly costs about as much as inserting every submap once.
   double map_rebuild_interval_s = 10.0;
+  // ... and only when the time since the last assembly is at least its duration / this fraction (wall clock),
+  // so assembling a large map takes at most about this share of a worker. The final assembly after
+  // RunFinalOptimization always runs, so results do not depend on it.
+  double map_rebuild_max_busy_fraction = 0.1;
   PoseGraphSolverOptions solver;
   // Floors on the EKF relative-motion standard deviations (the filter can be over-confident over 0.3 s).
   double min_odometry_sigma_m = 0.01;
@@ -101,6 +105,10 @@ struct TrajectoryGraphCounters {
   uint64_t loop_candidates_matched = 0;  // passed the matcher's gates
   uint64_t loop_closures_added = 0;      // consistent, in the graph
   uint64_t gnss_priors = 0;
+  uint64_t odometry_fallbacks = 0;
+  // Nodes whose pose or some factor the graph refused (non-finite values, which local SLAM and the EKF should
+  // never produce): reported rather than hidden; expected to stay 0.
+  uint64_t nodes_rejected = 0;       // node pairs without an EKF relative motion (local poses, loosely)
   double last_optimization_wall_s = 0.0;
   double last_loop_search_wall_s = 0.0;
 };

@@ -119,6 +119,36 @@ TEST(TrajectoryGraphTest, LoopClosuresRemoveTheDriftOfASecondLap) {
   EXPECT_EQ(data.poses_2d.size(), static_cast<std::size_t>(n) + c.submaps);
 }
 
+// The EKF's relative-motion covariance is a difference of products and can come out slightly indefinite;
+// the factor must still enter the graph (a dropped factor once left seven nodes floating on rural-bends).
+TEST(TrajectoryGraphTest, AnIndefiniteOdometryCovarianceStillGivesTheFactor) {
+  auto graph = TrajectoryGraph::Create(TrajectoryGraphOptions{});
+  ASSERT_TRUE(graph.ok());
+  for (int k = 0; k < 3; ++k) {
+    TrajectoryGraphNodeInput input;
+    input.node.index = k;
+    input.node.stamp_ns = k;
+    input.node.T_local_node = Rigid2d({0.5 * k, 0.0}, 0.0);  // local SLAM's guess: 0.5 m steps
+    input.node.rays_node = std::make_shared<const std::vector<Ray>>();
+    if (k > 0) {
+      RelativeMotionEstimate odometry;
+      odometry.T_0_1 = Rigid2d({1.0, 0.0}, 0.0);  // the EKF: 1 m steps
+      Eigen::Matrix3d c;
+      c << 1e-4, 2e-4, 0.0, 2e-4, 1e-4, 0.0, 0.0, 0.0, 1e-6;  // eigenvalues 3e-4, -1e-4, 1e-6
+      odometry.covariance = c;
+      input.odometry = odometry;
+    }
+    (*graph)->AddNode(std::move(input));
+  }
+  ASSERT_TRUE((*graph)->Start(Rigid2d::Identity()).ok());
+  ASSERT_TRUE((*graph)->OptimizeFull().ok());
+  EXPECT_EQ((*graph)->counters().nodes_rejected, 0u);
+  EXPECT_EQ((*graph)->counters().odometry_fallbacks, 0u);
+  const auto snapshot = (*graph)->Snapshot();
+  ASSERT_EQ(snapshot.T_world_node.size(), 3u);
+  EXPECT_NEAR((snapshot.T_world_node[2].translation() - snapshot.T_world_node[0].translation()).norm(), 2.0, 1e-3);
+}
+
 TEST(TrajectoryGraphTest, BuffersNodesUntilStartedAndRejectsBadOptions) {
   auto graph = TrajectoryGraph::Create(TrajectoryGraphOptions{});
   ASSERT_TRUE(graph.ok());

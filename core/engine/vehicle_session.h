@@ -1,6 +1,7 @@
 // Internal state of one vehicle and one map inside the FleetEngine (not part of the engine's interface).
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -51,6 +52,7 @@ struct MapState {
   std::map<std::string, VehicleMapPart> parts;  // by vehicle id (sorted: rebuilds are deterministic); guarded by mutex
   uint64_t rebuilds = 0;                        // guarded by mutex
   double last_rebuild_wall_s = 0.0;             // guarded by mutex
+  std::chrono::steady_clock::time_point last_rebuild_end;  // guarded by mutex
   std::unique_ptr<OctoMap3d> octomap;  // guarded by mutex; null when engine.octomap.enabled is false
 };
 

@@ -30,9 +30,8 @@ Eigen::Vector2d ProbabilityGrid::CellCenter(const CellIndex& c) const {
           (static_cast<double>(c.y) + 0.5) * options_.resolution_m};
 }
 
-void ProbabilityGrid::AddLogOdds(const CellIndex& cell, float delta) {
+ProbabilityGrid::Tile& ProbabilityGrid::TileAt(int64_t tx, int64_t ty) {
   const int64_t n = options_.tile_size_cells;
-  const int64_t tx = FloorDiv(cell.x, n), ty = FloorDiv(cell.y, n);
   auto& tile = tiles_[TileKey(tx, ty)];
   if (!tile) {
     tile = std::make_unique<Tile>();
@@ -44,6 +43,20 @@ void ProbabilityGrid::AddLogOdds(const CellIndex& cell, float delta) {
       tile_bounds_->max = {std::max(tile_bounds_->max.x, tx), std::max(tile_bounds_->max.y, ty)};
     }
   }
+  return *tile;
+}
+
+float* ProbabilityGrid::MutableTile(const CellIndex& cell, CellIndex* first_cell) {
+  const int64_t n = options_.tile_size_cells;
+  const int64_t tx = FloorDiv(cell.x, n), ty = FloorDiv(cell.y, n);
+  *first_cell = CellIndex{tx * n, ty * n};
+  return TileAt(tx, ty).log_odds.data();
+}
+
+void ProbabilityGrid::AddLogOdds(const CellIndex& cell, float delta) {
+  const int64_t n = options_.tile_size_cells;
+  const int64_t tx = FloorDiv(cell.x, n), ty = FloorDiv(cell.y, n);
+  Tile* tile = &TileAt(tx, ty);
   float& v = tile->log_odds[static_cast<std::size_t>((cell.y - ty * n) * n + (cell.x - tx * n))];
   const float current = std::isnan(v) ? 0.0f : v;
   v = std::clamp(current + delta, options_.min_log_odds, options_.max_log_odds);

@@ -55,6 +55,11 @@ class ProbabilityGrid {
   std::size_t MemoryBytes() const;
 
   int tile_size_cells() const { return options_.tile_size_cells; }
+  float min_log_odds() const { return options_.min_log_odds; }
+  float max_log_odds() const { return options_.max_log_odds; }
+  // The log-odds of the tile holding `cell` (allocated NaN = unknown when new), row-major from *first_cell,
+  // for writers that visit many cells of one tile (AddSubmapToGrid); they clamp as AddLogOdds does.
+  float* MutableTile(const CellIndex& cell, CellIndex* first_cell);
   // Calls visit(first_cell, log_odds) for every allocated tile, where log_odds holds tile_size_cells()^2
   // values (NaN = unknown), row-major (row = y) from first_cell. For whole-grid passes without a lookup per
   // cell (e.g. placing a submap in the world, submap_2d.h).
@@ -72,6 +77,7 @@ class ProbabilityGrid {
   struct Tile {
     std::vector<float> log_odds;  // NaN = unknown
   };
+  Tile& TileAt(int64_t tx, int64_t ty);  // allocated when new
   static int64_t FloorDiv(int64_t a, int64_t b);
   static uint64_t TileKey(int64_t tx, int64_t ty);
 

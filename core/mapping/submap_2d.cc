@@ -55,6 +55,8 @@ std::optional<CellBounds> AddSubmapToGrid(const ProbabilityGrid& submap_grid, co
                                           ProbabilityGrid* grid_world) {
   const double res_s = submap_grid.resolution_m();
   const int64_t n = submap_grid.tile_size_cells();
+  const int64_t nw = grid_world->tile_size_cells();
+  const float lo_clamp = grid_world->min_log_odds(), hi_clamp = grid_world->max_log_odds();
   const Rigid2d T_submap_world = T_world_submap.inverse();
   std::optional<CellBounds> touched;
   // Tile by tile: the world cells over the tile's rotated footprint whose centres fall back into this tile
@@ -69,6 +71,8 @@ std::optional<CellBounds> AddSubmapToGrid(const ProbabilityGrid& submap_grid, co
       hi_w = hi_w.cwiseMax(w);
     }
     const CellIndex min = grid_world->CellOf(lo_w), max = grid_world->CellOf(hi_w);
+    float* world_tile = nullptr;  // the world tile of the previous cell, reused along a row
+    CellIndex world_first{0, 0};
     for (int64_t y = min.y; y <= max.y; ++y) {
       for (int64_t x = min.x; x <= max.x; ++x) {
         const CellIndex cell{x, y};
@@ -77,7 +81,11 @@ std::optional<CellBounds> AddSubmapToGrid(const ProbabilityGrid& submap_grid, co
         if (ix < 0 || iy < 0 || ix >= n || iy >= n) continue;  // another tile's
         const float v = log_odds[iy * n + ix];
         if (std::isnan(v)) continue;
-        grid_world->AddLogOdds(cell, v);
+        if (!world_tile || x < world_first.x || x >= world_first.x + nw || y < world_first.y || y >= world_first.y + nw) {
+          world_tile = grid_world->MutableTile(cell, &world_first);
+        }
+        float& w = world_tile[(y - world_first.y) * nw + (x - world_first.x)];
+        w = std::clamp((std::isnan(w) ? 0.0f : w) + v, lo_clamp, hi_clamp);
         if (!touched) {
           touched = CellBounds{cell, cell};
         } else {
