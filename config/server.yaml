@@ -229,11 +229,13 @@ engine:
     # GNSS fixes as robust (Huber) position priors of the antenna at the next node.
     gnss_priors: true
     # Loop closure: every loop_closure_every_n_nodes-th node is searched (branch and bound within the linear
-    # and angular windows) against finished submaps whose centre lies within loop_search_radius_m of it;
+    # and angular windows) against the nearest finished submaps whose centre lies within loop_search_radius_m;
     # matches scoring below loop_min_score are dropped, and a closure enters the graph (robust Cauchy loss)
     # only with loop_min_consistent mutually consistent closures to the same submap.
     loop_closure: true
-    loop_closure_every_n_nodes: 3
+    loop_closure_every_n_nodes: 5
+    # ... against at most this many of the nearest candidate submaps.
+    max_loop_candidates_per_node: 2
     loop_search_radius_m: 15.0
     loop_linear_search_window_m: 7.0
     loop_angular_search_window_rad: 0.5235987755982988

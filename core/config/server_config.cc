@@ -69,6 +69,7 @@ Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("gnss_priors", &o->gnss_priors));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_closure", &o->loop_closure));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_closure_every_n_nodes", &o->loop_closure_every_n_nodes, 1, 1000000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_loop_candidates_per_node", &o->max_loop_candidates_per_node, 1, 1000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_search_radius_m", &o->loop_search_radius_m, 0.1, 10000.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_linear_search_window_m", &o->matcher.search.linear_search_window_m, 0.1, 1000.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("loop_angular_search_window_rad", &o->matcher.search.angular_search_window_rad, 0.001, 3.2));

@@ -145,6 +145,7 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
     EXPECT_EQ(p.loop_closure, q.loop_closure);
     EXPECT_EQ(p.loop_closure_every_n_nodes, q.loop_closure_every_n_nodes);
     EXPECT_EQ(p.loop_search_radius_m, q.loop_search_radius_m);
+    EXPECT_EQ(p.max_loop_candidates_per_node, q.max_loop_candidates_per_node);
     EXPECT_EQ(p.matcher.search.linear_search_window_m, q.matcher.search.linear_search_window_m);
     EXPECT_EQ(p.matcher.search.angular_search_window_rad, q.matcher.search.angular_search_window_rad);
     EXPECT_EQ(p.matcher.search.min_score, q.matcher.search.min_score);

@@ -64,6 +64,7 @@ bool TrajectoryGraphOptions::IsValid(std::string* error) const {
     if (!(v > 0.0) || !std::isfinite(v)) return fail(std::string(name) + ": must be > 0");
   }
   if (loop_closure_every_n_nodes < 1) return fail("loop_closure_every_n_nodes: must be >= 1");
+  if (max_loop_candidates_per_node < 1) return fail("max_loop_candidates_per_node: must be >= 1");
   if (loop_exclude_recent_submaps < 1) return fail("loop_exclude_recent_submaps: must be >= 1 (a node's own submaps)");
   if (max_cached_matchers < 1) return fail("max_cached_matchers: must be >= 1");
   if (!matcher.IsValid(&e)) return fail("loop_closure." + e);
@@ -204,12 +205,19 @@ Status TrajectoryGraph::SearchLoopClosures() {
     int own_submap = 0;
     for (const auto& i : node.insertions) own_submap = std::max(own_submap, i.submap_index);
     const Rigid2d T_world_node = WorldPoseOfNode(node.index);
+    // The nearest finished submaps within the radius, at most max_loop_candidates_per_node of them.
+    std::vector<std::pair<double, int>> candidates;
     for (const auto& [index, entry] : submaps_) {
       if (!entry.submap->finished() || index > own_submap - options_.loop_exclude_recent_submaps) continue;
+      const double d = (WorldPoseOfSubmap(index) * entry.center_submap_m - T_world_node.translation()).norm();
+      if (d <= options_.loop_search_radius_m) candidates.emplace_back(d, index);
+    }
+    std::sort(candidates.begin(), candidates.end());
+    if (candidates.size() > static_cast<std::size_t>(options_.max_loop_candidates_per_node)) {
+      candidates.resize(static_cast<std::size_t>(options_.max_loop_candidates_per_node));
+    }
+    for (const auto& [distance_m, index] : candidates) {
       const Rigid2d T_world_submap = WorldPoseOfSubmap(index);
-      if ((T_world_submap * entry.center_submap_m - T_world_node.translation()).norm() > options_.loop_search_radius_m) {
-        continue;
-      }
       const LoopClosureMatcher* matcher = MatcherFor(index);
       if (!matcher) continue;
       ++counters_.loop_searches;

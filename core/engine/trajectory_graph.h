@@ -65,7 +65,8 @@ struct TrajectoryGraphOptions {
   RobustLossOptions gnss_loss = RobustLossOptions::Huber(3.0);
 
   bool loop_closure = true;
-  int loop_closure_every_n_nodes = 3;   // every k-th node searches (Cartographer samples too)
+  int loop_closure_every_n_nodes = 5;   // every k-th node searches (Cartographer samples too)
+  int max_loop_candidates_per_node = 2; // the nearest finished submaps within the radius
   double loop_search_radius_m = 15.0;   // node to the centre of a finished submap, current estimate
   int loop_exclude_recent_submaps = 2;  // submaps this close in index to the node's own are not searched
   int max_cached_matchers = 8;          // precomputed branch-and-bound grids kept (each is several MB)
