@@ -4,6 +4,7 @@ fleetslam_library(fleetslam_engine
     gnss_alignment.cc
     local_slam.cc
     trajectory_graph.cc
+    map_assembly.cc
     trajectory_builder.cc
     fleet_engine.cc
   DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_boundaries)
@@ -14,6 +15,7 @@ if(FLEETSLAM_BUILD_TESTS)
       gnss_alignment_test.cc
       local_slam_test.cc
       trajectory_graph_test.cc
+      map_assembly_test.cc
       trajectory_builder_test.cc
       fleet_engine_test.cc
     DEPS fleetslam_engine)

@@ -306,27 +306,10 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
     start = s.builder.GraphWorldFromLocal();
   }
   if (nodes.empty() && !full && (s.graph->started() || !start)) return std::nullopt;
-  // What the map's grid needs from the new nodes, before the graph takes them.
-  std::vector<VehicleMapPart::RecentNode> recent;
-  std::vector<std::shared_ptr<const Submap2d>> finished, started;
   int64_t newest_node_ns = 0;
-  for (const TrajectoryGraphNodeInput& input : nodes) {
-    newest_node_ns = std::max(newest_node_ns, input.node.stamp_ns);
-    VehicleMapPart::RecentNode r;
-    r.index = input.node.index;
-    r.T_local_node = input.node.T_local_node;
-    r.rays_node = input.node.rays_node;
-    for (const auto& i : input.node.insertions) {
-      if (i.submap_index % 2 == 0) r.partition_submap = i.submap_index;
-    }
-    recent.push_back(std::move(r));
-    for (const auto& f : input.node.finished) {
-      if (f->in_map_partition()) finished.push_back(f);
-    }
-    started.insert(started.end(), input.node.started.begin(), input.node.started.end());
-  }
+  for (const TrajectoryGraphNodeInput& input : nodes) newest_node_ns = std::max(newest_node_ns, input.node.stamp_ns);
   const bool was_started = s.graph->started();
-  for (TrajectoryGraphNodeInput& input : nodes) s.graph->AddNode(std::move(input));
+  for (const TrajectoryGraphNodeInput& input : nodes) s.graph->AddNode(input);
   if (start && !was_started) {
     if (Status st = s.graph->Start(*start); !st.ok()) return std::nullopt;
   }
@@ -344,15 +327,8 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
   }
   std::unique_lock<std::shared_mutex> map_lock(s.map->mutex);
   VehicleMapPart& part = s.map->parts[s.vehicle.vehicle_id];
-  for (const auto& st : started) part.T_local_submap[st->index()] = st->T_local_submap();
-  part.recent.insert(part.recent.end(), recent.begin(), recent.end());
-  for (const auto& f : finished) {
-    part.finished.push_back(f);
-    part.recent.erase(std::remove_if(part.recent.begin(), part.recent.end(),
-                                     [&](const VehicleMapPart::RecentNode& r) { return r.partition_submap == f->index(); }),
-                      part.recent.end());
-  }
-  part.snapshot = snapshot;
+  part.AddNodes(nodes);
+  part.SetSnapshot(snapshot);
   if (!solved) return std::nullopt;
   const int64_t newest_ns = nodes.empty() ? s.last_rebuild_stamp_ns : newest_node_ns;
   if (!full) {
@@ -372,27 +348,7 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
 MapEvent FleetEngine::RebuildGrid(MapState& m) {
   const auto start = std::chrono::steady_clock::now();
   ProbabilityGrid grid(options_.grid);
-  for (const auto& [vehicle_id, part] : m.parts) {
-    const TrajectoryGraphSnapshot& snap = part.snapshot;
-    if (!snap.started) continue;  // its rays are still held back (world alignment undecided)
-    for (const auto& submap : part.finished) {
-      const auto solved = snap.T_world_submap.find(submap->index());
-      const Rigid2d T_world_submap =
-          solved != snap.T_world_submap.end() ? solved->second : snap.T_world_local * submap->T_local_submap();
-      AddSubmapToGrid(submap->grid(), T_world_submap, &grid);
-    }
-    for (const auto& node : part.recent) {
-      const Rigid2d T_world_node = static_cast<std::size_t>(node.index) < snap.T_world_node.size()
-                                       ? snap.T_world_node[static_cast<std::size_t>(node.index)]
-                                       : snap.T_world_local * node.T_local_node;
-      std::vector<Ray> rays = *node.rays_node;
-      for (Ray& r : rays) {
-        r.origin_world_m = T_world_node * r.origin_world_m;
-        r.hit_world_m = T_world_node * r.hit_world_m;
-      }
-      InsertRays(rays, options_.insertion, &grid);
-    }
-  }
+  for (const auto& [vehicle_id, part] : m.parts) part.AddTo(options_.insertion, &grid);
   m.grid = std::move(grid);
   ++m.rebuilds;
   m.last_rebuild_end = std::chrono::steady_clock::now();

@@ -14,6 +14,7 @@
 #include "core/boundaries/boundary_map.h"
 #include "core/boundaries/road_boundary_tracker.h"
 #include "core/engine/fleet_engine.h"
+#include "core/engine/map_assembly.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/engine/trajectory_graph.h"
 #include "core/mapping/live_grid.h"
@@ -22,21 +23,6 @@
 #include "core/mapping/submap_2d.h"
 
 namespace fleetslam {
-
-// What one vehicle contributes to its map's grid when it is assembled from submaps (fleet_engine.cc,
-// RebuildGrid): its finished partition submaps and the nodes not yet in one, placed by its graph's solution.
-struct VehicleMapPart {
-  std::vector<std::shared_ptr<const Submap2d>> finished;  // even-numbered, finished (submap_2d.h)
-  struct RecentNode {
-    int index = 0;
-    int partition_submap = 0;  // the even submap it went into
-    Rigid2d T_local_node;
-    std::shared_ptr<const std::vector<Ray>> rays_node;
-  };
-  std::vector<RecentNode> recent;
-  std::map<int, Rigid2d> T_local_submap;
-  TrajectoryGraphSnapshot snapshot;
-};
 
 struct MapState {
   MapState(std::string id, const GeodeticOrigin& o, const ProbabilityGridOptions& grid_options,
@@ -49,7 +35,7 @@ struct MapState {
   ProbabilityGrid grid;             // guarded by mutex
   uint64_t version = 0;             // guarded by mutex
   BoundaryMap boundaries;           // guarded by mutex
-  std::map<std::string, VehicleMapPart> parts;  // by vehicle id (sorted: rebuilds are deterministic); guarded by mutex
+  std::map<std::string, VehicleMapPart> parts;  // by vehicle id (sorted: assembly is deterministic); guarded by mutex
   uint64_t rebuilds = 0;                        // guarded by mutex
   double last_rebuild_wall_s = 0.0;             // guarded by mutex
   std::chrono::steady_clock::time_point last_rebuild_end;  // guarded by mutex
