@@ -296,7 +296,11 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
 }
 
 std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) {
-  if (!s.graph) return std::nullopt;
+  if (!s.graph) {  // pose graph disabled: local SLAM's nodes have no taker
+    std::lock_guard<std::mutex> lock(s.state_mutex);
+    s.builder.TakeGraphNodes();
+    return std::nullopt;
+  }
   std::lock_guard<std::mutex> graph_lock(s.graph_mutex);
   std::vector<TrajectoryGraphNodeInput> nodes;
   std::optional<Rigid2d> start;

@@ -256,3 +256,63 @@ TEST(FleetEngineOctoMapTest, DisabledOctoMapIsFailedPreconditionNamingTheKey) {
 
 }  // namespace
 }  // namespace fleetslam
+
+namespace fleetslam {
+namespace {
+
+TEST(FleetEnginePoseGraphTest, DisabledGraphAnswersFailedPreconditionAndPosesStayTheEkfs) {
+  EngineOptions options;
+  options.pose_graph.enabled = false;
+  FleetEngine engine(options);
+  ASSERT_TRUE(engine.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
+  uint64_t seq = 0;
+  for (int k = 0; k < 40; ++k) {  // enough radar cycles for local SLAM to form scans (nodes) that nobody takes
+    const double t = 1.0 + 0.1 * k;
+    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), WheelSpeed{5.0}}).kind,
+              AcceptOutcome::Kind::kAccepted);
+    RadarDetection d;
+    d.range_m = 10.0;
+    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), RadarScan{"front", {d}}}).kind,
+              AcceptOutcome::Kind::kAccepted);
+  }
+  ASSERT_TRUE(engine.FinishTrajectory("car-1", std::chrono::seconds(5)).ok());
+  const Status final_solve = engine.RunFinalOptimization("default", std::chrono::seconds(5));
+  EXPECT_EQ(final_solve.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(final_solve.message().find("engine.pose_graph.enabled"), std::string::npos);
+  EXPECT_EQ(engine.ExportPoseGraph("default").status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(engine.RunFinalOptimization("nowhere", std::chrono::seconds(1)).code(), StatusCode::kNotFound);
+  bool optimized = true;
+  const auto trajectory = engine.GetTrajectory("car-1", &optimized);
+  ASSERT_TRUE(trajectory.ok());
+  EXPECT_FALSE(optimized);
+  EXPECT_FALSE(trajectory->empty());
+  for (const auto& v : engine.GetVehicleStatus()) EXPECT_FALSE(v.pose_graph.has_value());
+}
+
+TEST(FleetEnginePoseGraphTest, EnabledGraphOptimisesAndExportsG2o) {
+  FleetEngine engine{EngineOptions{}};
+  ASSERT_TRUE(engine.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
+  uint64_t seq = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 1.0 + 0.1 * k;
+    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), WheelSpeed{5.0}}).kind,
+              AcceptOutcome::Kind::kAccepted);
+    RadarDetection d;
+    d.range_m = 10.0;
+    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), RadarScan{"front", {d}}}).kind,
+              AcceptOutcome::Kind::kAccepted);
+  }
+  ASSERT_TRUE(engine.FinishTrajectory("car-1", std::chrono::seconds(5)).ok());
+  ASSERT_TRUE(engine.RunFinalOptimization("default", std::chrono::seconds(5)).ok());
+  bool optimized = false;
+  ASSERT_TRUE(engine.GetTrajectory("car-1", &optimized).ok());
+  EXPECT_TRUE(optimized);
+  const auto g2o = engine.ExportPoseGraph("default");
+  ASSERT_TRUE(g2o.ok());
+  EXPECT_NE(g2o->find("# vehicle car-1: trajectory nodes 0.."), std::string::npos);
+  EXPECT_NE(g2o->find("VERTEX_SE2 "), std::string::npos);
+  EXPECT_NE(g2o->find("EDGE_SE2 "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fleetslam

@@ -145,7 +145,13 @@ void TrajectoryBuilder::AddGnss(int64_t stamp_ns, const GnssFix& fix) {
       enu_->ToEnu(GeodeticPoint{fix.latitude_deg, fix.longitude_deg, fix.altitude_m}).head<2>();
   const double stddev_m =
       fix.horizontal_accuracy_m > 0.0 ? fix.horizontal_accuracy_m : options_.ekf.gnss_default_stddev_m;
-  pending_fixes_.push_back({stamp_ns, antenna_world_m, stddev_m});  // a position prior of the next node
+  if (local_slam_) {  // a position prior of the next node; fixes beyond the EKF's history can no longer be placed
+    const int64_t horizon_ns = stamp_ns - SecondsToNanos(options_.ekf.history_s);
+    pending_fixes_.erase(std::remove_if(pending_fixes_.begin(), pending_fixes_.end(),
+                                        [&](const PendingFix& f) { return f.stamp_ns < horizon_ns; }),
+                         pending_fixes_.end());
+    pending_fixes_.push_back({stamp_ns, antenna_world_m, stddev_m});
+  }
   if (alignment_.state() != AlignmentState::kWaiting) return;
   const auto estimate = ekf_.EstimateAt(stamp_ns);
   if (!estimate.ok()) return;  // no odometry yet at the fix time
