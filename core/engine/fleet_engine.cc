@@ -78,16 +78,16 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
       existing != maps_.end() ? existing->second->origin : map_origin.value_or(options_.default_origin);
   auto builder = TrajectoryBuilder::Create(vehicle, options_.trajectory, origin, options_.insertion);
   if (!builder.ok()) return builder.status().WithContext("vehicle \"" + vehicle.vehicle_id + "\"");
-  auto& map = maps_[vehicle.map_id];
-  if (!map) {
-    map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid, options_.boundary_map);
-    if (options_.octomap_enabled) map->octomap = std::make_unique<OctoMap3d>(options_.octomap);
-  }
   std::unique_ptr<TrajectoryGraph> graph;
   if (options_.pose_graph.enabled && options_.trajectory.local_slam.enabled) {
     auto created = TrajectoryGraph::Create(options_.pose_graph);
     if (!created.ok()) return created.status();
     graph = std::move(*created);
+  }
+  auto& map = maps_[vehicle.map_id];
+  if (!map) {
+    map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid, options_.boundary_map);
+    if (options_.octomap_enabled) map->octomap = std::make_unique<OctoMap3d>(options_.octomap);
   }
   auto session =
       std::make_shared<VehicleSession>(vehicle, map, std::move(*builder), options_.live_grid, options_.road_boundaries);

@@ -94,6 +94,8 @@ void TrajectoryGraph::AddNode(TrajectoryGraphNodeInput input) {
   }
   counters_.submaps = submaps_.size();
   ++counters_.nodes;
+  // The graph needs the scan points, not the rays; the map keeps those only until a finished submap holds them.
+  input.node.rays_node.reset();
   nodes_.push_back(std::move(input));
   if (started_ && !AddToGraph(nodes_.back()).ok()) ++counters_.nodes_rejected;
 }
