@@ -14,7 +14,7 @@ scripts/build.sh --target fleetslam-server fleetslam
 
 out=out
 mkdir -p "$out"
-rm -f "$out"/map.* "$out"/trajectory_*.tum "$out"/summary.json "$out"/server.addr
+rm -f "$out"/map.* "$out"/trajectory_*.tum "$out"/summary.json "$out"/server.addr "$out"/pose_graph.g2o
 cli=build/bin/fleetslam
 
 echo "== simulating the drive"
@@ -38,6 +38,9 @@ echo "   serving on $addr"
 echo "== streaming the drive"
 "$cli" --server "$addr" replay "$out/drive.log" --finish
 
+echo "== final pose-graph optimisation (loop closures, GNSS priors; the map reassembled from submaps)"
+"$cli" --server "$addr" optimize
+
 echo "== querying results"
 "$cli" --server "$addr" status
 "$cli" --server "$addr" export --out "$out"
@@ -46,6 +49,7 @@ for v in $("$cli" --server "$addr" vehicles --json | python3 -c 'import json,sys
   "$cli" --server "$addr" boundaries "$v"
 done
 "$cli" --server "$addr" boundaries --map default --format geojson -o "$out/boundaries.geojson"
+"$cli" --server "$addr" export-pose-graph -o "$out/pose_graph.g2o"
 
 echo "== stopping the server"
 kill -TERM "$server_pid"
@@ -62,5 +66,5 @@ print(f"fleetslam demo: {s['vehicles']} vehicles, {s['scans_ingested']} radar sc
 print(f"map: {m['width']} x {m['height']} cells at {m['resolution_m']} m "
       f"(origin {m['origin_x_m']:.1f}, {m['origin_y_m']:.1f}); poses from {s['pose_source'].lower().replace('_', ' ')}")
 print("products in out/: map.png, map.pgm + map.yaml, " +
-      ", ".join(f"trajectory_{v}.tum" for v in s["per_vehicle"]) + ", boundaries.geojson (WGS84), summary.json")
+      ", ".join(f"trajectory_{v}.tum" for v in s["per_vehicle"]) + ", boundaries.geojson (WGS84), pose_graph.g2o, summary.json")
 PY
