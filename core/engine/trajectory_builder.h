@@ -7,14 +7,18 @@
 //   max_cycle_span_s of the cycle's first scan. A scan of a radar already in the open cycle, or one beyond the
 //   span, closes the cycle, which then runs through the radar front end (core/radar/radar_frontend.h:
 //   validity filtering, Doppler ego-velocity of all radars together, static / dynamic split, DBSCAN, tracking);
-// - the cycle's Doppler ego-velocity is fused into the EKF at the cycle time; the node pose is the EKF's
-//   estimate there; static detections (and, if insert_unclassified, those the front end cannot label) become
-//   rays from their radar to the detection at that pose; dynamic ones never enter the map.
+// - the cycle's Doppler ego-velocity is fused into the EKF at the cycle time; the cycle's pose is the EKF's
+//   estimate there, corrected by local SLAM (local_slam.h: scans of several cycles matched against submaps);
+//   static detections (and, if insert_unclassified, those the front end cannot label) become rays from their
+//   radar to the detection at that pose; dynamic ones never enter the map;
+// - every local-SLAM scan becomes a pose-graph node (TakeGraphNodes: with the EKF's relative motion since the
+//   previous node and the GNSS fixes since then as priors); the engine's TrajectoryGraph solves it and hands
+//   the solution back (SetGraphSnapshot), which places every pose, ray and object the builder returns.
 // The EKF integrates in the vehicle's odometry frame (its first pose). GNSS fixes are not fused into it (they
 // become position priors of the pose graph, and fusing them in the EKF as well would count them twice in its
-// relative-motion factors, ctra_ekf.h); they place the odometry frame in the map's world frame instead
-// (gnss_alignment.h). Until that alignment is known, the builder holds its rays back; every pose, ray and
-// object it returns is in the world frame.
+// relative-motion factors, ctra_ekf.h); they place the odometry frame in the map's world frame until the
+// graph's first solve (gnss_alignment.h). Until that alignment is known, the builder holds its rays back;
+// every pose, ray and object it returns is in the world frame.
 //
 // A cycle is processed when the next one starts, so its rays come out one cycle late; Flush() processes
 // the open cycle at the end of a trajectory.
