@@ -333,17 +333,15 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
   VehicleMapPart& part = s.map->parts[s.vehicle.vehicle_id];
   part.AddNodes(nodes);
   part.SetSnapshot(snapshot);
-  if (!solved) return std::nullopt;
+  if (!solved || full) return std::nullopt;  // after full solves RunFinalOptimization assembles once
   const int64_t newest_ns = nodes.empty() ? s.last_rebuild_stamp_ns : newest_node_ns;
-  if (!full) {
-    if (NanosToSeconds(newest_ns - s.last_rebuild_stamp_ns) < options_.pose_graph.map_rebuild_interval_s) {
-      return std::nullopt;
-    }
-    const double since_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - s.map->last_rebuild_end).count();
-    if (s.map->rebuilds > 0 && since_s * options_.pose_graph.map_rebuild_max_busy_fraction < s.map->last_rebuild_wall_s) {
-      return std::nullopt;
-    }
+  if (NanosToSeconds(newest_ns - s.last_rebuild_stamp_ns) < options_.pose_graph.map_rebuild_interval_s) {
+    return std::nullopt;
+  }
+  const double since_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - s.map->last_rebuild_end).count();
+  if (s.map->rebuilds > 0 && since_s * options_.pose_graph.map_rebuild_max_busy_fraction < s.map->last_rebuild_wall_s) {
+    return std::nullopt;
   }
   s.last_rebuild_stamp_ns = newest_ns;
   return RebuildGrid(*s.map);
@@ -368,41 +366,44 @@ void FleetEngine::Notify(const std::optional<MapEvent>& event) {
   for (auto* l : listeners_) l->OnMap(*event);
 }
 
-Status FleetEngine::RunFinalOptimization(const std::string& map_id, std::chrono::milliseconds timeout) {
+StatusOr<std::vector<std::shared_ptr<VehicleSession>>> FleetEngine::PoseGraphSessions(const std::string& map_id) const {
   if (!FindMap(map_id)) return NotFound("map \"" + map_id + "\" does not exist (no vehicle registered for it)");
   if (!options_.pose_graph.enabled || !options_.trajectory.local_slam.enabled) {
     return FailedPrecondition("the pose graph is disabled (engine.pose_graph.enabled, engine.local_slam.enabled)");
   }
   std::vector<std::shared_ptr<VehicleSession>> sessions;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [id, s] : sessions_) {
-      if (s->vehicle.map_id == map_id) sessions.push_back(s);
-    }
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [id, s] : sessions_) {
+    if (s->vehicle.map_id == map_id) sessions.push_back(s);
   }
-  for (const auto& s : sessions) {
+  return sessions;
+}
+
+Status FleetEngine::RunFinalOptimization(const std::string& map_id, std::chrono::milliseconds timeout) {
+  const auto sessions = PoseGraphSessions(map_id);
+  FLEETSLAM_RETURN_IF_ERROR(sessions.status());
+  for (const auto& s : *sessions) {
     FLEETSLAM_RETURN_IF_ERROR(WaitProcessed(s->vehicle.vehicle_id, timeout).status());
-    Notify(AdvanceGraph(*s, /*full=*/true));
+    AdvanceGraph(*s, /*full=*/true);
   }
+  // One assembly once every vehicle's final solution is in.
+  const auto m = FindMap(map_id);
+  std::optional<MapEvent> event;
+  {
+    std::unique_lock<std::shared_mutex> lock(m->mutex);
+    event = RebuildGrid(*m);
+  }
+  Notify(event);
   return Status::Ok();
 }
 
 StatusOr<std::string> FleetEngine::ExportPoseGraph(const std::string& map_id) const {
-  if (!FindMap(map_id)) return NotFound("map \"" + map_id + "\" does not exist (no vehicle registered for it)");
-  if (!options_.pose_graph.enabled || !options_.trajectory.local_slam.enabled) {
-    return FailedPrecondition("the pose graph is disabled (engine.pose_graph.enabled, engine.local_slam.enabled)");
-  }
-  std::vector<std::shared_ptr<VehicleSession>> sessions;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [id, s] : sessions_) {
-      if (s->vehicle.map_id == map_id) sessions.push_back(s);
-    }
-  }
+  const auto sessions = PoseGraphSessions(map_id);
+  FLEETSLAM_RETURN_IF_ERROR(sessions.status());
   std::string out = "# fleetslam pose graph of map " + map_id + ": trajectory nodes and submap origins (VERTEX_SE2), "
                     "EKF, scan-match and loop-closure factors (EDGE_SE2); GNSS priors are not included\n";
   PoseGraphNodeId next_id = 0;
-  for (const auto& s : sessions) {
+  for (const auto& s : *sessions) {
     PoseGraphData data;
     {
       std::lock_guard<std::mutex> lock(s->graph_mutex);

@@ -192,8 +192,11 @@ class FleetEngine {
   // Casts a point cloud into the map's OctoMap at the vehicle's pose (takes the map's lock).
   OctoInsertCounts InsertIntoOctoMap(VehicleSession& s, const PointCloud& cloud, const Rigid2d& T_world_vehicle);
   void ProcessSome(const std::shared_ptr<VehicleSession>& session);
+  // The map's sessions, NOT_FOUND for an unknown map, FAILED_PRECONDITION when the pose graph is disabled.
+  StatusOr<std::vector<std::shared_ptr<VehicleSession>>> PoseGraphSessions(const std::string& map_id) const;
   // Hands the builder's new nodes to the vehicle's pose graph, solves when due (or fully), publishes the
-  // solution to the builder and the map, and reassembles the map's grid after a solve.
+  // solution to the builder and the map, and reassembles the map's grid after an incremental solve when an
+  // assembly is due (after full solves the caller assembles once).
   std::optional<MapEvent> AdvanceGraph(VehicleSession& s, bool full);
   // The map's grid from every vehicle's partition submaps and recent nodes at their solved poses (map lock held).
   MapEvent RebuildGrid(MapState& m);

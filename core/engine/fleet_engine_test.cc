@@ -260,22 +260,28 @@ TEST(FleetEngineOctoMapTest, DisabledOctoMapIsFailedPreconditionNamingTheKey) {
 namespace fleetslam {
 namespace {
 
+// 4 s of car-1 at 5 m/s with one detection per 0.1 s radar cycle (enough cycles for local SLAM's scans and
+// graph nodes), then FinishTrajectory.
+void DriveAndFinish(FleetEngine* engine) {
+  uint64_t seq = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 1.0 + 0.1 * k;
+    ASSERT_EQ(engine->Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), WheelSpeed{5.0}}).kind,
+              AcceptOutcome::Kind::kAccepted);
+    RadarDetection d;
+    d.range_m = 10.0;
+    ASSERT_EQ(engine->Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), RadarScan{"front", {d}}}).kind,
+              AcceptOutcome::Kind::kAccepted);
+  }
+  ASSERT_TRUE(engine->FinishTrajectory("car-1", std::chrono::seconds(5)).ok());
+}
+
 TEST(FleetEnginePoseGraphTest, DisabledGraphAnswersFailedPreconditionAndPosesStayTheEkfs) {
   EngineOptions options;
   options.pose_graph.enabled = false;
   FleetEngine engine(options);
   ASSERT_TRUE(engine.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
-  uint64_t seq = 0;
-  for (int k = 0; k < 40; ++k) {  // enough radar cycles for local SLAM to form scans (nodes) that nobody takes
-    const double t = 1.0 + 0.1 * k;
-    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), WheelSpeed{5.0}}).kind,
-              AcceptOutcome::Kind::kAccepted);
-    RadarDetection d;
-    d.range_m = 10.0;
-    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), RadarScan{"front", {d}}}).kind,
-              AcceptOutcome::Kind::kAccepted);
-  }
-  ASSERT_TRUE(engine.FinishTrajectory("car-1", std::chrono::seconds(5)).ok());
+  DriveAndFinish(&engine);  // with the graph off, local SLAM's nodes have no taker
   const Status final_solve = engine.RunFinalOptimization("default", std::chrono::seconds(5));
   EXPECT_EQ(final_solve.code(), StatusCode::kFailedPrecondition);
   EXPECT_NE(final_solve.message().find("engine.pose_graph.enabled"), std::string::npos);
@@ -292,17 +298,7 @@ TEST(FleetEnginePoseGraphTest, DisabledGraphAnswersFailedPreconditionAndPosesSta
 TEST(FleetEnginePoseGraphTest, EnabledGraphOptimisesAndExportsG2o) {
   FleetEngine engine{EngineOptions{}};
   ASSERT_TRUE(engine.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
-  uint64_t seq = 0;
-  for (int k = 0; k < 40; ++k) {
-    const double t = 1.0 + 0.1 * k;
-    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), WheelSpeed{5.0}}).kind,
-              AcceptOutcome::Kind::kAccepted);
-    RadarDetection d;
-    d.range_m = 10.0;
-    ASSERT_EQ(engine.Accept("car-1", SensorMessage{++seq, SecondsToNanos(t), RadarScan{"front", {d}}}).kind,
-              AcceptOutcome::Kind::kAccepted);
-  }
-  ASSERT_TRUE(engine.FinishTrajectory("car-1", std::chrono::seconds(5)).ok());
+  DriveAndFinish(&engine);
   ASSERT_TRUE(engine.RunFinalOptimization("default", std::chrono::seconds(5)).ok());
   bool optimized = false;
   ASSERT_TRUE(engine.GetTrajectory("car-1", &optimized).ok());
