@@ -14,8 +14,9 @@ add_executable(fleetslam
   commands/sim_command.cc
   commands/run_command.cc
   commands/eval_command.cc
-  commands/optimize_command.cc)
-target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_products fleetslam_translate
+  commands/optimize_command.cc
+  commands/state_commands.cc)
+target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_products fleetslam_translate fleetslam_state
                                         fleetslam_config fleetslam_sim fleetslam_optimization CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   rep->add_flag("--finish", replay.finish, "finish each vehicle's trajectory afterwards");
   rep->add_flag("!--no-progress", replay.progress, "no progress bar");
   rep->add_flag("--json", g.json, "machine-readable summary");
+  rep->add_option("--id-suffix", replay.vehicles.id_suffix, "append this to every vehicle id of the log");
+  rep->add_flag("--localize", replay.vehicles.localize,
+                "register the vehicles for localization only: they localize in the existing map without changing it");
   rep->callback([&] { rc = Replay(g, replay); });
 
   std::string vehicle_id, format = "tum", out;
@@ -116,6 +119,16 @@ int main(int argc, char** argv) {
   octo->add_flag("--json", g.json, "machine-readable output");
   octo->callback([&] { rc = ExportOctoMap(g, octomap_map_id, octomap_out); });
 
+  std::string state_path;
+  auto* save = app.add_subcommand("save-state", "save the server's maps and vehicles to a file on the server (SaveState)");
+  save->add_option("path", state_path, "file, relative to the server's server.state_dir")->required();
+  save->add_flag("--json", g.json, "machine-readable output");
+  save->callback([&] { rc = SaveState(g, state_path); });
+  auto* load = app.add_subcommand("load-state", "add the maps and vehicles of a saved file on the server (LoadState)");
+  load->add_option("path", state_path, "file, relative to the server's server.state_dir")->required();
+  load->add_flag("--json", g.json, "machine-readable output");
+  load->callback([&] { rc = LoadState(g, state_path); });
+
   std::string out_dir;
   auto* exp = app.add_subcommand("export", "write map.png, map.pgm/.yaml, trajectories (TUM) and summary.json");
   exp->add_option("--map-id", map_id, "map id (default: default)");
@@ -142,6 +155,11 @@ int main(int argc, char** argv) {
   runc->add_option("--out", run.out, "output directory")->required();
   runc->add_option("--threads", run.threads, "worker threads (default: the config's)");
   runc->add_flag("--json", g.json, "print the summary as JSON");
+  runc->add_option("--load-state", run.load_state, "start from a saved state (SaveState, --save-state)")->check(CLI::ExistingFile);
+  runc->add_option("--save-state", run.save_state, "save the state at the end (for load-state, --load-state)");
+  runc->add_option("--id-suffix", run.vehicles.id_suffix, "append this to every vehicle id of the log");
+  runc->add_flag("--localize", run.vehicles.localize,
+                 "localization only: the log's vehicles localize in the loaded map without changing it");
   runc->callback([&] { rc = Run(g, run); });
 
   OptimizeOptions opt;

@@ -121,6 +121,20 @@ StatusOr<v1::ExportPoseGraphResponse> FleetClient::ExportPoseGraph(const std::st
       [&](grpc::ClientContext* c, v1::ExportPoseGraphResponse* r) { return stub_->ExportPoseGraph(c, request, r); });
 }
 
+StatusOr<v1::SaveStateResponse> FleetClient::SaveState(const std::string& path) {
+  v1::SaveStateRequest request;
+  request.set_path(path);
+  return Unary<v1::SaveStateResponse>(
+      [&](grpc::ClientContext* c, v1::SaveStateResponse* r) { return stub_->SaveState(c, request, r); });
+}
+
+StatusOr<v1::LoadStateResponse> FleetClient::LoadState(const std::string& path) {
+  v1::LoadStateRequest request;
+  request.set_path(path);
+  return Unary<v1::LoadStateResponse>(
+      [&](grpc::ClientContext* c, v1::LoadStateResponse* r) { return stub_->LoadState(c, request, r); });
+}
+
 StatusOr<bool> FleetClient::CheckHealth() {
   auto health = grpc::health::v1::Health::NewStub(channel_);
   const auto r = Unary<grpc::health::v1::HealthCheckResponse>(

@@ -20,6 +20,9 @@ server:
   subscriber_queue: 256
   # trace | debug | info | warn | error
   log_level: info
+  # Directory of saved states (SaveState / LoadState paths are relative to it; created on the first save).
+  # Relative to the working directory: /var/lib/fleetslam/state in the container.
+  state_dir: state
 
 engine:
   # Worker threads processing vehicles' data; each vehicle is processed by one worker at a time, in order.
@@ -223,6 +226,9 @@ engine:
     min_odometry_sigma_rad: 0.002
     min_scan_match_sigma_m: 0.02
     min_scan_match_sigma_rad: 0.002
+    # Localization sessions: floors on matches to the map's submaps, which carry the map's own placement error.
+    min_map_match_sigma_m: 0.1
+    min_map_match_sigma_rad: 0.01
     # A scan that was not matched still ties its submaps to its node, this loosely (m, rad).
     unmatched_insertion_sigma_m: 1.0
     unmatched_insertion_sigma_rad: 0.1

@@ -6,6 +6,7 @@ set(FLEETSLAM_PROTOS
   fleetslam/v1/vehicle.proto
   fleetslam/v1/map.proto
   fleetslam/v1/log.proto
+  fleetslam/v1/state.proto
   fleetslam/v1/service.proto)
 
 add_library(fleetslam_proto STATIC ${FLEETSLAM_PROTOS})

@@ -1,9 +1,11 @@
 #include "server/fleetslam_service.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include "core/io/map_image.h"
 #include "server/grpc_status.h"
+#include "server/state_file.h"
 #include "server/translate.h"
 
 namespace fleetslam {
@@ -200,6 +202,19 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
     clouds->set_clouds_waiting_for_alignment(info.point_cloud_map.clouds_waiting_for_alignment);
     clouds->set_points_inserted(info.point_cloud_map.points_inserted);
     clouds->set_points_out_of_bounds(info.point_cloud_map.points_out_of_bounds);
+    v->set_restored(info.restored);
+    v->set_mode(info.vehicle.mode == SessionMode::kLocalization ? v1::SESSION_MODE_LOCALIZATION : v1::SESSION_MODE_MAPPING);
+    if (info.pose_graph) {
+      auto* g = v->mutable_pose_graph();
+      g->set_nodes(info.pose_graph->nodes);
+      g->set_submaps(info.pose_graph->submaps);
+      g->set_optimizations(info.pose_graph->optimizations);
+      g->set_loop_searches(info.pose_graph->loop_searches);
+      g->set_loop_closures_added(info.pose_graph->loop_closures_added);
+      g->set_gnss_priors(info.pose_graph->gnss_priors);
+      g->set_map_searches(info.pose_graph->map_searches);
+      g->set_map_matches_added(info.pose_graph->map_matches_added);
+    }
   }
   for (const auto& info : engine_->GetMapStatus()) {
     auto* m = response->add_maps();
@@ -250,12 +265,36 @@ grpc::Status FleetSlamService::ExportPoseGraph(grpc::ServerContext*, const v1::E
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveStateRequest*, v1::SaveStateResponse*) {
-  return NotYet("SaveState", "the SLAM core's persisted state");
+grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveStateRequest* request,
+                                         v1::SaveStateResponse* response) {
+  const auto path = ResolveStatePath(options_.state_dir, request->path());
+  if (!path.ok()) return ToGrpcStatus(path.status());
+  std::error_code error;
+  std::filesystem::create_directories(std::filesystem::path(*path).parent_path(), error);
+  if (error) return ToGrpcStatus(Internal("cannot create the directory of " + *path + ": " + error.message()));
+  const EngineState state = engine_->CaptureState();
+  const auto bytes = WriteStateFile(*path, state, FLEETSLAM_VERSION);
+  if (!bytes.ok()) return ToGrpcStatus(bytes.status());
+  response->set_path(*path);
+  response->set_bytes(*bytes);
+  for (const SavedMap& m : state.maps) response->add_map_ids(m.map_id);
+  for (const SavedVehicle& v : state.vehicles) response->add_vehicle_ids(v.vehicle.vehicle_id);
+  return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::LoadState(grpc::ServerContext*, const v1::LoadStateRequest*, v1::LoadStateResponse*) {
-  return NotYet("LoadState", "the SLAM core's persisted state");
+grpc::Status FleetSlamService::LoadState(grpc::ServerContext*, const v1::LoadStateRequest* request,
+                                         v1::LoadStateResponse* response) {
+  const auto path = ResolveStatePath(options_.state_dir, request->path());
+  if (!path.ok()) return ToGrpcStatus(path.status());
+  auto state = ReadStateFile(*path);
+  if (!state.ok()) return ToGrpcStatus(state.status());
+  for (const SavedMap& m : state->maps) response->add_map_ids(m.map_id);
+  for (const SavedVehicle& v : state->vehicles) response->add_vehicle_ids(v.vehicle.vehicle_id);
+  if (Status restored = engine_->RestoreState(std::move(*state)); !restored.ok()) {
+    response->Clear();
+    return ToGrpcStatus(restored.WithContext(*path));
+  }
+  return grpc::Status::OK;
 }
 
 }  // namespace fleetslam

@@ -1,6 +1,6 @@
 // fleetslam-server: the gRPC SLAM service.
 //
-//   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH]
+//   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--load-state FILE]
 //
 // SIGTERM / SIGINT: stop accepting, let in-flight RPCs and queued processing finish (up to
 // server.shutdown_grace_s), exit 0.
@@ -17,6 +17,7 @@
 #include "core/config/server_config.h"
 #include "core/engine/fleet_engine.h"
 #include "server/fleetslam_service.h"
+#include "server/state_file.h"
 
 namespace {
 
@@ -49,9 +50,11 @@ int main(int argc, char** argv) {
   std::string config_path = "config/server.yaml";
   std::string listen;
   std::string ready_file;
+  std::string load_state;
   app.add_option("--config", config_path, "server configuration YAML")->capture_default_str();
   app.add_option("--listen", listen, "HOST:PORT to listen on (overrides server.listen; port 0 = any free port)");
   app.add_option("--ready-file", ready_file, "write the bound HOST:PORT to this file once serving");
+  app.add_option("--load-state", load_state, "load a saved state (SaveState) before serving")->check(CLI::ExistingFile);
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -64,6 +67,16 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(config->server.log_level));
 
   fleetslam::FleetEngine engine(config->engine);
+  if (!load_state.empty()) {
+    auto state = fleetslam::ReadStateFile(load_state);
+    const fleetslam::Status restored =
+        state.ok() ? engine.RestoreState(std::move(*state)) : state.status();
+    if (!restored.ok()) {
+      spdlog::error("--load-state {}: {}", load_state, restored.ToString());
+      return 1;
+    }
+    spdlog::info("loaded state {}", load_state);
+  }
   fleetslam::FleetSlamService service(&engine, config->server);
 
   grpc::EnableDefaultHealthCheckService(true);

@@ -235,7 +235,7 @@ TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {
   map.mutable_region()->set_max_y_m(5.0);
   EXPECT_EQ(client_->GetMap(map).status().code(), StatusCode::kInvalidArgument);
 
-  grpc::ClientContext c1, c2, c3, c4, c5;
+  grpc::ClientContext c1, c2, c3, c4, c5, c6, c7, c8;
   v1::GetRoadBoundariesResponse boundaries;
   EXPECT_EQ(client_->stub()->GetRoadBoundaries(&c1, v1::GetRoadBoundariesRequest(), &boundaries).error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);  // neither vehicle_id nor map_id (tests/e2e_boundaries_test.cc)
@@ -249,6 +249,20 @@ TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {
   unknown_graph.set_map_id("nowhere");
   v1::ExportPoseGraphResponse graph;
   EXPECT_EQ(client_->stub()->ExportPoseGraph(&c5, unknown_graph, &graph).error_code(), grpc::StatusCode::NOT_FOUND);
+  // State files stay inside server.state_dir; a missing one is NOT_FOUND.
+  v1::SaveStateRequest escape;
+  escape.set_path("../outside.fsstate");
+  v1::SaveStateResponse saved;
+  const auto escaped = client_->stub()->SaveState(&c6, escape, &saved);
+  EXPECT_EQ(escaped.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(escaped.error_message().find("leaves server.state_dir"), std::string::npos);
+  v1::LoadStateRequest absolute;
+  absolute.set_path("/etc/passwd");
+  v1::LoadStateResponse loaded;
+  EXPECT_EQ(client_->stub()->LoadState(&c7, absolute, &loaded).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  v1::LoadStateRequest missing;
+  missing.set_path("never-saved.fsstate");
+  EXPECT_EQ(client_->stub()->LoadState(&c8, missing, &loaded).error_code(), grpc::StatusCode::NOT_FOUND);
   v1::GetMergedViewResponse merged;
   const auto s = client_->stub()->GetMergedView(&c3, v1::GetMergedViewRequest(), &merged);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);

@@ -48,6 +48,17 @@ int Finish(const Global& g, const std::string& vehicle_id);
 // `export-octomap --map MAP -o FILE.bt`: the map's 3D occupancy (ExportOctoMap) as an OctoMap binary file.
 int ExportOctoMap(const Global& g, const std::string& map_id, const std::string& out);
 int Export(const Global& g, const std::string& map_id, const std::string& out_dir);
+// SaveState / LoadState: `path` is on the server, relative to its server.state_dir.
+int SaveState(const Global& g, const std::string& path);
+int LoadState(const Global& g, const std::string& path);
+
+// How the vehicles of a log are registered (replay and run): `id_suffix` is appended to every vehicle id (the
+// same vehicle driving again next to its restored trajectory needs a new session id), and `localize`
+// registers them in SESSION_MODE_LOCALIZATION (they localise in the existing map without changing it).
+struct LogVehicleOptions {
+  std::string id_suffix;
+  bool localize = false;
+};
 
 struct ReplayOptions {
   std::string log;
@@ -55,6 +66,7 @@ struct ReplayOptions {
   bool progress = true;
   bool finish = false;
   uint64_t max_in_flight = 4096;
+  LogVehicleOptions vehicles;
 };
 int Replay(const Global& g, const ReplayOptions& o);
 
@@ -73,6 +85,9 @@ struct RunOptions {
   std::string config;
   std::string out;
   int threads = 0;  // 0 = the config's engine.worker_threads
+  std::string load_state;  // a saved state to start from (fleetslam-server --load-state)
+  std::string save_state;  // where to save the state at the end
+  LogVehicleOptions vehicles;
 };
 int Run(const Global& g, const RunOptions& o);
 

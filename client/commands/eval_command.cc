@@ -116,6 +116,7 @@ int EvalTrajectory(const Global& g, const EvalOptions& o) {
   const auto m = EvaluateTrajectory(*reference, *estimate, options);
   if (!m.ok()) return Fail("eval trajectory", m.status());
   const nlohmann::json j = {{"matched_poses", m->matched_poses}, {"ate_rmse_m", m->ate_rmse_m}, {"ate_max_m", m->ate_max_m},
+                            {"world_rmse_m", m->world_rmse_m},
                             {"rpe_delta_s", options.rpe_delta_s}, {"rpe_trans_m", m->rpe_trans_m},
                             {"rpe_rot_deg", m->rpe_rot_deg}, {"rpe_pairs", m->rpe_pairs},
                             {"segment_m", options.segment_m}, {"drift_pct", m->drift_pct},

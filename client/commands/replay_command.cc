@@ -80,22 +80,28 @@ nlohmann::json LatencySummary(std::vector<float> ms) {
   return j;
 }
 
-int RegisterAll(FleetClient* client, const v1::LogHeader& header, bool quiet) {
+int RegisterAll(FleetClient* client, const v1::LogHeader& header, const LogVehicleOptions& options, bool quiet) {
   for (const auto& v : header.vehicles()) {
     v1::RegisterVehicleRequest request;
-    *request.mutable_vehicle() = v;
+    *request.mutable_vehicle() = ApplyLogVehicleOptions(v, options);
     if (header.has_geodetic_origin()) *request.mutable_map_origin() = header.geodetic_origin();
     const auto r = client->RegisterVehicle(request);
     if (!r.ok()) return Fail("register " + v.vehicle_id(), r.status());
     if (!quiet) {
       std::fprintf(stderr, "%s %s (last accepted seq %llu)\n", r->created() ? "registered" : "already registered",
-                   v.vehicle_id().c_str(), static_cast<unsigned long long>(r->last_accepted_seq()));
+                   request.vehicle().vehicle_id().c_str(), static_cast<unsigned long long>(r->last_accepted_seq()));
     }
   }
   return 0;
 }
 
 }  // namespace
+
+v1::Vehicle ApplyLogVehicleOptions(v1::Vehicle vehicle, const LogVehicleOptions& options) {
+  vehicle.set_vehicle_id(vehicle.vehicle_id() + options.id_suffix);
+  if (options.localize) vehicle.set_mode(v1::SESSION_MODE_LOCALIZATION);
+  return vehicle;
+}
 
 int Register(const Global& g, const std::string& vehicle_file, const std::string& from_log) {
   if (vehicle_file.empty() == from_log.empty()) {
@@ -106,7 +112,7 @@ int Register(const Global& g, const std::string& vehicle_file, const std::string
   if (!from_log.empty()) {
     auto reader = LogReader::Open(from_log);
     if (!reader.ok()) return Fail("register", reader.status());
-    return RegisterAll(client.get(), (*reader)->header(), g.json);
+    return RegisterAll(client.get(), (*reader)->header(), {}, g.json);
   }
   const auto vehicle = LoadVehicleYaml(vehicle_file);
   if (!vehicle.ok()) return Fail("register", vehicle.status());
@@ -131,7 +137,7 @@ int Replay(const Global& g, const ReplayOptions& o) {
   }
   auto client = ConnectOrReport(g);
   if (!client) return 1;
-  if (const int rc = RegisterAll(client.get(), header, g.json || !o.progress); rc != 0) return rc;
+  if (const int rc = RegisterAll(client.get(), header, o.vehicles, g.json || !o.progress); rc != 0) return rc;
 
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = static_cast<std::size_t>(header.vehicles_size());
@@ -143,8 +149,9 @@ int Replay(const Global& g, const ReplayOptions& o) {
   options.max_in_flight = o.max_in_flight;
   for (std::size_t i = 0; i < n; ++i) {
     threads.emplace_back([&, i] {
-      LogVehicleSource source(o.log, header.vehicles(static_cast<int>(i)).vehicle_id());
-      reports[i] = client->StreamVehicle(header.vehicles(static_cast<int>(i)).vehicle_id(), &source, options, &progress[i]);
+      const std::string& log_id = header.vehicles(static_cast<int>(i)).vehicle_id();
+      LogVehicleSource source(o.log, log_id);
+      reports[i] = client->StreamVehicle(log_id + o.vehicles.id_suffix, &source, options, &progress[i]);
     });
   }
   const bool bar = o.progress && !g.json && isatty(STDERR_FILENO);
@@ -177,7 +184,7 @@ int Replay(const Global& g, const ReplayOptions& o) {
   nlohmann::json per_vehicle = nlohmann::json::object();
   std::vector<float> all_latencies_ms;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string& id = header.vehicles(static_cast<int>(i)).vehicle_id();
+    const std::string id = header.vehicles(static_cast<int>(i)).vehicle_id() + o.vehicles.id_suffix;
     if (!reports[i].ok()) {
       rc = Fail("replay " + id, reports[i].status());
       continue;

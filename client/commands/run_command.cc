@@ -12,6 +12,7 @@
 #include "client/products.h"
 #include "core/config/server_config.h"
 #include "core/engine/fleet_engine.h"
+#include "server/state_file.h"
 #include "server/translate.h"
 
 namespace fleetslam::cli {
@@ -90,17 +91,22 @@ int Run(const Global& g, const RunOptions& o) {
 
   const auto start = std::chrono::steady_clock::now();
   FleetEngine engine(config.engine);
+  if (!o.load_state.empty()) {
+    auto state = ReadStateFile(o.load_state);
+    if (!state.ok()) return Fail("run: --load-state", state.status());
+    if (auto st = engine.RestoreState(std::move(*state)); !st.ok()) return Fail("run: --load-state " + o.load_state, st);
+  }
   BoundaryRecorder boundary_frames;
   engine.AddListener(&boundary_frames);
   std::optional<GeodeticOrigin> origin;
   if (header.has_geodetic_origin()) origin = FromProto(header.geodetic_origin());
   std::vector<std::string> vehicle_ids;
   for (const auto& v : header.vehicles()) {
-    auto vehicle = FromProto(v);
+    auto vehicle = FromProto(ApplyLogVehicleOptions(v, o.vehicles));
     if (!vehicle.ok()) return Fail("run: " + o.log + ": vehicle " + v.vehicle_id(), vehicle.status());
     const auto r = engine.RegisterVehicle(*vehicle, origin);
-    if (!r.ok()) return Fail("run: register " + v.vehicle_id(), r.status());
-    vehicle_ids.push_back(v.vehicle_id());
+    if (!r.ok()) return Fail("run: register " + vehicle->vehicle_id, r.status());
+    vehicle_ids.push_back(vehicle->vehicle_id);
   }
   v1::LogRecord record;
   uint64_t records = 0, rejected = 0;
@@ -112,7 +118,7 @@ int Run(const Global& g, const RunOptions& o) {
     if (message.ok()) {
       if (first_ns == 0) first_ns = message->stamp_ns;
       last_ns = std::max(last_ns, message->stamp_ns);
-      outcome = engine.Accept(record.vehicle_id(), std::move(*message));
+      outcome = engine.Accept(record.vehicle_id() + o.vehicles.id_suffix, std::move(*message));
     } else {
       outcome = {AcceptOutcome::Kind::kRejected, message.status()};
     }
@@ -148,7 +154,10 @@ int Run(const Global& g, const RunOptions& o) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   engine.RemoveListener(&boundary_frames);
 
-  const std::string map_id = vehicle_ids.empty() ? "default" : engine.ListVehicles("")[0].map_id;
+  std::string map_id = "default";
+  for (const auto& v : engine.ListVehicles("")) {
+    if (!vehicle_ids.empty() && v.vehicle_id == vehicle_ids.front()) map_id = v.map_id;
+  }
   // A map larger than engine.raster.max_cells at the native resolution is written at the finest integer
   // multiple of it that fits (a 6 km highway at 0.2 m does not).
   double map_resolution_m = config.engine.grid.resolution_m;
@@ -197,12 +206,19 @@ int Run(const Global& g, const RunOptions& o) {
         {"nodes", c.nodes}, {"submaps", c.submaps}, {"optimizations", c.optimizations},
         {"loop_searches", c.loop_searches}, {"loop_candidates_matched", c.loop_candidates_matched},
         {"loop_closures_added", c.loop_closures_added}, {"gnss_priors", c.gnss_priors}, {"odometry_fallbacks", c.odometry_fallbacks},
+        {"map_searches", c.map_searches}, {"map_matches_added", c.map_matches_added},
         {"nodes_rejected", c.nodes_rejected},
         {"last_optimization_wall_s", c.last_optimization_wall_s}, {"last_loop_search_wall_s", c.last_loop_search_wall_s}};
   }
   for (const auto& m : engine.GetMapStatus()) {
     with_graph["map_rebuilds"][m.map_id] = {{"rebuilds", m.rebuilds}, {"last_rebuild_wall_s", m.last_rebuild_wall_s}};
   }
+  if (!o.save_state.empty()) {
+    const auto bytes = WriteStateFile(o.save_state, engine.CaptureState(), FLEETSLAM_VERSION);
+    if (!bytes.ok()) return Fail("run: --save-state", bytes.status());
+    with_graph["state_file"] = {{"path", o.save_state}, {"bytes", *bytes}};
+  }
+  if (o.vehicles.localize) with_graph["mode"] = "localization";
   if (auto s = WriteJson(o.out + "/summary.json", with_graph); !s.ok()) return Fail("run", s);
   if (g.json) PrintJson(with_graph);
   else std::printf("processed %llu messages (%llu scans) of %.1f s of data in %.2f s; products in %s/\n",

@@ -50,6 +50,15 @@ class BoundaryMap {
   std::vector<FusedBoundary> Query(const std::optional<WorldRegion>& region) const;
   std::size_t size() const { return lines_.size(); }
 
+  // Every line, and the id the next new line gets: what a saved state keeps (engine_state.h).
+  const std::vector<FusedBoundary>& lines() const { return lines_; }
+  uint64_t next_id() const { return next_id_; }
+  // Replaces the lines with saved ones; `next_id` must exceed every saved line's id.
+  void Restore(std::vector<FusedBoundary> lines, uint64_t next_id) {
+    lines_ = std::move(lines);
+    next_id_ = next_id;
+  }
+
  private:
   void AddPoint(const std::string& vehicle_id, const Eigen::Vector2d& p, const Eigen::Vector2d& direction, double weight,
                 const BoundaryMass& mass);

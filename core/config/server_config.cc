@@ -18,6 +18,8 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("processing_timeout_ms", &o->processing_timeout_ms, 1, 3600 * 1000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("subscriber_queue", &o->subscriber_queue, 1, 1000000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("log_level", &o->log_level));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("state_dir", &o->state_dir));
+  if (o->state_dir.empty()) return InvalidArgument("server.state_dir: must not be empty");
   static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error"};
   if (kLevels.count(o->log_level) == 0) {
     return InvalidArgument("server.log_level: \"" + o->log_level + "\" is not one of trace, debug, info, warn, error");
@@ -64,6 +66,8 @@ Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_rad", &o->min_odometry_sigma_rad, 1e-7, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_m", &o->min_scan_match_sigma_m, 1e-6, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_rad", &o->min_scan_match_sigma_rad, 1e-7, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_map_match_sigma_m", &o->min_map_match_sigma_m, 1e-6, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_map_match_sigma_rad", &o->min_map_match_sigma_rad, 1e-7, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("unmatched_insertion_sigma_m", &o->unmatched_insertion_sigma_m, 1e-6, 1000.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("unmatched_insertion_sigma_rad", &o->unmatched_insertion_sigma_rad, 1e-7, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("gnss_priors", &o->gnss_priors));

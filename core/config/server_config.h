@@ -18,6 +18,7 @@ struct ServerOptions {
   int processing_timeout_ms = 120000;              // how long a final ack / FinishTrajectory waits for processing
   int subscriber_queue = 256;                      // updates buffered per subscriber before dropping the oldest
   std::string log_level = "info";                  // trace, debug, info, warn, error
+  std::string state_dir = "state";                 // SaveState / LoadState paths are relative to it
 };
 
 struct ServerConfig {

@@ -139,6 +139,8 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
     EXPECT_EQ(p.min_odometry_sigma_rad, q.min_odometry_sigma_rad);
     EXPECT_EQ(p.min_scan_match_sigma_m, q.min_scan_match_sigma_m);
     EXPECT_EQ(p.min_scan_match_sigma_rad, q.min_scan_match_sigma_rad);
+    EXPECT_EQ(p.min_map_match_sigma_m, q.min_map_match_sigma_m);
+    EXPECT_EQ(p.min_map_match_sigma_rad, q.min_map_match_sigma_rad);
     EXPECT_EQ(p.unmatched_insertion_sigma_m, q.unmatched_insertion_sigma_m);
     EXPECT_EQ(p.unmatched_insertion_sigma_rad, q.unmatched_insertion_sigma_rad);
     EXPECT_EQ(p.gnss_priors, q.gnss_priors);

@@ -7,6 +7,7 @@ fleetslam_library(fleetslam_engine
     map_assembly.cc
     trajectory_builder.cc
     fleet_engine.cc
+    fleet_engine_state.cc
   DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_boundaries)
 
 if(FLEETSLAM_BUILD_TESTS)

@@ -59,9 +59,13 @@ FleetEngine::~FleetEngine() { BeginShutdown(); }
 StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription& vehicle,
                                                        const std::optional<GeodeticOrigin>& map_origin) {
   FLEETSLAM_RETURN_IF_ERROR(ValidateVehicleDescription(vehicle));
-  if (vehicle.mode == SessionMode::kLocalization) {
-    return Unimplemented("vehicle.mode: localization-only sessions need a loaded map, which this server version "
-                         "cannot load yet (SLAM core: save / load state)");
+  // A localisation session takes the map's finished submaps as they are now (read before the engine's lock:
+  // it takes the sessions' and the map's locks).
+  std::vector<WorldSubmap> prior_submaps;
+  if (vehicle.mode == SessionMode::kLocalization && !FindSession(vehicle.vehicle_id)) {
+    auto prior = LocalizationSubmaps(vehicle.map_id);
+    if (!prior.ok()) return prior.status().WithContext("vehicle \"" + vehicle.vehicle_id + "\"");
+    prior_submaps = std::move(*prior);
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (shutting_down_) return Unavailable("the server is shutting down");
@@ -83,6 +87,10 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
     auto created = TrajectoryGraph::Create(options_.pose_graph);
     if (!created.ok()) return created.status();
     graph = std::move(*created);
+    graph->AddPriorSubmaps(prior_submaps);
+  }
+  if (vehicle.mode == SessionMode::kLocalization && existing == maps_.end()) {
+    return NotFound("vehicle \"" + vehicle.vehicle_id + "\": map \"" + vehicle.map_id + "\" was removed");
   }
   auto& map = maps_[vehicle.map_id];
   if (!map) {
@@ -188,7 +196,7 @@ void FleetEngine::CountRejected(const std::string& vehicle_id) {
 }
 
 std::optional<MapEvent> FleetEngine::InsertIntoMap(VehicleSession& s, const std::vector<Ray>& rays) {
-  if (rays.empty()) return std::nullopt;
+  if (rays.empty() || s.localization()) return std::nullopt;
   std::unique_lock<std::shared_mutex> lock(s.map->mutex);
   const auto touched = InsertRays(rays, options_.insertion, &s.map->grid);
   if (!touched) return std::nullopt;
@@ -229,7 +237,7 @@ std::optional<BoundaryEvent> FleetEngine::UpdateSurroundings(VehicleSession& s, 
     for (Eigen::Vector2d& p : b.points_world) p = T_world_continuous * p;
   }
   s.latest_boundaries = *frame;
-  {
+  if (!s.localization()) {
     std::unique_lock<std::shared_mutex> lock(s.map->mutex);
     s.map->boundaries.Add(s.vehicle.vehicle_id, *frame);
   }
@@ -258,7 +266,7 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
       boundary_event = UpdateSurroundings(*s, rays);
       // Until the world alignment is decided the pose is in the odometry frame, not the map's (the builder
       // holds its radar rays back then; clouds, being large, are not kept but counted).
-      if (cloud != nullptr && options_.octomap_enabled) {
+      if (cloud != nullptr && options_.octomap_enabled && !s->localization()) {
         map_cloud = s->builder.alignment().state() != AlignmentState::kWaiting;
         if (!map_cloud) ++s->point_cloud_map.clouds_waiting_for_alignment;
       }
@@ -299,21 +307,25 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
   if (!s.graph) {  // pose graph disabled: local SLAM's nodes have no taker
     std::lock_guard<std::mutex> lock(s.state_mutex);
     s.builder.TakeGraphNodes();
+    s.builder.TakeFinishedSubmaps();
     return std::nullopt;
   }
   std::lock_guard<std::mutex> graph_lock(s.graph_mutex);
   std::vector<TrajectoryGraphNodeInput> nodes;
+  std::vector<std::shared_ptr<const Submap2d>> finished;
   std::optional<Rigid2d> start;
   {
     std::lock_guard<std::mutex> lock(s.state_mutex);
     nodes = s.builder.TakeGraphNodes();
+    finished = s.builder.TakeFinishedSubmaps();
     start = s.builder.GraphWorldFromLocal();
   }
-  if (nodes.empty() && !full && (s.graph->started() || !start)) return std::nullopt;
+  if (nodes.empty() && finished.empty() && !full && (s.graph->started() || !start)) return std::nullopt;
   int64_t newest_node_ns = 0;
   for (const TrajectoryGraphNodeInput& input : nodes) newest_node_ns = std::max(newest_node_ns, input.node.stamp_ns);
   const bool was_started = s.graph->started();
   for (const TrajectoryGraphNodeInput& input : nodes) s.graph->AddNode(input);
+  s.graph->AddFinishedSubmaps(finished);
   if (start && !was_started) {
     if (Status st = s.graph->Start(*start); !st.ok()) return std::nullopt;
   }
@@ -329,9 +341,11 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
     std::lock_guard<std::mutex> lock(s.state_mutex);
     s.builder.SetGraphSnapshot(snapshot);
   }
+  if (s.localization()) return std::nullopt;  // no share in the map
   std::unique_lock<std::shared_mutex> map_lock(s.map->mutex);
   VehicleMapPart& part = s.map->parts[s.vehicle.vehicle_id];
   part.AddNodes(nodes);
+  part.AddFinishedSubmaps(finished);
   part.SetSnapshot(snapshot);
   if (!solved || full) return std::nullopt;  // after full solves RunFinalOptimization assembles once
   const int64_t newest_ns = nodes.empty() ? s.last_rebuild_stamp_ns : newest_node_ns;
@@ -349,7 +363,7 @@ std::optional<MapEvent> FleetEngine::AdvanceGraph(VehicleSession& s, bool full) 
 
 MapEvent FleetEngine::RebuildGrid(MapState& m) {
   const auto start = std::chrono::steady_clock::now();
-  ProbabilityGrid grid(options_.grid);
+  ProbabilityGrid grid = m.base_grid ? m.base_grid->Copy() : ProbabilityGrid(options_.grid);
   for (const auto& [vehicle_id, part] : m.parts) part.AddTo(options_.insertion, &grid);
   m.grid = std::move(grid);
   ++m.rebuilds;
@@ -379,6 +393,42 @@ StatusOr<std::vector<std::shared_ptr<VehicleSession>>> FleetEngine::PoseGraphSes
   return sessions;
 }
 
+StatusOr<std::vector<WorldSubmap>> FleetEngine::LocalizationSubmaps(const std::string& map_id) const {
+  if (!options_.pose_graph.enabled || !options_.trajectory.local_slam.enabled) {
+    return FailedPrecondition("vehicle.mode: localization matches against the map's submaps and needs the pose "
+                              "graph (engine.pose_graph.enabled, engine.local_slam.enabled)");
+  }
+  const auto m = FindMap(map_id);
+  if (!m) {
+    return NotFound("vehicle.map_id: map \"" + map_id + "\" does not exist; localization does not create a map "
+                    "(load a saved state with LoadState, or map it first)");
+  }
+  // The finished mapping trajectories' submaps: a trajectory still being mapped would move under the session.
+  std::vector<std::string> finished;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, s] : sessions_) {
+      if (s->vehicle.map_id != map_id || s->localization()) continue;
+      std::lock_guard<std::mutex> session_lock(s->mutex);
+      if (s->finished) finished.push_back(id);
+    }
+  }
+  std::vector<WorldSubmap> out;
+  {
+    std::shared_lock<std::shared_mutex> lock(m->mutex);
+    for (const std::string& id : finished) {
+      const auto part = m->parts.find(id);
+      if (part == m->parts.end()) continue;
+      for (WorldSubmap& w : part->second.WorldSubmaps()) out.push_back(std::move(w));
+    }
+  }
+  if (out.empty()) {
+    return FailedPrecondition("vehicle.mode: map \"" + map_id + "\" has no finished submaps to localize in (finish "
+                              "a mapping vehicle's trajectory, or load a saved state)");
+  }
+  return out;
+}
+
 Status FleetEngine::RunFinalOptimization(const std::string& map_id, std::chrono::milliseconds timeout) {
   const auto sessions = PoseGraphSessions(map_id);
   FLEETSLAM_RETURN_IF_ERROR(sessions.status());
@@ -405,7 +455,9 @@ StatusOr<std::string> FleetEngine::ExportPoseGraph(const std::string& map_id) co
   PoseGraphNodeId next_id = 0;
   for (const auto& s : *sessions) {
     PoseGraphData data;
-    {
+    if (s->restored) {
+      data = s->restored->pose_graph;
+    } else {
       std::lock_guard<std::mutex> lock(s->graph_mutex);
       if (!s->graph || !s->graph->started()) continue;
       data = s->graph->ToPoseGraphData();
@@ -465,6 +517,11 @@ StatusOr<StampedPose2d> FleetEngine::GetPose(const std::string& vehicle_id, uint
     }
     if (last_processed_seq) *last_processed_seq = s->counters.last_processed_seq;
   }
+  if (s->restored) {
+    if (s->restored->trajectory.empty()) return FailedPrecondition("vehicle \"" + vehicle_id + "\" was restored without poses");
+    if (optimized) *optimized = s->restored->optimized;
+    return s->restored->trajectory.back();
+  }
   std::lock_guard<std::mutex> lock(s->state_mutex);
   if (optimized) *optimized = s->builder.optimized();
   return s->builder.CurrentPose();
@@ -473,6 +530,10 @@ StatusOr<StampedPose2d> FleetEngine::GetPose(const std::string& vehicle_id, uint
 StatusOr<std::vector<StampedPose2d>> FleetEngine::GetTrajectory(const std::string& vehicle_id, bool* optimized) const {
   auto s = FindSession(vehicle_id);
   if (!s) return NotFound("vehicle \"" + vehicle_id + "\" is not registered");
+  if (s->restored) {
+    if (optimized) *optimized = s->restored->optimized;
+    return s->restored->trajectory;
+  }
   std::lock_guard<std::mutex> lock(s->state_mutex);
   if (optimized) *optimized = s->builder.optimized();
   return s->builder.trajectory();
@@ -538,6 +599,7 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
   for (const auto& s : sessions) {
     VehicleStatusInfo info;
     info.vehicle = s->vehicle;
+    info.restored = s->restored.has_value();
     {
       std::lock_guard<std::mutex> lock(s->mutex);
       info.finished = s->finished;
@@ -554,7 +616,7 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
     info.boundaries = s->boundary_tracker.counters();
     info.point_cloud_map = s->point_cloud_map;
     info.world_alignment = AlignmentStateName(s->builder.alignment().state());
-    info.optimized = s->builder.optimized();
+    info.optimized = s->restored ? s->restored->optimized : s->builder.optimized();
     info.scans_processed = info.builder.scans;
     info.detections_inserted = info.builder.detections_inserted;
     info.distance_travelled_m = s->builder.distance_travelled_m();

@@ -30,6 +30,7 @@ namespace fleetslam {
 
 struct VehicleSession;
 struct MapState;
+struct EngineState;
 
 struct RegisterOutcome {
   bool created = false;
@@ -77,6 +78,7 @@ struct VehicleStatusInfo {
   RoadBoundaryCounters boundaries;
   std::optional<TrajectoryGraphCounters> pose_graph;  // nullopt when the pose graph is disabled
   bool optimized = false;             // poses come from the pose graph's solution
+  bool restored = false;              // restored from a saved state (finished; engine_state.h)
   PointCloudMapCounters point_cloud_map;
   std::string world_alignment;        // how the trajectory is placed in the map: AlignmentStateName()
 };
@@ -174,6 +176,16 @@ class FleetEngine {
   // numbered consecutively over the file, with a comment line naming the vehicle and its id range.
   StatusOr<std::string> ExportPoseGraph(const std::string& map_id) const;
 
+  // The state as a saved file keeps it (engine_state.h). Each vehicle and map is read under its own locks, so
+  // while vehicles stream each is saved as it is at the moment it is read; finish their trajectories (or stop
+  // their streams) first for one consistent cut. Cheap: finished submaps are shared, not copied.
+  EngineState CaptureState() const;
+  // Adds the saved maps and vehicles (restored vehicles are finished; engine_state.h). All or nothing:
+  // ALREADY_EXISTS when a saved map or vehicle id is already on this engine, FAILED_PRECONDITION when the
+  // state does not fit this engine's configuration (3D data with engine.octomap.enabled false, a different
+  // OctoMap or grid resolution), INVALID_ARGUMENT for an inconsistent state (names the item).
+  Status RestoreState(EngineState state);
+
   // Stops accepting data (Accept answers UNAVAILABLE); queued messages are still processed.
   void BeginShutdown();
 
@@ -192,6 +204,8 @@ class FleetEngine {
   // Casts a point cloud into the map's OctoMap at the vehicle's pose (takes the map's lock).
   OctoInsertCounts InsertIntoOctoMap(VehicleSession& s, const PointCloud& cloud, const Rigid2d& T_world_vehicle);
   void ProcessSome(const std::shared_ptr<VehicleSession>& session);
+  // The finished submaps of the map's mapping vehicles at their solved poses, for a localisation session.
+  StatusOr<std::vector<WorldSubmap>> LocalizationSubmaps(const std::string& map_id) const;
   // The map's sessions, NOT_FOUND for an unknown map, FAILED_PRECONDITION when the pose graph is disabled.
   StatusOr<std::vector<std::shared_ptr<VehicleSession>>> PoseGraphSessions(const std::string& map_id) const;
   // Hands the builder's new nodes to the vehicle's pose graph, solves when due (or fully), publishes the

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/common/time.h"
+#include "core/engine/engine_state.h"
 #include "core/sensor/test_rigs.h"
 
 namespace fleetslam {
@@ -39,9 +40,15 @@ TEST_F(FleetEngineTest, RegistrationIsIdempotentAndConflictsAreAlreadyExists) {
   auto changed = testing::TestVehicle();
   changed.rig.radars[0].max_range_m = 100.0;
   EXPECT_EQ(engine_.RegisterVehicle(changed, std::nullopt).status().code(), StatusCode::kAlreadyExists);
+  // Localisation needs a map with finished submaps to localise in; it never creates a map.
   auto localization = testing::TestVehicle("car-2");
   localization.mode = SessionMode::kLocalization;
-  EXPECT_EQ(engine_.RegisterVehicle(localization, std::nullopt).status().code(), StatusCode::kUnimplemented);
+  const auto no_submaps = engine_.RegisterVehicle(localization, std::nullopt);
+  EXPECT_EQ(no_submaps.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(no_submaps.status().message().find("no finished submaps"), std::string::npos);
+  localization.map_id = "nowhere";
+  EXPECT_EQ(engine_.RegisterVehicle(localization, std::nullopt).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(engine_.ListVehicles("").size(), 1u);
 }
 
 TEST_F(FleetEngineTest, AcceptsProcessesAndAnswersQueries) {
@@ -308,6 +315,91 @@ TEST(FleetEnginePoseGraphTest, EnabledGraphOptimisesAndExportsG2o) {
   EXPECT_NE(g2o->find("# vehicle car-1: trajectory nodes 0.."), std::string::npos);
   EXPECT_NE(g2o->find("VERTEX_SE2 "), std::string::npos);
   EXPECT_NE(g2o->find("EDGE_SE2 "), std::string::npos);
+}
+
+void ExpectSameMap(const FleetEngine& a, const FleetEngine& b) {
+  const auto ma = a.GetMap("default", std::nullopt, 0.0);
+  const auto mb = b.GetMap("default", std::nullopt, 0.0);
+  ASSERT_TRUE(ma.ok() && mb.ok()) << mb.status().ToString();
+  EXPECT_EQ(ma->width, mb->width);
+  EXPECT_EQ(ma->height, mb->height);
+  EXPECT_EQ(ma->origin_x_m, mb->origin_x_m);
+  EXPECT_TRUE(ma->cells == mb->cells) << "the restored map differs";
+}
+
+TEST(FleetEngineStateTest, ARestoredMapAndTrajectoryAnswerAsBeforeAndTakeNoData) {
+  FleetEngine a{EngineOptions{}};
+  ASSERT_TRUE(a.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
+  DriveAndFinish(&a);
+  ASSERT_TRUE(a.RunFinalOptimization("default", std::chrono::seconds(5)).ok());
+  const EngineState state = a.CaptureState();
+  ASSERT_EQ(state.vehicles.size(), 1u);
+  EXPECT_FALSE(state.vehicles[0].submaps.empty());
+  EXPECT_FALSE(state.maps[0].grid.has_value());  // reassembled from the submaps instead
+
+  FleetEngine b{EngineOptions{}};
+  ASSERT_TRUE(b.RestoreState(a.CaptureState()).ok());
+  ExpectSameMap(a, b);
+  bool optimized_a = false, optimized_b = false;
+  const auto ta = a.GetTrajectory("car-1", &optimized_a);
+  const auto tb = b.GetTrajectory("car-1", &optimized_b);
+  ASSERT_TRUE(ta.ok() && tb.ok());
+  EXPECT_TRUE(optimized_b);
+  ASSERT_EQ(ta->size(), tb->size());
+  for (std::size_t k = 0; k < ta->size(); ++k) {
+    EXPECT_EQ((*ta)[k].stamp_ns, (*tb)[k].stamp_ns);
+    EXPECT_EQ((*ta)[k].T_world_vehicle.translation(), (*tb)[k].T_world_vehicle.translation());
+  }
+  EXPECT_EQ(*a.ExportPoseGraph("default"), *b.ExportPoseGraph("default"));
+  uint64_t seq = 0;
+  ASSERT_TRUE(b.GetPose("car-1", &seq).ok());
+  EXPECT_EQ(seq, 80u);
+  const auto status = b.GetVehicleStatus();
+  ASSERT_EQ(status.size(), 1u);
+  EXPECT_TRUE(status[0].restored && status[0].finished);
+  EXPECT_EQ(status[0].counters.last_accepted_seq, 80u);
+  // A restored trajectory is finished: new data goes in under a new vehicle id.
+  EXPECT_EQ(b.OpenStream("car-1").status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(b.Accept("car-1", SensorMessage{81, SecondsToNanos(6.0), WheelSpeed{5.0}}).kind, Kind::kStreamError);
+  // Loading the same state again changes nothing and says why.
+  const Status again = b.RestoreState(a.CaptureState());
+  EXPECT_EQ(again.code(), StatusCode::kAlreadyExists);
+  EXPECT_NE(again.message().find("map \"default\" already exists"), std::string::npos);
+  EXPECT_EQ(b.ListVehicles("").size(), 1u);
+  // The restored map's finished submaps are there to localise in.
+  auto localizing = testing::TestVehicle("car-1-again");
+  localizing.mode = SessionMode::kLocalization;
+  EXPECT_TRUE(b.RegisterVehicle(localizing, std::nullopt).ok());
+}
+
+TEST(FleetEngineStateTest, AMapWithoutSubmapsKeepsItsGridAndAMismatchedConfigIsRefused) {
+  EngineOptions options;
+  options.pose_graph.enabled = false;
+  FleetEngine a(options);
+  ASSERT_TRUE(a.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
+  DriveAndFinish(&a);
+  EngineState state = a.CaptureState();
+  ASSERT_TRUE(state.maps[0].grid.has_value());
+  EXPECT_TRUE(state.vehicles[0].submaps.empty());
+  FleetEngine b(options);
+  ASSERT_TRUE(b.RestoreState(a.CaptureState()).ok());
+  ExpectSameMap(a, b);
+
+  EngineOptions coarser = options;
+  coarser.grid.resolution_m = 0.5;
+  FleetEngine c(coarser);
+  const Status refused = c.RestoreState(a.CaptureState());
+  EXPECT_EQ(refused.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(refused.message().find("grid.resolution_m"), std::string::npos);
+  EXPECT_TRUE(c.ListVehicles("").empty());
+  EXPECT_TRUE(c.GetMapStatus().empty());
+
+  // A vehicle whose map is not in the state is refused, and nothing is added.
+  state = a.CaptureState();
+  state.vehicles[0].vehicle.map_id = "elsewhere";
+  FleetEngine d(options);
+  EXPECT_EQ(d.RestoreState(std::move(state)).code(), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(d.GetMapStatus().empty());
 }
 
 }  // namespace

@@ -60,6 +60,11 @@ std::optional<LocalSlamNode> LocalSlam::Flush() {
   return MatchAndInsert();
 }
 
+std::vector<std::shared_ptr<const Submap2d>> LocalSlam::FinishSubmaps() {
+  if (!options_.enabled) return {};
+  return submaps_.FinishAll();
+}
+
 LocalSlamNode LocalSlam::MatchAndInsert() {
   ++counters_.scans;
   // The scan: every pending cycle's points in the newest cycle's vehicle frame (EKF relative motion).

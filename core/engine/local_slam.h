@@ -89,6 +89,9 @@ class LocalSlam {
 
   // The cycles not yet matched, as a last (shorter) scan; nullopt when there are none.
   std::optional<LocalSlamNode> Flush();
+  // The trajectory ends (after Flush): the active submaps are finished, so every scan is in a finished
+  // partition submap and the last submaps can be matched against.
+  std::vector<std::shared_ptr<const Submap2d>> FinishSubmaps();
 
   const Rigid2d& T_local_odom() const { return T_local_odom_; }
   const LocalSlamCounters& counters() const { return counters_; }

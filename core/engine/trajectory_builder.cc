@@ -131,6 +131,11 @@ std::vector<Ray> TrajectoryBuilder::Flush() {
   std::vector<Ray> rays = open_cycle_.empty() ? std::vector<Ray>{} : ProcessCycle();
   if (local_slam_) {  // the cycles short of a full scan become the last node
     if (std::optional<LocalSlamNode> node = local_slam_->Flush()) AddGraphNode(std::move(*node));
+    // The trajectory ends: its active submaps are finished with the last node not yet taken, or on their own.
+    for (auto& submap : local_slam_->FinishSubmaps()) {
+      if (!graph_nodes_out_.empty()) graph_nodes_out_.back().node.finished.push_back(std::move(submap));
+      else finished_submaps_out_.push_back(std::move(submap));
+    }
   }
   if (alignment_.state() == AlignmentState::kWaiting) {
     alignment_.GiveUp();
@@ -188,6 +193,12 @@ void TrajectoryBuilder::AddGraphNode(LocalSlamNode node) {
   node_stamps_ns_.push_back(node.stamp_ns);
   input.node = std::move(node);
   graph_nodes_out_.push_back(std::move(input));
+}
+
+std::vector<std::shared_ptr<const Submap2d>> TrajectoryBuilder::TakeFinishedSubmaps() {
+  std::vector<std::shared_ptr<const Submap2d>> out = std::move(finished_submaps_out_);
+  finished_submaps_out_.clear();
+  return out;
 }
 
 std::vector<TrajectoryGraphNodeInput> TrajectoryBuilder::TakeGraphNodes() {

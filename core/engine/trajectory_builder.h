@@ -122,6 +122,9 @@ class TrajectoryBuilder {
   // Pose graph: the nodes local SLAM produced since the last call, with their EKF relative motion and GNSS
   // priors (trajectory_graph.h), and the frame to start the graph in once the world alignment is decided.
   std::vector<TrajectoryGraphNodeInput> TakeGraphNodes();
+  // Submaps Flush() finished after every node had been taken (they are normally in the last node's
+  // `finished`).
+  std::vector<std::shared_ptr<const Submap2d>> TakeFinishedSubmaps();
   std::optional<Rigid2d> GraphWorldFromLocal() const;
   // The graph's latest solution: trajectory(), CurrentPose(), objects and the rays for the map follow it.
   void SetGraphSnapshot(TrajectoryGraphSnapshot snapshot);
@@ -170,6 +173,7 @@ class TrajectoryBuilder {
   std::vector<Rigid2d> node_T_local_;       // by graph node index
   std::vector<int64_t> node_stamps_ns_;
   std::vector<TrajectoryGraphNodeInput> graph_nodes_out_;
+  std::vector<std::shared_ptr<const Submap2d>> finished_submaps_out_;
   struct PendingFix {
     int64_t stamp_ns;
     Eigen::Vector2d antenna_world_m;

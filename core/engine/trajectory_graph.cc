@@ -12,6 +12,7 @@ namespace fleetslam {
 namespace {
 
 PoseGraphNodeId SubmapId(int index) { return TrajectoryGraph::kSubmapIdOffset + index; }
+bool IsPriorSubmap(PoseGraphNodeId id) { return id >= TrajectoryGraph::kPriorSubmapIdOffset; }
 
 Eigen::Matrix3d DiagonalInformation(double sigma_m, double sigma_rad) {
   return Eigen::Vector3d(1.0 / (sigma_m * sigma_m), 1.0 / (sigma_m * sigma_m), 1.0 / (sigma_rad * sigma_rad))
@@ -57,6 +58,8 @@ bool TrajectoryGraphOptions::IsValid(std::string* error) const {
                                 {"fallback_odometry_sigma_rad", fallback_odometry_sigma_rad},
                                 {"min_scan_match_sigma_m", min_scan_match_sigma_m},
                                 {"min_scan_match_sigma_rad", min_scan_match_sigma_rad},
+                                {"min_map_match_sigma_m", min_map_match_sigma_m},
+                                {"min_map_match_sigma_rad", min_map_match_sigma_rad},
                                 {"unmatched_insertion_sigma_m", unmatched_insertion_sigma_m},
                                 {"unmatched_insertion_sigma_rad", unmatched_insertion_sigma_rad},
                                 {"loop_search_radius_m", loop_search_radius_m},
@@ -85,19 +88,39 @@ TrajectoryGraph::TrajectoryGraph(const TrajectoryGraphOptions& options, std::uni
 
 void TrajectoryGraph::AddNode(TrajectoryGraphNodeInput input) {
   for (const auto& s : input.node.started) submaps_[s->index()].submap = s;
-  for (const auto& s : input.node.finished) {
-    SubmapEntry& entry = submaps_[s->index()];
-    entry.submap = s;
-    if (const auto b = s->grid().KnownBounds()) {
-      entry.center_submap_m = 0.5 * (s->grid().CellCenter(b->min) + s->grid().CellCenter(b->max));
-    }
-  }
+  for (const auto& s : input.node.finished) RecordFinished(s);
   counters_.submaps = submaps_.size();
   ++counters_.nodes;
   // The graph needs the scan points, not the rays; the map keeps those only until a finished submap holds them.
   input.node.rays_node.reset();
   nodes_.push_back(std::move(input));
   if (started_ && !AddToGraph(nodes_.back()).ok()) ++counters_.nodes_rejected;
+}
+
+void TrajectoryGraph::RecordFinished(const std::shared_ptr<const Submap2d>& submap) {
+  SubmapEntry& entry = submaps_[submap->index()];
+  entry.submap = submap;
+  if (const auto b = submap->grid().KnownBounds()) {
+    entry.center_submap_m = 0.5 * (submap->grid().CellCenter(b->min) + submap->grid().CellCenter(b->max));
+  }
+}
+
+void TrajectoryGraph::AddFinishedSubmaps(const std::vector<std::shared_ptr<const Submap2d>>& submaps) {
+  for (const auto& s : submaps) RecordFinished(s);
+  counters_.submaps = submaps_.size();
+}
+
+void TrajectoryGraph::AddPriorSubmaps(const std::vector<WorldSubmap>& submaps) {
+  for (const WorldSubmap& w : submaps) {
+    PriorSubmap prior;
+    prior.world = w;
+    if (const auto b = w.submap->grid().KnownBounds()) {
+      prior.min_submap_m = w.submap->grid().CellCenter(b->min);
+      prior.max_submap_m = w.submap->grid().CellCenter(b->max);
+      prior.center_submap_m = 0.5 * (prior.min_submap_m + prior.max_submap_m);
+    }
+    prior_submaps_.push_back(std::move(prior));
+  }
 }
 
 Status TrajectoryGraph::Start(const Rigid2d& T_world_local) {
@@ -166,20 +189,26 @@ Rigid2d TrajectoryGraph::WorldPoseOfNode(int index) const {
   return T_world_local_ * nodes_[static_cast<std::size_t>(index)].node.T_local_node;
 }
 
-Rigid2d TrajectoryGraph::WorldPoseOfSubmap(int index) const {
-  const auto it = solution_.find(SubmapId(index));
-  if (it != solution_.end()) return it->second;
-  return T_world_local_ * submaps_.at(index).submap->T_local_submap();
+const Submap2d& TrajectoryGraph::SubmapOf(PoseGraphNodeId id) const {
+  if (IsPriorSubmap(id)) return *prior_submaps_.at(static_cast<std::size_t>(id - kPriorSubmapIdOffset)).world.submap;
+  return *submaps_.at(static_cast<int>(id - kSubmapIdOffset)).submap;
 }
 
-const LoopClosureMatcher* TrajectoryGraph::MatcherFor(int submap_index) {
+Rigid2d TrajectoryGraph::WorldPoseOfSubmap(PoseGraphNodeId id) const {
+  if (IsPriorSubmap(id)) return prior_submaps_.at(static_cast<std::size_t>(id - kPriorSubmapIdOffset)).world.T_world_submap;
+  const auto it = solution_.find(id);
+  if (it != solution_.end()) return it->second;
+  return T_world_local_ * submaps_.at(static_cast<int>(id - kSubmapIdOffset)).submap->T_local_submap();
+}
+
+const LoopClosureMatcher* TrajectoryGraph::MatcherFor(PoseGraphNodeId submap_id) {
   for (auto it = matchers_.begin(); it != matchers_.end(); ++it) {
-    if (it->first == submap_index) {
+    if (it->first == submap_id) {
       matchers_.splice(matchers_.begin(), matchers_, it);
       return matchers_.front().second.get();
     }
   }
-  const Submap2d& submap = *submaps_.at(submap_index).submap;
+  const Submap2d& submap = SubmapOf(submap_id);
   ScanMatchGridOptions search_options;
   auto search_grid = ScanMatchGrid::FromProbabilityGrid(submap.grid(), std::nullopt, search_options);
   ScanMatchGridOptions refinement_options;
@@ -188,64 +217,100 @@ const LoopClosureMatcher* TrajectoryGraph::MatcherFor(int submap_index) {
   if (!search_grid.ok() || !refinement_grid.ok()) return nullptr;
   auto matcher = LoopClosureMatcher::Create(*search_grid, std::move(*refinement_grid), options_.matcher);
   if (!matcher.ok()) return nullptr;
-  matchers_.emplace_front(submap_index, std::move(*matcher));
+  matchers_.emplace_front(submap_id, std::move(*matcher));
   if (static_cast<int>(matchers_.size()) > options_.max_cached_matchers) matchers_.pop_back();
   return matchers_.front().second.get();
 }
 
+std::vector<PoseGraphNodeId> TrajectoryGraph::SearchCandidates(const LocalSlamNode& node,
+                                                              const Rigid2d& T_world_node) const {
+  // The nearest within the radius, at most max_loop_candidates_per_node own submaps and as many of the map's.
+  const auto nearest = [&](std::vector<std::pair<double, PoseGraphNodeId>> in_radius) {
+    std::sort(in_radius.begin(), in_radius.end());
+    if (in_radius.size() > static_cast<std::size_t>(options_.max_loop_candidates_per_node)) {
+      in_radius.resize(static_cast<std::size_t>(options_.max_loop_candidates_per_node));
+    }
+    return in_radius;
+  };
+  const auto distance_m = [&](const Rigid2d& T_world_submap, const Eigen::Vector2d& center_submap_m) {
+    return (T_world_submap * center_submap_m - T_world_node.translation()).norm();
+  };
+  std::vector<std::pair<double, PoseGraphNodeId>> own;
+  if (options_.loop_closure) {
+    int own_submap = 0;
+    for (const auto& i : node.insertions) own_submap = std::max(own_submap, i.submap_index);
+    for (const auto& [index, entry] : submaps_) {
+      if (!entry.submap->finished() || index > own_submap - options_.loop_exclude_recent_submaps) continue;
+      const double d = distance_m(WorldPoseOfSubmap(SubmapId(index)), entry.center_submap_m);
+      if (d <= options_.loop_search_radius_m) own.emplace_back(d, SubmapId(index));
+    }
+  }
+  // The map's submaps whose known area holds the node (a map submap can span a long stretch of road, so its
+  // centre can be far from where it is useful), nearest centre first.
+  std::vector<std::pair<double, PoseGraphNodeId>> prior;
+  for (std::size_t k = 0; k < prior_submaps_.size(); ++k) {
+    const PriorSubmap& p = prior_submaps_[k];
+    const Eigen::Vector2d node_submap_m = p.world.T_world_submap.inverse() * T_world_node.translation();
+    if ((node_submap_m.array() < p.min_submap_m.array()).any() || (node_submap_m.array() > p.max_submap_m.array()).any()) {
+      continue;
+    }
+    prior.emplace_back((node_submap_m - p.center_submap_m).norm(), kPriorSubmapIdOffset + static_cast<PoseGraphNodeId>(k));
+  }
+  std::vector<PoseGraphNodeId> out;
+  for (const auto& list : {nearest(std::move(own)), nearest(std::move(prior))}) {
+    for (const auto& [d, id] : list) out.push_back(id);
+  }
+  return out;
+}
+
 Status TrajectoryGraph::SearchLoopClosures() {
-  if (!options_.loop_closure) {
+  if (!options_.loop_closure && prior_submaps_.empty()) {
     nodes_searched_ = nodes_in_graph_;
     return Status::Ok();
   }
   const auto start = std::chrono::steady_clock::now();
-  std::map<int, bool> touched;  // submaps with new candidates
+  std::map<PoseGraphNodeId, bool> touched;  // submaps with new candidates
   for (; nodes_searched_ < nodes_in_graph_; ++nodes_searched_) {
-    const TrajectoryGraphNodeInput& input = nodes_[nodes_searched_];
-    const LocalSlamNode& node = input.node;
+    const LocalSlamNode& node = nodes_[nodes_searched_].node;
     if (node.index % options_.loop_closure_every_n_nodes != 0 || node.scan_node.points_scan_m.size() < 3) continue;
-    int own_submap = 0;
-    for (const auto& i : node.insertions) own_submap = std::max(own_submap, i.submap_index);
     const Rigid2d T_world_node = WorldPoseOfNode(node.index);
-    // The nearest finished submaps within the radius, at most max_loop_candidates_per_node of them.
-    std::vector<std::pair<double, int>> candidates;
-    for (const auto& [index, entry] : submaps_) {
-      if (!entry.submap->finished() || index > own_submap - options_.loop_exclude_recent_submaps) continue;
-      const double d = (WorldPoseOfSubmap(index) * entry.center_submap_m - T_world_node.translation()).norm();
-      if (d <= options_.loop_search_radius_m) candidates.emplace_back(d, index);
-    }
-    std::sort(candidates.begin(), candidates.end());
-    if (candidates.size() > static_cast<std::size_t>(options_.max_loop_candidates_per_node)) {
-      candidates.resize(static_cast<std::size_t>(options_.max_loop_candidates_per_node));
-    }
-    for (const auto& [distance_m, index] : candidates) {
-      const Rigid2d T_world_submap = WorldPoseOfSubmap(index);
-      const LoopClosureMatcher* matcher = MatcherFor(index);
+    for (const PoseGraphNodeId id : SearchCandidates(node, T_world_node)) {
+      const LoopClosureMatcher* matcher = MatcherFor(id);
       if (!matcher) continue;
-      ++counters_.loop_searches;
-      const auto match = matcher->Match(node.scan_node, T_world_submap.inverse() * T_world_node);
+      ++(IsPriorSubmap(id) ? counters_.map_searches : counters_.loop_searches);
+      const auto match = matcher->Match(node.scan_node, WorldPoseOfSubmap(id).inverse() * T_world_node);
       if (!match.ok() || !match->has_value()) continue;
       ++counters_.loop_candidates_matched;
-      pending_closures_[index].push_back({node.index, **match, T_world_node});
-      touched[index] = true;
+      pending_closures_[id].push_back({node.index, **match, T_world_node});
+      touched[id] = true;
     }
   }
-  for (const auto& [index, unused] : touched) {
-    std::vector<PendingClosure>& pending = pending_closures_[index];
+  for (const auto& [id, unused] : touched) {
+    std::vector<PendingClosure>& pending = pending_closures_[id];
     std::vector<LoopClosureHypothesis> hypotheses;
     for (const auto& p : pending) hypotheses.push_back({p.T_world_node_at_search, p.closure.T_grid_scan});
     const auto keep = ConsistentLoopClosures(hypotheses, options_.consistency);
     FLEETSLAM_RETURN_IF_ERROR(keep.status());
     if (keep->empty()) continue;
+    if (IsPriorSubmap(id)) {
+      PriorSubmap& prior = prior_submaps_.at(static_cast<std::size_t>(id - kPriorSubmapIdOffset));
+      if (!prior.in_graph) {
+        FLEETSLAM_RETURN_IF_ERROR(graph_->AddNode(id, prior.world.T_world_submap, PoseGraphNodeKind::kSubmapOrigin));
+        FLEETSLAM_RETURN_IF_ERROR(graph_->SetNodeConstant(id, true));
+        prior.in_graph = true;
+      }
+    }
     for (std::size_t k : *keep) {
       const PendingClosure& p = pending[k];
       auto information = InformationFromCovariance<3>(
-          Floored(p.closure.covariance, options_.min_scan_match_sigma_m, options_.min_scan_match_sigma_rad),
+          IsPriorSubmap(id)
+              ? Floored(p.closure.covariance, options_.min_map_match_sigma_m, options_.min_map_match_sigma_rad)
+              : Floored(p.closure.covariance, options_.min_scan_match_sigma_m, options_.min_scan_match_sigma_rad),
           "loop closure");
       if (!information.ok()) continue;
-      FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kLoopClosure, SubmapId(index), p.node_index,
+      FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kLoopClosure, id, p.node_index,
                                                         p.closure.T_grid_scan, *information, p.closure.loss));
-      ++counters_.loop_closures_added;
+      ++(IsPriorSubmap(id) ? counters_.map_matches_added : counters_.loop_closures_added);
     }
     // Later closures to this submap are checked against each other afresh.
     pending.clear();
@@ -290,7 +355,7 @@ TrajectoryGraphSnapshot TrajectoryGraph::Snapshot() const {
   s.optimizations = counters_.optimizations;
   for (std::size_t i = 0; i < nodes_at_last_solve_; ++i) s.T_world_node.push_back(solution_.at(static_cast<PoseGraphNodeId>(i)));
   for (const auto& [id, pose] : solution_) {
-    if (id >= kSubmapIdOffset) s.T_world_submap[static_cast<int>(id - kSubmapIdOffset)] = pose;
+    if (id >= kSubmapIdOffset && !IsPriorSubmap(id)) s.T_world_submap[static_cast<int>(id - kSubmapIdOffset)] = pose;
   }
   return s;
 }

@@ -17,6 +17,11 @@
 // since the previous search and runs PoseGraph2d::OptimizeIncremental (warm start, a few iterations: the
 // cost of one optimisation grows like the graph). OptimizeFull() runs to convergence (RunFinalOptimization).
 //
+// Localisation (SessionMode::kLocalization): AddPriorSubmaps gives the graph a map's finished submaps at their
+// world poses. Nodes are matched against them as against the trajectory's own finished submaps (same search,
+// gates and consistency check); an accepted match enters the graph with the map's submap held constant, so
+// the map places the trajectory and is never moved by it.
+//
 // World frame: nodes are buffered in the local SLAM frame until Start(T_world_local) (the GNSS alignment is
 // decided, gnss_alignment.h); from then on the graph holds them at T_world_local * T_local_node initially.
 //
@@ -35,6 +40,7 @@
 #include "core/common/status.h"
 #include "core/ekf/ctra_ekf.h"
 #include "core/engine/local_slam.h"
+#include "core/mapping/submap_2d.h"
 #include "core/optimization/pose_graph_2d.h"
 #include "core/scan_matching/loop_closure.h"
 
@@ -59,6 +65,11 @@ struct TrajectoryGraphOptions {
   double fallback_odometry_sigma_rad = 0.1;
   double min_scan_match_sigma_m = 0.02;
   double min_scan_match_sigma_rad = 0.002;
+  // Localisation: floors on a match to the map's submaps. The map's submaps carry their own placement error
+  // (their trajectory's), so a match to the map is trusted less than one within the trajectory; measured on
+  // demo-loop (docs/localization.md), 0.02 m / 0.002 rad made RPE rise by a third, 0.1 m / 0.01 rad did not.
+  double min_map_match_sigma_m = 0.1;
+  double min_map_match_sigma_rad = 0.01;
   double unmatched_insertion_sigma_m = 1.0;
   double unmatched_insertion_sigma_rad = 0.1;
   bool gnss_priors = true;
@@ -105,6 +116,8 @@ struct TrajectoryGraphCounters {
   uint64_t loop_searches = 0;            // node-to-submap searches run
   uint64_t loop_candidates_matched = 0;  // passed the matcher's gates
   uint64_t loop_closures_added = 0;      // consistent, in the graph
+  uint64_t map_searches = 0;             // localisation: node-to-map-submap searches run
+  uint64_t map_matches_added = 0;        // localisation: consistent matches to the map's submaps, in the graph
   uint64_t gnss_priors = 0;
   uint64_t odometry_fallbacks = 0;
   // Nodes whose pose or some factor the graph refused (non-finite values, which local SLAM and the EKF should
@@ -130,6 +143,11 @@ class TrajectoryGraph {
   static StatusOr<std::unique_ptr<TrajectoryGraph>> Create(const TrajectoryGraphOptions& options);
 
   void AddNode(TrajectoryGraphNodeInput input);
+  // Submaps finished without a node (the trajectory ended: LocalSlam::FinishSubmaps).
+  void AddFinishedSubmaps(const std::vector<std::shared_ptr<const Submap2d>>& submaps);
+  // Localisation: the map's finished submaps, at fixed world poses (see the header comment).
+  void AddPriorSubmaps(const std::vector<WorldSubmap>& submaps);
+  std::size_t num_prior_submaps() const { return prior_submaps_.size(); }
   // Places the buffered nodes in the world frame and starts optimising. Later calls are ignored.
   Status Start(const Rigid2d& T_world_local);
   bool started() const { return started_; }
@@ -146,19 +164,33 @@ class TrajectoryGraph {
   const TrajectoryGraphCounters& counters() const { return counters_; }
 
   static constexpr PoseGraphNodeId kSubmapIdOffset = 1000000000;
+  static constexpr PoseGraphNodeId kPriorSubmapIdOffset = 2000000000;  // + position in AddPriorSubmaps
 
  private:
   TrajectoryGraph(const TrajectoryGraphOptions& options, std::unique_ptr<PoseGraph2d> graph);
   Status AddToGraph(const TrajectoryGraphNodeInput& input);
+  void RecordFinished(const std::shared_ptr<const Submap2d>& submap);
   Status SearchLoopClosures();
-  const LoopClosureMatcher* MatcherFor(int submap_index);
+  // Own submaps and the map's (prior) submaps by graph id.
+  const Submap2d& SubmapOf(PoseGraphNodeId id) const;
+  const LoopClosureMatcher* MatcherFor(PoseGraphNodeId submap_id);
   Rigid2d WorldPoseOfNode(int index) const;
-  Rigid2d WorldPoseOfSubmap(int index) const;
+  Rigid2d WorldPoseOfSubmap(PoseGraphNodeId submap_id) const;
+  // The nearest finished submaps to search for a node: own ones (not the recent ones) and the map's.
+  std::vector<PoseGraphNodeId> SearchCandidates(const LocalSlamNode& node, const Rigid2d& T_world_node) const;
   Status Solve(bool full);
 
   struct SubmapEntry {
     std::shared_ptr<const Submap2d> submap;
     Eigen::Vector2d center_submap_m = Eigen::Vector2d::Zero();  // of its known area (finished submaps)
+  };
+  struct PriorSubmap {
+    WorldSubmap world;
+    // Its known area (allocated tiles) in the submap frame: a node inside it is searched.
+    Eigen::Vector2d min_submap_m = Eigen::Vector2d::Zero();
+    Eigen::Vector2d max_submap_m = Eigen::Vector2d::Zero();
+    Eigen::Vector2d center_submap_m = Eigen::Vector2d::Zero();
+    bool in_graph = false;  // added (held constant) with its first accepted match
   };
   struct PendingClosure {
     int node_index = 0;
@@ -172,11 +204,12 @@ class TrajectoryGraph {
   Rigid2d T_world_local_;  // at Start, then after each solve from the newest solved node
   std::vector<TrajectoryGraphNodeInput> nodes_;  // by index; the scans are kept for loop-closure search
   std::map<int, SubmapEntry> submaps_;            // every submap seen
+  std::vector<PriorSubmap> prior_submaps_;        // localisation: the map's
   std::size_t nodes_in_graph_ = 0;
   std::size_t nodes_searched_ = 0;
   std::size_t nodes_at_last_solve_ = 0;
-  std::map<int, std::vector<PendingClosure>> pending_closures_;  // by submap, not yet consistent
-  std::list<std::pair<int, std::unique_ptr<LoopClosureMatcher>>> matchers_;  // most recently used first
+  std::map<PoseGraphNodeId, std::vector<PendingClosure>> pending_closures_;  // by submap id, not yet consistent
+  std::list<std::pair<PoseGraphNodeId, std::unique_ptr<LoopClosureMatcher>>> matchers_;  // most recently used first
   std::map<PoseGraphNodeId, Rigid2d> solution_;
   TrajectoryGraphCounters counters_;
 };

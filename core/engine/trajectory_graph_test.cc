@@ -37,39 +37,23 @@ std::vector<Ray> SeeRoom(const Rigid2d& T_room_vehicle, std::mt19937* rng) {
   return rays;
 }
 
-// The truth drives a circle of radius 6 m twice; local SLAM alone is replaced by a drifting "local" frame
-// (each node's local pose is the truth with a heading drift that grows with time), as local SLAM drifts
-// without loop closure. The graph's loop closures against the first lap's submaps must remove the drift.
-TEST(TrajectoryGraphTest, LoopClosuresRemoveTheDriftOfASecondLap) {
-  std::mt19937 rng(7);
-  TrajectoryGraphOptions options;
-  options.optimize_every_n_nodes = 10;
-  options.loop_closure_every_n_nodes = 2;
-  options.loop_search_radius_m = 12.0;
-  options.matcher.search.linear_search_window_m = 3.0;
-  options.matcher.search.angular_search_window_rad = 0.3;
-  auto graph = TrajectoryGraph::Create(options);
-  ASSERT_TRUE(graph.ok()) << graph.status().ToString();
+// Local SLAM's output for a drive through the room: node k is seen from truth[k] and placed at local[k] in
+// the local frame (local SLAM's drift is the difference), in submaps of `scans_per_submap` scans; the EKF's
+// relative motion is the truth's, loosely.
+std::vector<TrajectoryGraphNodeInput> MakeNodes(const std::vector<Rigid2d>& truth, const std::vector<Rigid2d>& local,
+                                                std::mt19937* rng) {
   SubmapOptions submap_options;
   submap_options.scans_per_submap = 10;
   submap_options.grid.resolution_m = 0.2;
   ActiveSubmaps2d submaps(submap_options);
-  const int n = 120;  // two laps of 60 nodes
-  std::vector<Rigid2d> truth, local;
-  for (int k = 0; k < n; ++k) {
-    const double a = 2 * kPi * k / 60.0;
-    truth.push_back(Rigid2d({6.0 * std::cos(a), 6.0 * std::sin(a)}, a + kPi / 2));
-    // Drift: 0.1 deg per node about the start, so 12 deg and about 1.3 m by the end.
-    const Rigid2d drift({0.0, 0.0}, 0.1 * kPi / 180.0 * k);
-    local.push_back(drift * truth.back());
-  }
-  for (int k = 0; k < n; ++k) {
+  std::vector<TrajectoryGraphNodeInput> out;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
     TrajectoryGraphNodeInput input;
     LocalSlamNode& node = input.node;
-    node.index = k;
-    node.stamp_ns = int64_t{100000000} * k;
-    node.T_local_node = local[static_cast<std::size_t>(k)];
-    const auto rays_node = SeeRoom(truth[static_cast<std::size_t>(k)], &rng);
+    node.index = static_cast<int>(k);
+    node.stamp_ns = int64_t{100000000} * static_cast<int64_t>(k);
+    node.T_local_node = local[k];
+    const auto rays_node = SeeRoom(truth[k], rng);
     std::vector<Ray> rays_local = rays_node;
     for (Ray& r : rays_local) {
       r.origin_world_m = node.T_local_node * r.origin_world_m;
@@ -87,14 +71,60 @@ TEST(TrajectoryGraphTest, LoopClosuresRemoveTheDriftOfASecondLap) {
     }
     if (insertion.started) node.started.push_back(insertion.started);
     node.finished = insertion.finished;
-    if (k > 0) {  // the odometry: the truth's relative motion (drift-free), loosely
+    if (k > 0) {
       RelativeMotionEstimate odometry;
-      odometry.T_0_1 = truth[static_cast<std::size_t>(k - 1)].inverse() * truth[static_cast<std::size_t>(k)];
+      odometry.T_0_1 = truth[k - 1].inverse() * truth[k];
       odometry.covariance = Eigen::Vector3d(0.05, 0.05, 0.01).asDiagonal();
       input.odometry = odometry;
     }
-    (*graph)->AddNode(std::move(input));
-    if (k == 0) ASSERT_TRUE((*graph)->Start(Rigid2d::Identity()).ok());
+    out.push_back(std::move(input));
+  }
+  return out;
+}
+
+// Laps of a circle of radius 6 m, 60 nodes each.
+std::vector<Rigid2d> CircleLaps(int nodes) {
+  std::vector<Rigid2d> truth;
+  for (int k = 0; k < nodes; ++k) {
+    const double a = 2 * kPi * k / 60.0;
+    truth.push_back(Rigid2d({6.0 * std::cos(a), 6.0 * std::sin(a)}, a + kPi / 2));
+  }
+  return truth;
+}
+
+// Drift: 0.1 deg per node about the start, so 12 deg and about 1.3 m after two laps.
+std::vector<Rigid2d> Drifted(const std::vector<Rigid2d>& truth) {
+  std::vector<Rigid2d> local;
+  for (std::size_t k = 0; k < truth.size(); ++k) local.push_back(Rigid2d({0.0, 0.0}, 0.1 * kPi / 180.0 * static_cast<double>(k)) * truth[k]);
+  return local;
+}
+
+TrajectoryGraphOptions RoomOptions() {
+  TrajectoryGraphOptions options;
+  options.optimize_every_n_nodes = 10;
+  options.loop_closure_every_n_nodes = 2;
+  options.loop_search_radius_m = 12.0;
+  options.matcher.search.linear_search_window_m = 3.0;
+  options.matcher.search.angular_search_window_rad = 0.3;
+  return options;
+}
+
+// The truth drives a circle of radius 6 m twice; local SLAM alone is replaced by a drifting "local" frame
+// (each node's local pose is the truth with a heading drift that grows with time), as local SLAM drifts
+// without loop closure. The graph's loop closures against the first lap's submaps must remove the drift.
+TEST(TrajectoryGraphTest, LoopClosuresRemoveTheDriftOfASecondLap) {
+  std::mt19937 rng(7);
+  auto graph = TrajectoryGraph::Create(RoomOptions());
+  ASSERT_TRUE(graph.ok()) << graph.status().ToString();
+  const int n = 120;  // two laps of 60 nodes
+  const std::vector<Rigid2d> truth = CircleLaps(n);
+  const std::vector<Rigid2d> local = Drifted(truth);
+  std::vector<TrajectoryGraphNodeInput> inputs = MakeNodes(truth, local, &rng);
+  for (int k = 0; k < n; ++k) {
+    (*graph)->AddNode(std::move(inputs[static_cast<std::size_t>(k)]));
+    if (k == 0) {
+      ASSERT_TRUE((*graph)->Start(Rigid2d::Identity()).ok());
+    }
     ASSERT_TRUE((*graph)->OptimizeIfDue().ok());
   }
   ASSERT_TRUE((*graph)->OptimizeFull().ok());
@@ -121,6 +151,68 @@ TEST(TrajectoryGraphTest, LoopClosuresRemoveTheDriftOfASecondLap) {
 
 // The EKF's relative-motion covariance is a difference of products and can come out slightly indefinite;
 // the factor must still enter the graph (a dropped factor once left seven nodes floating on rural-bends).
+// Localisation (SessionMode::kLocalization): the finished submaps of a drift-free mapping lap, at their
+// world poses, are the map. A second drive, drifting and started 1.2 m and 4 deg off (as a GNSS alignment
+// error would place it), must be placed by its matches to the map: the error is absolute, per node. Without
+// the map the same drive keeps its offset.
+TEST(TrajectoryGraphTest, PriorSubmapsPlaceALocalizingTrajectoryInTheMap) {
+  std::mt19937 rng(11);
+  std::vector<WorldSubmap> map;
+  const std::vector<Rigid2d> mapping = CircleLaps(60);
+  for (const auto& input : MakeNodes(mapping, mapping, &rng)) {
+    for (const auto& f : input.node.finished) map.push_back({f, f->T_local_submap()});
+  }
+  ASSERT_GE(map.size(), 4u);
+  const int n = 90;  // a lap and a half
+  const std::vector<Rigid2d> truth = CircleLaps(n);
+  const std::vector<Rigid2d> local = Drifted(truth);
+  const Rigid2d T_world_local_guess({1.2, -0.8}, 4.0 * kPi / 180.0);
+  auto localize = [&](bool with_map, TrajectoryGraphCounters* counters, PoseGraphData* data) {
+    TrajectoryGraphOptions options = RoomOptions();
+    options.loop_closure = false;  // only the map corrects
+    auto graph = TrajectoryGraph::Create(options);
+    EXPECT_TRUE(graph.ok());
+    if (with_map) (*graph)->AddPriorSubmaps(map);
+    std::mt19937 drive_rng(13);
+    std::vector<TrajectoryGraphNodeInput> inputs = MakeNodes(truth, local, &drive_rng);
+    for (int k = 0; k < n; ++k) {
+      (*graph)->AddNode(std::move(inputs[static_cast<std::size_t>(k)]));
+      if (k == 0) EXPECT_TRUE((*graph)->Start(T_world_local_guess).ok());
+      EXPECT_TRUE((*graph)->OptimizeIfDue().ok());
+    }
+    EXPECT_TRUE((*graph)->OptimizeFull().ok());
+    const TrajectoryGraphSnapshot snapshot = (*graph)->Snapshot();
+    EXPECT_EQ(snapshot.T_world_node.size(), static_cast<std::size_t>(n));
+    double worst_m = 0.0;
+    for (std::size_t k = 0; k < snapshot.T_world_node.size(); ++k) {
+      worst_m = std::max(worst_m, (snapshot.T_world_node[k].translation() - truth[k].translation()).norm());
+    }
+    *counters = (*graph)->counters();
+    *data = (*graph)->ToPoseGraphData();
+    return worst_m;
+  };
+  TrajectoryGraphCounters with, without;
+  PoseGraphData with_data, without_data;
+  const double worst_without_m = localize(false, &without, &without_data);
+  const double worst_with_m = localize(true, &with, &with_data);
+  EXPECT_GT(worst_without_m, 1.0);
+  EXPECT_LT(worst_with_m, 0.2) << "map searches " << with.map_searches << ", matched " << with.loop_candidates_matched
+                               << ", added " << with.map_matches_added;
+  EXPECT_GT(with.map_matches_added, 5u);
+  EXPECT_GT(with.map_searches, 0u);
+  EXPECT_EQ(with.loop_searches, 0u);
+  EXPECT_EQ(without.map_searches, 0u);
+  // The map's submaps enter the graph held constant.
+  std::size_t fixed_map_submaps = 0;
+  for (PoseGraphNodeId id : with_data.fixed_ids) fixed_map_submaps += id >= TrajectoryGraph::kPriorSubmapIdOffset ? 1 : 0;
+  EXPECT_GT(fixed_map_submaps, 0u);
+  for (const auto& [id, pose] : with_data.poses_2d) {
+    if (id < TrajectoryGraph::kPriorSubmapIdOffset) continue;
+    const Rigid2d& placed = map[static_cast<std::size_t>(id - TrajectoryGraph::kPriorSubmapIdOffset)].T_world_submap;
+    EXPECT_LT((pose.translation() - placed.translation()).norm(), 1e-12) << "a map submap moved";
+  }
+}
+
 TEST(TrajectoryGraphTest, AnIndefiniteOdometryCovarianceStillGivesTheFactor) {
   auto graph = TrajectoryGraph::Create(TrajectoryGraphOptions{});
   ASSERT_TRUE(graph.ok());

@@ -10,6 +10,7 @@
 #include <optional>
 #include <shared_mutex>
 #include <string>
+#include <vector>
 
 #include "core/boundaries/boundary_map.h"
 #include "core/boundaries/road_boundary_tracker.h"
@@ -21,6 +22,7 @@
 #include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/submap_2d.h"
+#include "core/optimization/pose_graph_data.h"
 
 namespace fleetslam {
 
@@ -33,6 +35,9 @@ struct MapState {
   const GeodeticOrigin origin;
   mutable std::shared_mutex mutex;  // readers: queries; writer: insertion
   ProbabilityGrid grid;             // guarded by mutex
+  // A restored grid that cannot be reassembled from submaps (saved with the pose graph disabled): assembly
+  // starts from it. Set once at restore.
+  std::optional<ProbabilityGrid> base_grid;
   uint64_t version = 0;             // guarded by mutex
   BoundaryMap boundaries;           // guarded by mutex
   std::map<std::string, VehicleMapPart> parts;  // by vehicle id (sorted: assembly is deterministic); guarded by mutex
@@ -42,6 +47,13 @@ struct MapState {
   std::unique_ptr<OctoMap3d> octomap;  // guarded by mutex; null when engine.octomap.enabled is false
 };
 
+// A trajectory restored from a saved state (engine_state.h): what its queries answer. It takes no data.
+struct RestoredTrajectory {
+  std::vector<StampedPose2d> trajectory;
+  bool optimized = false;
+  PoseGraphData pose_graph;
+};
+
 struct VehicleSession {
   VehicleSession(const VehicleDescription& v, std::shared_ptr<MapState> m, TrajectoryBuilder b,
                  const LiveGridOptions& live_options, const RoadBoundaryOptions& boundary_options)
@@ -49,6 +61,10 @@ struct VehicleSession {
 
   const VehicleDescription vehicle;
   const std::shared_ptr<MapState> map;
+  // Localisation-only (SessionMode::kLocalization): the vehicle's data never changes its map.
+  bool localization() const { return vehicle.mode == SessionMode::kLocalization; }
+  // Set once at restore, before the session is shared; read without a lock.
+  std::optional<RestoredTrajectory> restored;
 
   // Queue side: acceptance, ordering checks and counters.
   mutable std::mutex mutex;

@@ -72,6 +72,9 @@ StatusOr<TrajectoryMetrics> EvaluateTrajectory(const std::vector<StampedPose2d>&
     m.ate_max_m = std::max(m.ate_max_m, e);
   }
   m.ate_rmse_m = std::sqrt(sum_sq / static_cast<double>(rp.size()));
+  double world_sum_sq = 0.0;
+  for (std::size_t i = 0; i < rp.size(); ++i) world_sum_sq += (rp[i] - ep[i]).squaredNorm();
+  m.world_rmse_m = std::sqrt(world_sum_sq / static_cast<double>(rp.size()));
 
   // RPE over pairs delta_s apart (TUM): for each i, the first j with stamp >= stamp_i + delta.
   const int64_t delta_ns = SecondsToNanos(options.rpe_delta_s);

@@ -17,6 +17,9 @@ struct TrajectoryMetrics {
   double ate_rmse_m = 0.0;           // after the SE(2) alignment below
   double ate_max_m = 0.0;
   Rigid2d T_reference_estimate;      // the least-squares alignment (Umeyama, no scale)
+  // Without any alignment: the error in the reference's frame, which is what localisation in a map is judged
+  // by (the estimate is meant to be in that frame already).
+  double world_rmse_m = 0.0;
   double rpe_trans_m = 0.0;          // RMS relative translation error over pose pairs `rpe_delta_s` apart
   double rpe_rot_deg = 0.0;          // RMS relative rotation error over the same pairs
   std::size_t rpe_pairs = 0;

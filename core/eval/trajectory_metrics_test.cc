@@ -19,6 +19,7 @@ TEST(TrajectoryMetricsTest, IdenticalTrajectoriesScoreZero) {
   const auto m = EvaluateTrajectory(Straight(), Straight(), {});
   ASSERT_TRUE(m.ok());
   EXPECT_NEAR(m->ate_rmse_m, 0.0, 1e-9);
+  EXPECT_NEAR(m->world_rmse_m, 0.0, 1e-9);
   EXPECT_NEAR(m->rpe_trans_m, 0.0, 1e-9);
   EXPECT_NEAR(m->drift_pct, 0.0, 1e-9);
   EXPECT_EQ(m->matched_poses, 201u);
@@ -31,6 +32,7 @@ TEST(TrajectoryMetricsTest, ARigidlyMovedEstimateAlignsToZeroAte) {
   const auto m = EvaluateTrajectory(Straight(), est, {});
   ASSERT_TRUE(m.ok());
   EXPECT_NEAR(m->ate_rmse_m, 0.0, 1e-6);
+  EXPECT_GT(m->world_rmse_m, 50.0);  // unaligned, the move is all error
   EXPECT_NEAR(m->T_reference_estimate.yaw_rad(), -0.7, 1e-9);
   EXPECT_NEAR(m->rpe_trans_m, 0.0, 1e-6);
 }

@@ -104,6 +104,24 @@ std::string OctoMap3d::WriteBinary() const {
   return out.str();
 }
 
+std::string OctoMap3d::WriteTreeData() const {
+  std::ostringstream out(std::ios::binary);
+  tree_->writeData(out);
+  return out.str();
+}
+
+Status OctoMap3d::Restore(const std::string& tree_data) {
+  tree_->clear();
+  if (tree_data.empty()) return Status::Ok();
+  std::istringstream in(tree_data, std::ios::binary);
+  tree_->readData(in);
+  if (!in) {
+    tree_->clear();
+    return InvalidArgument("octomap: the saved tree data is truncated or not an OcTree");
+  }
+  return Status::Ok();
+}
+
 bool OctoMap3d::empty() const { return tree_->size() == 0; }
 std::size_t OctoMap3d::node_count() const { return tree_->size(); }
 std::size_t OctoMap3d::MemoryBytes() const { return tree_->memoryUsage(); }

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "core/common/status.h"
+
 namespace octomap {
 class OcTree;
 }
@@ -62,6 +64,11 @@ class OctoMap3d {
   // The OctoMap binary file (`.bt`: maximum-likelihood occupancy, what octovis and octomap_server read).
   // The tree itself keeps its log-odds (OcTree::writeBinary would first reduce it to maximum likelihood).
   std::string WriteBinary() const;
+  // The tree with its log-odds (OctoMap's tree data without a header, as in `.ot` files), for saving the
+  // server's state; Restore reads it back into a map of the same resolution (INVALID_ARGUMENT when the data is
+  // not a tree). Lossless, unlike the `.bt` file.
+  std::string WriteTreeData() const;
+  Status Restore(const std::string& tree_data);
 
   bool empty() const;
   std::size_t node_count() const;

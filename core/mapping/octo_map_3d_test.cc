@@ -132,5 +132,21 @@ TEST(OctoMap3dTest, InvalidOptionsAreRejectedNamingTheField) {
   }
 }
 
+TEST(OctoMap3dTest, TreeDataRestoresEveryVoxelsLogOdds) {
+  OctoMap3d map({});
+  for (int i = 0; i < 3; ++i) map.InsertPointCloud({0.1, 0.1, 0.1}, {{3.1, 0.1, 0.1}, {0.1, 4.1, 0.3}});
+  map.InsertPointCloud({0.1, 0.1, 0.1}, {{6.1, 0.1, 0.1}});
+  OctoMap3d restored({});
+  ASSERT_TRUE(restored.Restore(map.WriteTreeData()).ok());
+  EXPECT_EQ(restored.node_count(), map.node_count());
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(3.1, 0.1, 0.1), Eigen::Vector3d(0.1, 4.1, 0.3),
+                                  Eigen::Vector3d(6.1, 0.1, 0.1), Eigen::Vector3d(1.5, 0.1, 0.1)}) {
+    ASSERT_TRUE(restored.OccupancyProbability(p).has_value()) << p.transpose();
+    EXPECT_DOUBLE_EQ(*restored.OccupancyProbability(p), *map.OccupancyProbability(p)) << p.transpose();
+  }
+  EXPECT_FALSE(restored.Restore(map.WriteTreeData().substr(0, 20)).ok());
+  EXPECT_TRUE(restored.empty());  // a failed restore leaves no half tree
+}
+
 }  // namespace
 }  // namespace fleetslam

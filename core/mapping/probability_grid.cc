@@ -10,6 +10,13 @@ float ProbabilityToLogOdds(double p) { return static_cast<float>(std::log(p / (1
 
 ProbabilityGrid::ProbabilityGrid(const ProbabilityGridOptions& options) : options_(options) {}
 
+ProbabilityGrid ProbabilityGrid::Copy() const {
+  ProbabilityGrid copy(options_);
+  for (const auto& [key, tile] : tiles_) copy.tiles_.emplace(key, std::make_unique<Tile>(*tile));
+  copy.tile_bounds_ = tile_bounds_;
+  return copy;
+}
+
 int64_t ProbabilityGrid::FloorDiv(int64_t a, int64_t b) {
   int64_t q = a / b;
   if ((a % b != 0) && ((a < 0) != (b < 0))) --q;

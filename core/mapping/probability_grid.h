@@ -38,6 +38,10 @@ struct ProbabilityGridOptions {
 class ProbabilityGrid {
  public:
   explicit ProbabilityGrid(const ProbabilityGridOptions& options);
+  ProbabilityGrid(ProbabilityGrid&&) noexcept = default;
+  ProbabilityGrid& operator=(ProbabilityGrid&&) noexcept = default;
+  // A deep copy (copying is explicit: a grid can hold hundreds of MB).
+  ProbabilityGrid Copy() const;
 
   double resolution_m() const { return options_.resolution_m; }
   CellIndex CellOf(const Eigen::Vector2d& p_world_m) const;
@@ -54,6 +58,7 @@ class ProbabilityGrid {
   std::size_t tile_count() const { return tiles_.size(); }
   std::size_t MemoryBytes() const;
 
+  const ProbabilityGridOptions& options() const { return options_; }
   int tile_size_cells() const { return options_.tile_size_cells; }
   float min_log_odds() const { return options_.min_log_odds; }
   float max_log_odds() const { return options_.max_log_odds; }

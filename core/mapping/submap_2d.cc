@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace fleetslam {
 
 Submap2d::Submap2d(int index, const Rigid2d& T_local_submap, const ProbabilityGridOptions& grid_options)
     : index_(index), T_local_submap_(T_local_submap), grid_(grid_options) {}
+
+Submap2d::Submap2d(int index, const Rigid2d& T_local_submap, ProbabilityGrid grid, int num_scans)
+    : index_(index), T_local_submap_(T_local_submap), grid_(std::move(grid)), num_scans_(num_scans), finished_(true) {}
 
 void Submap2d::InsertRays(const std::vector<Ray>& rays_local, const RayInsertionOptions& insertion) {
   const Rigid2d T_submap_local = T_local_submap_.inverse();
@@ -48,6 +52,16 @@ ActiveSubmaps2d::Insertion ActiveSubmaps2d::InsertScan(const Rigid2d& T_local_sc
     out.finished.push_back(active_.front());
     active_.erase(active_.begin());
   }
+  return out;
+}
+
+std::vector<std::shared_ptr<const Submap2d>> ActiveSubmaps2d::FinishAll() {
+  std::vector<std::shared_ptr<const Submap2d>> out;
+  for (const auto& submap : active_) {
+    submap->Finish();
+    out.push_back(submap);
+  }
+  active_.clear();
   return out;
 }
 

@@ -27,6 +27,8 @@ namespace fleetslam {
 class Submap2d {
  public:
   Submap2d(int index, const Rigid2d& T_local_submap, const ProbabilityGridOptions& grid_options);
+  // A finished submap as a saved state holds it (engine_state.h): its grid as it was, at T_local_submap.
+  Submap2d(int index, const Rigid2d& T_local_submap, ProbabilityGrid grid, int num_scans);
 
   int index() const { return index_; }
   const Rigid2d& T_local_submap() const { return T_local_submap_; }
@@ -46,6 +48,12 @@ class Submap2d {
   ProbabilityGrid grid_;
   int num_scans_ = 0;
   bool finished_ = false;
+};
+
+// A finished submap at its pose in a map's world frame.
+struct WorldSubmap {
+  std::shared_ptr<const Submap2d> submap;
+  Rigid2d T_world_submap;
 };
 
 struct SubmapOptions {
@@ -71,6 +79,9 @@ class ActiveSubmaps2d {
                        const RayInsertionOptions& insertion);
 
   // The scan-matching target: the older active submap (nullptr before the first scan).
+  // The trajectory ends: every active submap is finished (oldest first) and none is active any more.
+  std::vector<std::shared_ptr<const Submap2d>> FinishAll();
+
   const Submap2d* matching_submap() const { return active_.empty() ? nullptr : active_.front().get(); }
   const std::vector<std::shared_ptr<Submap2d>>& active() const { return active_; }
   int num_submaps() const { return next_index_; }

@@ -1,0 +1,31 @@
+// The saved state as a file (proto/fleetslam/v1/state.proto): translation between the engine's state
+// (core/engine/engine_state.h) and the StateFile message, and the file's reading and writing. Protobuf only
+// (no gRPC): the server's SaveState / LoadState and the offline runner (`fleetslam run --save-state`) share it.
+#pragma once
+
+#include <string>
+
+#include "core/common/status.h"
+#include "core/engine/engine_state.h"
+#include "fleetslam/v1/state.pb.h"
+
+namespace fleetslam {
+
+inline constexpr uint32_t kStateFormatVersion = 1;
+
+v1::StateFile ToProto(const EngineState& state, const std::string& server_version);
+// INVALID_ARGUMENT naming the item for a malformed file (wrong sizes, non-finite poses, a newer format).
+StatusOr<EngineState> FromProto(const v1::StateFile& file);
+
+// Writes atomically: to a temporary file beside `path`, flushed to disk, then renamed over it, so a crash
+// leaves either the old file or the new one. Returns the file's size; INTERNAL on an I/O error (with the
+// OS's reason).
+StatusOr<uint64_t> WriteStateFile(const std::string& path, const EngineState& state, const std::string& server_version);
+// NOT_FOUND for a missing file, INVALID_ARGUMENT for one that is not a state file.
+StatusOr<EngineState> ReadStateFile(const std::string& path);
+
+// `relative` (a SaveState / LoadState path) inside `state_dir`: INVALID_ARGUMENT for an empty or absolute
+// path, a ".." component, or characters outside [A-Za-z0-9._/-].
+StatusOr<std::string> ResolveStatePath(const std::string& state_dir, const std::string& relative);
+
+}  // namespace fleetslam
