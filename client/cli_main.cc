@@ -184,6 +184,10 @@ int main(int argc, char** argv) {
   et->add_option("--vehicle", ev.vehicle, "vehicle of the truth file (default: from trajectory_<vehicle>.tum)");
   et->add_option("--rpe-delta", ev.rpe_delta_s, "RPE pose-pair spacing, seconds")->capture_default_str();
   et->add_option("--segment", ev.segment_m, "drift segment length, metres")->capture_default_str();
+  et->add_option("--map-estimate", ev.map_estimate, "localization: the trajectory (TUM) of the drive that built the "
+                 "map, for the error relative to the map (map_relative_rmse_m)")->check(CLI::ExistingFile);
+  et->add_option("--map-reference", ev.map_reference, "its truth (default: --reference)")->check(CLI::ExistingFile);
+  et->add_option("--map-vehicle", ev.map_vehicle, "its vehicle in the truth file (default: --vehicle)");
   et->add_flag("--json", g.json, "machine-readable output");
   et->callback([&] { rc = EvalTrajectory(g, ev); });
   auto* em = eval->add_subcommand("map", "precision / recall / F1 of occupied cells against the true surfaces");

@@ -123,12 +123,15 @@ TEST_F(ReplayE2eTest, PoseAndTrajectoryAreWhatTheSentOdometryGives) {
 
 TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
   FinishAll();
+  // Before the final optimisation the map's extent depends on when the last reassembly ran, which is limited
+  // by wall-clock time (engine.pose_graph.map_rebuild_max_busy_fraction); after it the map is assembled at the
+  // final solution.
+  ASSERT_EQ(RunCli({"--server", server_->address(), "optimize"}).exit_code, 0);
   const std::string cells_file = *dir_ + "/cells.json";
   CliJson({"map", "--format", "cells", "-o", cells_file, "--json"});
   std::ifstream in(cells_file);
   const auto served = nlohmann::json::parse(in);
-  // Offline: the same engine on the same log. Two vehicles write one map, so clamped log-odds may differ
-  // where their updates interleave differently; nearly every cell must agree.
+  // Offline: the same engine on the same log.
   FleetEngine engine{EngineOptions{}};
   auto reader = LogReader::Open(*log_);
   const GeodeticOrigin origin = FromProto((*reader)->header().geodetic_origin());
@@ -138,6 +141,7 @@ TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
   for (const auto& v : (*reader)->header().vehicles()) {
     ASSERT_TRUE(engine.FinishTrajectory(v.vehicle_id(), std::chrono::seconds(60)).ok());
   }
+  ASSERT_TRUE(engine.RunFinalOptimization("default", std::chrono::seconds(60)).ok());
   const auto offline = engine.GetMap("default", std::nullopt, 0.0);
   ASSERT_TRUE(offline.ok());
   ASSERT_EQ(served["width"].get<uint32_t>(), offline->width);
@@ -145,10 +149,10 @@ TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
   const auto cells = served["cells"].get<std::vector<int>>();
   std::size_t same = 0, occupied = 0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (std::abs(cells[i] - offline->cells[i]) <= 1) ++same;
+    if (cells[i] == offline->cells[i]) ++same;
     if (cells[i] != kUnknownCell && cells[i] > 65) ++occupied;
   }
-  EXPECT_GT(static_cast<double>(same) / static_cast<double>(cells.size()), 0.99);
+  EXPECT_EQ(same, cells.size()) << "each vehicle's graph and the assembly are deterministic";
   EXPECT_GT(occupied, 500u) << "the drive passes buildings and poles: the map must show them";
 }
 

@@ -97,6 +97,11 @@ struct EvalOptions {
   std::string vehicle;     // which vehicle of a truth file
   std::string map_dir;     // directory with map.yaml + map.pgm
   std::string run_dir;     // directory written by `fleetslam run`
+  // eval trajectory of a localisation: the map's own trajectory (estimate, and its truth when not in
+  // `reference`), for the error relative to the map (trajectory_metrics.h, EvaluateMapRelative).
+  std::string map_estimate;
+  std::string map_reference;
+  std::string map_vehicle;
   double tolerance_m = 0.5;
   double rpe_delta_s = 1.0;
   double segment_m = 100.0;

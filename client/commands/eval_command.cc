@@ -115,13 +115,27 @@ int EvalTrajectory(const Global& g, const EvalOptions& o) {
   options.segment_m = o.segment_m;
   const auto m = EvaluateTrajectory(*reference, *estimate, options);
   if (!m.ok()) return Fail("eval trajectory", m.status());
-  const nlohmann::json j = {{"matched_poses", m->matched_poses}, {"ate_rmse_m", m->ate_rmse_m}, {"ate_max_m", m->ate_max_m},
+  std::optional<MapRelativeError> map_relative;
+  if (!o.map_estimate.empty()) {
+    auto map_reference = ReadReference(o.map_reference.empty() ? o.reference : o.map_reference, o.map_vehicle.empty() ? o.vehicle : o.map_vehicle, o.map_estimate);
+    if (!map_reference.ok()) return Fail("eval trajectory: --map-reference", map_reference.status());
+    auto map_estimate = ReadTumFile(o.map_estimate);
+    if (!map_estimate.ok()) return Fail("eval trajectory: --map-estimate", map_estimate.status());
+    auto r = EvaluateMapRelative(*reference, *estimate, *map_reference, *map_estimate, options);
+    if (!r.ok()) return Fail("eval trajectory: map-relative error", r.status());
+    map_relative = *r;
+  }
+  nlohmann::json j = {{"matched_poses", m->matched_poses}, {"ate_rmse_m", m->ate_rmse_m}, {"ate_max_m", m->ate_max_m},
                             {"world_rmse_m", m->world_rmse_m},
                             {"rpe_delta_s", options.rpe_delta_s}, {"rpe_trans_m", m->rpe_trans_m},
                             {"rpe_rot_deg", m->rpe_rot_deg}, {"rpe_pairs", m->rpe_pairs},
                             {"segment_m", options.segment_m}, {"drift_pct", m->drift_pct},
                             {"drift_rot_deg_per_100m", m->drift_rot_deg_per_100m},
                             {"drift_segments", m->drift_segments}, {"reference_length_m", m->reference_length_m}};
+  if (map_relative) {
+    j["map_relative_rmse_m"] = map_relative->rmse_m;
+    j["map_relative_poses"] = map_relative->compared_poses;
+  }
   if (g.json) PrintJson(j);
   else std::printf("ATE %.3f m (max %.3f), RPE over %.1f s: %.3f m / %.3f deg, drift %.2f %% over %.0f m segments "
                    "(%zu poses matched)\n", m->ate_rmse_m, m->ate_max_m, options.rpe_delta_s, m->rpe_trans_m,

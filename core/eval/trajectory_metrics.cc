@@ -35,6 +35,48 @@ std::optional<Rigid2d> InterpolatePose(const std::vector<StampedPose2d>& t, int6
   return Rigid2d(p, a.T_world_vehicle.yaw_rad() + f * dyaw);
 }
 
+StatusOr<MapRelativeError> EvaluateMapRelative(const std::vector<StampedPose2d>& reference,
+                                               const std::vector<StampedPose2d>& estimate,
+                                               const std::vector<StampedPose2d>& map_reference,
+                                               const std::vector<StampedPose2d>& map_estimate,
+                                               const TrajectoryMetricsOptions& options, double max_map_distance_m) {
+  const auto sorted = [](std::vector<StampedPose2d> t) {
+    std::sort(t.begin(), t.end(), [](const auto& a, const auto& b) { return a.stamp_ns < b.stamp_ns; });
+    return t;
+  };
+  const std::vector<StampedPose2d> ref = sorted(reference), map_ref = sorted(map_reference);
+  // The map's trajectory at its own estimate stamps: (truth, estimate) pairs.
+  std::vector<std::pair<Rigid2d, Rigid2d>> map_pairs;
+  for (const auto& e : map_estimate) {
+    if (const auto t = InterpolatePose(map_ref, e.stamp_ns, options.max_association_gap_s)) map_pairs.emplace_back(*t, e.T_world_vehicle);
+  }
+  MapRelativeError out;
+  double sum_sq = 0.0;
+  for (const auto& e : estimate) {
+    const auto truth = InterpolatePose(ref, e.stamp_ns, options.max_association_gap_s);
+    if (!truth) continue;
+    const std::pair<Rigid2d, Rigid2d>* nearest = nullptr;
+    double best_m = max_map_distance_m;
+    for (const auto& pair : map_pairs) {
+      const double d = (pair.first.translation() - truth->translation()).norm();
+      if (d <= best_m) {
+        best_m = d;
+        nearest = &pair;
+      }
+    }
+    if (nearest == nullptr) continue;
+    const Rigid2d expected = nearest->second * nearest->first.inverse() * *truth;
+    sum_sq += (expected.translation() - e.T_world_vehicle.translation()).squaredNorm();
+    ++out.compared_poses;
+  }
+  if (out.compared_poses < 2) {
+    return InvalidArgument("only " + std::to_string(out.compared_poses) + " estimated poses pass within " +
+                           std::to_string(max_map_distance_m) + " m of the map's trajectory: nothing to compare");
+  }
+  out.rmse_m = std::sqrt(sum_sq / static_cast<double>(out.compared_poses));
+  return out;
+}
+
 Rigid2d AlignSe2(const std::vector<Eigen::Vector2d>& ref, const std::vector<Eigen::Vector2d>& est) {
   return FitRigid2d(est, ref);
 }

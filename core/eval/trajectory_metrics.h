@@ -40,6 +40,21 @@ StatusOr<TrajectoryMetrics> EvaluateTrajectory(const std::vector<StampedPose2d>&
                                                const std::vector<StampedPose2d>& estimate,
                                                const TrajectoryMetricsOptions& options);
 
+// Localisation in a map that has errors of its own is judged against where the map puts things, not against
+// the world: for each estimated pose (truth T_true), the map's trajectory pose whose true position is nearest
+// gives the map's local error E = T_map_estimate * T_map_truth^-1 there, and the localisation should have
+// found E * T_true. Returns the RMS of the translation differences over the poses with a map pose within
+// `max_map_distance_m` (and how many those were). INVALID_ARGUMENT when fewer than 2 poses can be compared.
+struct MapRelativeError {
+  double rmse_m = 0.0;
+  std::size_t compared_poses = 0;
+};
+StatusOr<MapRelativeError> EvaluateMapRelative(const std::vector<StampedPose2d>& reference,
+                                               const std::vector<StampedPose2d>& estimate,
+                                               const std::vector<StampedPose2d>& map_reference,
+                                               const std::vector<StampedPose2d>& map_estimate,
+                                               const TrajectoryMetricsOptions& options, double max_map_distance_m = 5.0);
+
 // SE(2) least-squares alignment of corresponding points (Umeyama 1991 without scale): T with
 // sum |ref_i - T * est_i|^2 minimal.
 Rigid2d AlignSe2(const std::vector<Eigen::Vector2d>& reference, const std::vector<Eigen::Vector2d>& estimate);

@@ -64,5 +64,30 @@ TEST(TrajectoryMetricsTest, YawInterpolationTakesTheShortArc) {
   EXPECT_NEAR(std::abs(InterpolatePose(t, 50, 1.0)->yaw_rad()), kPi, 1e-9);
 }
 
+// A map built 0.8 m off (its own error): a localisation that reproduces the map's offset is right relative
+// to the map (error 0) though 0.8 m off in the world; one at the truth is 0.8 m off relative to the map.
+TEST(TrajectoryMetricsTest, MapRelativeErrorIsMeasuredAgainstWhereTheMapPutsTheTruth) {
+  const Rigid2d map_error({0.0, 0.8}, 0.0);
+  std::vector<StampedPose2d> map_estimate = Straight();
+  for (auto& p : map_estimate) p.T_world_vehicle = map_error * p.T_world_vehicle;
+  std::vector<StampedPose2d> second = Straight();  // the second drive along the same road, 30 s later
+  for (auto& p : second) p.stamp_ns += SecondsToNanos(30.0);
+  std::vector<StampedPose2d> in_map = second;
+  for (auto& p : in_map) p.T_world_vehicle = map_error * p.T_world_vehicle;
+  const auto consistent = EvaluateMapRelative(second, in_map, Straight(), map_estimate, {});
+  ASSERT_TRUE(consistent.ok()) << consistent.status().ToString();
+  EXPECT_NEAR(consistent->rmse_m, 0.0, 1e-9);
+  EXPECT_EQ(consistent->compared_poses, second.size());
+  const auto at_truth = EvaluateMapRelative(second, second, Straight(), map_estimate, {});
+  ASSERT_TRUE(at_truth.ok());
+  EXPECT_NEAR(at_truth->rmse_m, 0.8, 1e-9);
+  EXPECT_NEAR(EvaluateTrajectory(second, in_map, {})->world_rmse_m, 0.8, 1e-9);
+  // A drive elsewhere cannot be compared.
+  std::vector<StampedPose2d> elsewhere = second;
+  for (auto& p : elsewhere) p.T_world_vehicle = Rigid2d({0.0, 100.0}, 0.0) * p.T_world_vehicle;
+  EXPECT_EQ(EvaluateMapRelative(elsewhere, elsewhere, Straight(), map_estimate, {}).status().code(),
+            StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace fleetslam
