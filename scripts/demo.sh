@@ -5,7 +5,8 @@
 #   3. starts fleetslam-server on a free loopback port;
 #   4. streams the drive through the real CLI client over gRPC (acknowledged, resumable);
 #   5. queries the results and writes them to out/: map.png, map.pgm + map.yaml, trajectory_<vehicle>.tum,
-#      summary.json;
+#      summary.json, boundaries.geojson, pose_graph.g2o, and the saved state out/state/demo.fsstate (LoadState or
+#      `fleetslam-server --load-state` brings the map back);
 #   6. prints a short summary and stops the server cleanly (SIGTERM, exit status checked).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,7 +15,7 @@ scripts/build.sh --target fleetslam-server fleetslam
 
 out=out
 mkdir -p "$out"
-rm -f "$out"/map.* "$out"/trajectory_*.tum "$out"/summary.json "$out"/server.addr "$out"/pose_graph.g2o
+rm -f "$out"/map.* "$out"/trajectory_*.tum "$out"/summary.json "$out"/server.addr "$out"/pose_graph.g2o "$out"/state/demo.fsstate
 cli=build/bin/fleetslam
 
 echo "== simulating the drive"
@@ -22,7 +23,7 @@ echo "== simulating the drive"
 
 echo "== starting fleetslam-server"
 build/bin/fleetslam-server --config config/server.yaml --listen 127.0.0.1:0 --ready-file "$out/server.addr" \
-  > "$out/server.log" 2>&1 &
+  --state-dir "$out/state" > "$out/server.log" 2>&1 &
 server_pid=$!
 cleanup() { if kill -0 "$server_pid" 2>/dev/null; then kill -TERM "$server_pid"; wait "$server_pid" || true; fi; }
 trap cleanup EXIT
@@ -50,6 +51,7 @@ for v in $("$cli" --server "$addr" vehicles --json | python3 -c 'import json,sys
 done
 "$cli" --server "$addr" boundaries --map default --format geojson -o "$out/boundaries.geojson"
 "$cli" --server "$addr" export-pose-graph -o "$out/pose_graph.g2o"
+"$cli" --server "$addr" save-state demo.fsstate
 
 echo "== stopping the server"
 kill -TERM "$server_pid"
@@ -66,5 +68,5 @@ print(f"fleetslam demo: {s['vehicles']} vehicles, {s['scans_ingested']} radar sc
 print(f"map: {m['width']} x {m['height']} cells at {m['resolution_m']} m "
       f"(origin {m['origin_x_m']:.1f}, {m['origin_y_m']:.1f}); poses from {s['pose_source'].lower().replace('_', ' ')}")
 print("products in out/: map.png, map.pgm + map.yaml, " +
-      ", ".join(f"trajectory_{v}.tum" for v in s["per_vehicle"]) + ", boundaries.geojson (WGS84), pose_graph.g2o, summary.json")
+      ", ".join(f"trajectory_{v}.tum" for v in s["per_vehicle"]) + ", boundaries.geojson (WGS84), pose_graph.g2o, summary.json, state/demo.fsstate")
 PY

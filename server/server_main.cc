@@ -1,6 +1,6 @@
 // fleetslam-server: the gRPC SLAM service.
 //
-//   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--load-state FILE]
+//   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--state-dir DIR] [--load-state FILE]
 //
 // SIGTERM / SIGINT: stop accepting, let in-flight RPCs and queued processing finish (up to
 // server.shutdown_grace_s), exit 0.
@@ -51,9 +51,11 @@ int main(int argc, char** argv) {
   std::string listen;
   std::string ready_file;
   std::string load_state;
+  std::string state_dir;
   app.add_option("--config", config_path, "server configuration YAML")->capture_default_str();
   app.add_option("--listen", listen, "HOST:PORT to listen on (overrides server.listen; port 0 = any free port)");
   app.add_option("--ready-file", ready_file, "write the bound HOST:PORT to this file once serving");
+  app.add_option("--state-dir", state_dir, "directory of saved states (overrides server.state_dir)");
   app.add_option("--load-state", load_state, "load a saved state (SaveState) before serving")->check(CLI::ExistingFile);
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   CLI11_PARSE(app, argc, argv);
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!listen.empty()) config->server.listen_address = listen;
+  if (!state_dir.empty()) config->server.state_dir = state_dir;
   spdlog::set_level(spdlog::level::from_str(config->server.log_level));
 
   fleetslam::FleetEngine engine(config->engine);

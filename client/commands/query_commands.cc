@@ -154,6 +154,16 @@ int ShowStatus(const Global& g) {
                                                  {"clouds_waiting_for_alignment", v.point_clouds().clouds_waiting_for_alignment()},
                                                  {"points_inserted", v.point_clouds().points_inserted()},
                                                  {"points_out_of_bounds", v.point_clouds().points_out_of_bounds()}}}});
+      nlohmann::json& added = j["vehicles"].back();
+      added["restored"] = v.restored();
+      added["mode"] = v.mode() == v1::SESSION_MODE_LOCALIZATION ? "localization" : "mapping";
+      if (v.has_pose_graph()) {
+        const auto& p = v.pose_graph();
+        added["pose_graph"] = {{"nodes", p.nodes()}, {"submaps", p.submaps()}, {"optimizations", p.optimizations()},
+                               {"loop_searches", p.loop_searches()}, {"loop_closures_added", p.loop_closures_added()},
+                               {"gnss_priors", p.gnss_priors()}, {"map_searches", p.map_searches()},
+                               {"map_matches_added", p.map_matches_added()}};
+      }
     }
     for (const auto& m : s->maps()) {
       nlohmann::json mj = {{"map_id", m.map_id()}, {"resolution_m", m.resolution_m()}, {"tiles", m.tiles()},
@@ -172,9 +182,10 @@ int ShowStatus(const Global& g) {
   std::printf("fleetslam-server %s at %s: %s, up %.1f s, %u worker threads\n", s->version().c_str(), g.server.c_str(),
               s->serving() ? "serving" : "shutting down", s->uptime_s(), s->worker_threads());
   for (const auto& v : s->vehicles()) {
-    std::printf("  vehicle %-16s map %-10s %s%s accepted %llu rejected %llu processed %llu scans %llu queue %u "
+    std::printf("  vehicle %-16s map %-10s %s%s%s%s accepted %llu rejected %llu processed %llu scans %llu queue %u "
                 "distance %.1f m\n",
-                v.vehicle_id().c_str(), v.map_id().c_str(), v.finished() ? "finished " : "",
+                v.vehicle_id().c_str(), v.map_id().c_str(), v.restored() ? "restored " : "",
+                v.mode() == v1::SESSION_MODE_LOCALIZATION ? "localizing " : "", v.finished() ? "finished " : "",
                 v.streaming() ? "streaming " : "", static_cast<unsigned long long>(v.messages_accepted()),
                 static_cast<unsigned long long>(v.messages_rejected()),
                 static_cast<unsigned long long>(v.messages_processed()),
