@@ -31,12 +31,20 @@ void GridTo(const ProbabilityGrid& grid, v1::SavedGrid* out) {
   out->set_tile_size_cells(grid.tile_size_cells());
   out->set_min_log_odds(grid.min_log_odds());
   out->set_max_log_odds(grid.max_log_odds());
-  const std::size_t bytes = static_cast<std::size_t>(grid.tile_size_cells()) * grid.tile_size_cells() * sizeof(float);
+  const std::size_t cells = static_cast<std::size_t>(grid.tile_size_cells()) * grid.tile_size_cells();
   grid.ForEachTile([&](const CellIndex& first, const float* log_odds) {
     v1::SavedTile* tile = out->add_tiles();
     tile->set_first_cell_x(first.x);
     tile->set_first_cell_y(first.y);
-    tile->set_log_odds(reinterpret_cast<const char*>(log_odds), bytes);
+    std::string known((cells + 7) / 8, '\0');
+    std::string values;
+    for (std::size_t k = 0; k < cells; ++k) {
+      if (std::isnan(log_odds[k])) continue;
+      known[k / 8] = static_cast<char>(known[k / 8] | (1 << (k % 8)));
+      values.append(reinterpret_cast<const char*>(&log_odds[k]), sizeof(float));
+    }
+    tile->set_known(std::move(known));
+    tile->set_log_odds(std::move(values));
   });
 }
 
@@ -59,19 +67,29 @@ StatusOr<ProbabilityGrid> GridFrom(const std::string& field, const v1::SavedGrid
   for (int t = 0; t < in.tiles_size(); ++t) {
     const v1::SavedTile& tile = in.tiles(t);
     const std::string where = field + ".tiles[" + std::to_string(t) + "]";
-    if (tile.log_odds().size() != cells * sizeof(float)) {
-      return InvalidArgument(where + ".log_odds: " + std::to_string(tile.log_odds().size()) + " bytes, expected " +
-                             std::to_string(cells * sizeof(float)));
+    if (tile.known().size() != (cells + 7) / 8) {
+      return InvalidArgument(where + ".known: " + std::to_string(tile.known().size()) + " bytes, expected " +
+                             std::to_string((cells + 7) / 8));
+    }
+    std::size_t num_known = 0;
+    for (const char byte : tile.known()) num_known += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned char>(byte)));
+    if (tile.log_odds().size() != num_known * sizeof(float)) {
+      return InvalidArgument(where + ".log_odds: " + std::to_string(tile.log_odds().size()) + " bytes for " +
+                             std::to_string(num_known) + " known cells");
     }
     if (tile.first_cell_x() % n != 0 || tile.first_cell_y() % n != 0) {
       return InvalidArgument(where + ": first cell is not a multiple of tile_size_cells");
     }
     CellIndex first;
     float* log_odds = grid.MutableTile({tile.first_cell_x(), tile.first_cell_y()}, &first);
-    std::memcpy(log_odds, tile.log_odds().data(), cells * sizeof(float));
+    const char* value = tile.log_odds().data();
     for (std::size_t k = 0; k < cells; ++k) {
-      if (std::isinf(log_odds[k])) return InvalidArgument(where + ".log_odds: infinite value");
-      if (!std::isnan(log_odds[k])) log_odds[k] = std::clamp(log_odds[k], options.min_log_odds, options.max_log_odds);
+      if ((static_cast<unsigned char>(tile.known()[k / 8]) & (1u << (k % 8))) == 0) continue;
+      float v;
+      std::memcpy(&v, value, sizeof(float));
+      value += sizeof(float);
+      if (!std::isfinite(v)) return InvalidArgument(where + ".log_odds: a known cell is not finite");
+      log_odds[k] = std::clamp(v, options.min_log_odds, options.max_log_odds);
     }
   }
   return grid;

@@ -126,6 +126,9 @@ TEST(StateFileTest, MalformedFilesAreRefusedNamingTheItem) {
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(bad.status().message().find("vehicles[0] (\"car-1\").submaps[0].grid.tiles[0].log_odds"), std::string::npos)
       << bad.status().message();
+  file = ToProto(ExampleState(), "x");
+  file.mutable_vehicles(0)->mutable_submaps(0)->mutable_grid()->mutable_tiles(0)->mutable_known()->resize(3);
+  EXPECT_NE(FromProto(file).status().message().find("tiles[0].known"), std::string::npos);
 
   file = ToProto(ExampleState(), "x");
   file.mutable_vehicles(0)->mutable_trajectory(1)->mutable_t_world_vehicle()->set_x_m(std::nan(""));

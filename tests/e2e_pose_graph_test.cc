@@ -16,14 +16,8 @@
 namespace fleetslam {
 namespace {
 
+using testing::ReadFile;
 using testing::RunCli;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(PoseGraphE2eTest, RunAndServerGiveTheSameOptimisedResult) {
   const std::string dir = testing::MakeTempDir();

@@ -14,14 +14,8 @@
 namespace fleetslam {
 namespace {
 
+using testing::ReadFile;
 using testing::RunCli;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The default configuration with the state directory in `dir`.
 std::string ConfigWithStateDir(const std::string& dir) {

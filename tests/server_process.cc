@@ -25,6 +25,13 @@ std::string Quote(const std::string& s) {
 
 }  // namespace
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 std::string MakeTempDir() {
   char tmpl[] = "/tmp/fleetslam_test_XXXXXX";
   const char* dir = mkdtemp(tmpl);

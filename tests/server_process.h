@@ -34,6 +34,9 @@ struct CommandResult {
 // Runs the fleetslam CLI with `args` and returns its exit code and standard output.
 CommandResult RunCli(const std::vector<std::string>& args);
 
+// The whole file (empty when it cannot be read).
+std::string ReadFile(const std::string& path);
+
 // A fresh temporary directory for one test.
 std::string MakeTempDir();
 

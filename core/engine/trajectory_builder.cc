@@ -123,6 +123,14 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
         return {};
       },
       message.payload);
+  // A radar cycle normally closes with the next radar scan, within a radar period. After a pause of the radars
+  // it is processed by the first other message half the EKF's history later, while its pose can still be
+  // looked up (later, EkfPoseAt would have to take the filter's latest state, metres away).
+  if (!open_cycle_.empty() && !std::holds_alternative<RadarScan>(message.payload) &&
+      NanosToSeconds(message.stamp_ns - open_cycle_stamps_ns_.front()) > 0.5 * options_.ekf.history_s) {
+    std::vector<Ray> cycle_rays = ProcessCycle();
+    rays.insert(rays.end(), cycle_rays.begin(), cycle_rays.end());
+  }
   if (before == AlignmentState::kWaiting && alignment_.state() != AlignmentState::kWaiting) ReleasePending(&rays);
   return rays;
 }

@@ -177,6 +177,27 @@ TEST(TrajectoryBuilderTest, ScansOfDifferentRadarsWithinTheSpanFormOneCycle) {
   EXPECT_TRUE(builder.Flush().empty());
 }
 
+// A radar pause longer than the EKF's history (intel has a 10 s gap between two laser scans): the open cycle
+// is processed by the odometry half a history later, at its own time's pose, not at the pose 10 s on.
+TEST(TrajectoryBuilderTest, ACycleBeforeARadarPauseIsPlacedAtItsOwnTime) {
+  TrajectoryBuilderOptions options;
+  options.local_slam.enabled = false;
+  TrajectoryBuilder builder = Make(testing::TestVehicle(), options);
+  RadarDetection d;
+  d.range_m = 20.0;
+  for (int k = 0; k <= 10; ++k) builder.AddMessage(At(1.0 + 0.1 * k, WheelSpeed{2.0}));
+  builder.AddMessage(At(2.0, RadarScan{"front", {d}}));
+  for (int k = 1; k <= 120; ++k) builder.AddMessage(At(2.0 + 0.1 * k, WheelSpeed{2.0}));  // 12 s, no scan
+  builder.AddMessage(At(14.0, RadarScan{"front", {d}}));
+  builder.Flush();
+  const auto trajectory = builder.trajectory();
+  ASSERT_EQ(trajectory.size(), 2u);
+  EXPECT_EQ(trajectory[0].stamp_ns, SecondsToNanos(2.0));
+  // 2 m/s from t = 1 s: x = 2 m at t = 2 s (it was 24 m, the pose when the next scan closed the cycle).
+  EXPECT_NEAR(trajectory[0].T_world_vehicle.x_m(), 2.0, 0.1);
+  EXPECT_NEAR(trajectory[1].T_world_vehicle.x_m(), 26.0, 0.1);
+}
+
 TEST(TrajectoryBuilderTest, GenericRangeSensorDetectionsAreMappedOnlyWhenUnclassifiedAreInserted) {
   VehicleDescription vehicle = testing::TestVehicle();
   vehicle.rig.radars[0].model = RadarModel::kGenericRange;
