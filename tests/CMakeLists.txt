@@ -21,3 +21,11 @@ fleetslam_test(fleetslam_e2e_nuscenes_test
   DEPS fleetslam_test_support fleetslam_dataset nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(fleetslam_e2e_nuscenes_test fleetslam-server fleetslam)
+
+# The CARMEN Intel log (../shared/data) through dataset carmen, run (laser profile) and eval trajectory; skips
+# when the data are absent.
+fleetslam_test(fleetslam_e2e_carmen_test
+  SOURCES e2e_carmen_test.cc
+  DEPS fleetslam_test_support nlohmann_json::nlohmann_json
+  LABELS e2e slow)
+add_dependencies(fleetslam_e2e_carmen_test fleetslam)
