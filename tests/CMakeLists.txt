@@ -27,5 +27,5 @@ add_dependencies(fleetslam_e2e_nuscenes_test fleetslam-server fleetslam)
 fleetslam_test(fleetslam_e2e_carmen_test
   SOURCES e2e_carmen_test.cc
   DEPS fleetslam_test_support nlohmann_json::nlohmann_json
-  LABELS e2e slow)
+  LABELS slow)
 add_dependencies(fleetslam_e2e_carmen_test fleetslam)
