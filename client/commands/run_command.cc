@@ -207,6 +207,7 @@ int Run(const Global& g, const RunOptions& o) {
         {"loop_searches", c.loop_searches}, {"loop_candidates_matched", c.loop_candidates_matched},
         {"loop_closures_added", c.loop_closures_added}, {"gnss_priors", c.gnss_priors}, {"odometry_fallbacks", c.odometry_fallbacks},
         {"map_searches", c.map_searches}, {"map_matches_added", c.map_matches_added},
+        {"matchers_built", c.matchers_built},
         {"nodes_rejected", c.nodes_rejected},
         {"last_optimization_wall_s", c.last_optimization_wall_s}, {"last_loop_search_wall_s", c.last_loop_search_wall_s}};
   }

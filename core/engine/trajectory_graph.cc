@@ -217,6 +217,7 @@ const LoopClosureMatcher* TrajectoryGraph::MatcherFor(PoseGraphNodeId submap_id)
   if (!search_grid.ok() || !refinement_grid.ok()) return nullptr;
   auto matcher = LoopClosureMatcher::Create(*search_grid, std::move(*refinement_grid), options_.matcher);
   if (!matcher.ok()) return nullptr;
+  ++counters_.matchers_built;
   matchers_.emplace_front(submap_id, std::move(*matcher));
   if (static_cast<int>(matchers_.size()) > options_.max_cached_matchers) matchers_.pop_back();
   return matchers_.front().second.get();

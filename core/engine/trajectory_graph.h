@@ -118,6 +118,7 @@ struct TrajectoryGraphCounters {
   uint64_t loop_closures_added = 0;      // consistent, in the graph
   uint64_t map_searches = 0;             // localisation: node-to-map-submap searches run
   uint64_t map_matches_added = 0;        // localisation: consistent matches to the map's submaps, in the graph
+  uint64_t matchers_built = 0;           // branch-and-bound grids precomputed (cache misses of max_cached_matchers)
   uint64_t gnss_priors = 0;
   uint64_t odometry_fallbacks = 0;
   // Nodes whose pose or some factor the graph refused (non-finite values, which local SLAM and the EKF should
