@@ -211,6 +211,9 @@ v1::StateFile ToProto(const EngineState& state, const std::string& server_versio
       }
     }
     PoseGraphTo(v.pose_graph, out->mutable_pose_graph());
+    out->set_scans_processed(v.scans_processed);
+    out->set_detections_inserted(v.detections_inserted);
+    out->set_distance_travelled_m(v.distance_travelled_m);
   }
   return file;
 }
@@ -302,6 +305,9 @@ StatusOr<EngineState> FromProto(const v1::StateFile& file) {
     auto graph = PoseGraphFrom(where + ".pose_graph", in.pose_graph());
     FLEETSLAM_RETURN_IF_ERROR(graph.status());
     v.pose_graph = std::move(*graph);
+    v.scans_processed = in.scans_processed();
+    v.detections_inserted = in.detections_inserted();
+    v.distance_travelled_m = std::isfinite(in.distance_travelled_m()) ? in.distance_travelled_m() : 0.0;
     state.vehicles.push_back(std::move(v));
   }
   return state;

@@ -56,6 +56,8 @@ EngineState ExampleState() {
   e.T_from_to = Rigid2d({0.5, -0.5}, 0.1);
   e.information << 100, 1, 2, 1, 200, 3, 2, 3, 400;
   v.pose_graph.edges_2d = {e};
+  v.scans_processed = 123;
+  v.distance_travelled_m = 45.5;
   state.vehicles.push_back(std::move(v));
   return state;
 }
@@ -111,6 +113,8 @@ TEST(StateFileTest, EveryItemRoundTripsThroughTheProto) {
   EXPECT_DOUBLE_EQ((*v.recent_nodes[0].rays_node)[0].range_sigma_m, 0.25);
   EXPECT_EQ(v.pose_graph.poses_2d.size(), 2u);
   EXPECT_EQ(v.pose_graph.fixed_ids.count(0), 1u);
+  EXPECT_EQ(v.scans_processed, 123u);
+  EXPECT_DOUBLE_EQ(v.distance_travelled_m, 45.5);
   ASSERT_EQ(v.pose_graph.edges_2d.size(), 1u);
   EXPECT_EQ(v.pose_graph.edges_2d[0].information, ExampleState().vehicles[0].pose_graph.edges_2d[0].information);
 }

@@ -38,6 +38,10 @@ struct SavedVehicle {
   std::vector<WorldSubmap> submaps;
   std::vector<WorldNodeRays> recent_nodes;
   PoseGraphData pose_graph;  // nodes, submap origins and relative-pose factors; empty without a graph
+  // What GetStatus reports for it.
+  uint64_t scans_processed = 0;
+  uint64_t detections_inserted = 0;
+  double distance_travelled_m = 0.0;
 };
 
 struct SavedMap {

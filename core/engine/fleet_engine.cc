@@ -620,6 +620,11 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
     info.scans_processed = info.builder.scans;
     info.detections_inserted = info.builder.detections_inserted;
     info.distance_travelled_m = s->builder.distance_travelled_m();
+    if (s->restored) {
+      info.scans_processed = s->restored->scans_processed;
+      info.detections_inserted = s->restored->detections_inserted;
+      info.distance_travelled_m = s->restored->distance_travelled_m;
+    }
     out.push_back(std::move(info));
   }
   return out;

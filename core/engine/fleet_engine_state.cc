@@ -44,6 +44,9 @@ EngineState FleetEngine::CaptureState() const {
       saved.trajectory = s->restored->trajectory;
       saved.optimized = s->restored->optimized;
       saved.pose_graph = s->restored->pose_graph;
+      saved.scans_processed = s->restored->scans_processed;
+      saved.detections_inserted = s->restored->detections_inserted;
+      saved.distance_travelled_m = s->restored->distance_travelled_m;
     } else {
       if (s->graph) {
         std::lock_guard<std::mutex> lock(s->graph_mutex);
@@ -52,6 +55,9 @@ EngineState FleetEngine::CaptureState() const {
       std::lock_guard<std::mutex> lock(s->state_mutex);
       saved.trajectory = s->builder.trajectory();
       saved.optimized = s->builder.optimized();
+      saved.scans_processed = s->builder.counters().scans;
+      saved.detections_inserted = s->builder.counters().detections_inserted;
+      saved.distance_travelled_m = s->builder.distance_travelled_m();
     }
     if (const auto share = shares.find(s->vehicle.vehicle_id); share != shares.end()) {
       saved.submaps = std::move(share->second.first);
@@ -112,7 +118,8 @@ Status FleetEngine::RestoreState(EngineState state) {
                                                     options_.road_boundaries);
     session->finished = true;
     session->counters = saved.counters;
-    session->restored = RestoredTrajectory{std::move(saved.trajectory), saved.optimized, std::move(saved.pose_graph)};
+    session->restored = RestoredTrajectory{std::move(saved.trajectory), saved.optimized, std::move(saved.pose_graph),
+                                           saved.scans_processed, saved.detections_inserted, saved.distance_travelled_m};
     if (!saved.submaps.empty() || !saved.recent_nodes.empty()) {
       m->second->parts[saved.vehicle.vehicle_id] = VehicleMapPart::Frozen(saved.submaps, saved.recent_nodes);
     }

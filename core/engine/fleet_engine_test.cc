@@ -358,6 +358,10 @@ TEST(FleetEngineStateTest, ARestoredMapAndTrajectoryAnswerAsBeforeAndTakeNoData)
   ASSERT_EQ(status.size(), 1u);
   EXPECT_TRUE(status[0].restored && status[0].finished);
   EXPECT_EQ(status[0].counters.last_accepted_seq, 80u);
+  const auto before = a.GetVehicleStatus();
+  EXPECT_EQ(status[0].scans_processed, before[0].scans_processed);
+  EXPECT_GT(status[0].scans_processed, 0u);
+  EXPECT_DOUBLE_EQ(status[0].distance_travelled_m, before[0].distance_travelled_m);
   // A restored trajectory is finished: new data goes in under a new vehicle id.
   EXPECT_EQ(b.OpenStream("car-1").status().code(), StatusCode::kFailedPrecondition);
   EXPECT_EQ(b.Accept("car-1", SensorMessage{81, SecondsToNanos(6.0), WheelSpeed{5.0}}).kind, Kind::kStreamError);

@@ -52,6 +52,9 @@ struct RestoredTrajectory {
   std::vector<StampedPose2d> trajectory;
   bool optimized = false;
   PoseGraphData pose_graph;
+  uint64_t scans_processed = 0;
+  uint64_t detections_inserted = 0;
+  double distance_travelled_m = 0.0;
 };
 
 struct VehicleSession {
