@@ -23,6 +23,9 @@ server:
   # Directory of saved states (SaveState / LoadState paths are relative to it; created on the first save).
   # Relative to the working directory: /var/lib/fleetslam/state in the container.
   state_dir: state
+  # On SIGTERM / SIGINT, once every accepted message is processed, save the state to this file (relative to
+  # state_dir; load it with --load-state at the next start). Empty: nothing is saved.
+  save_state_on_shutdown: ""
 
 engine:
   # Worker threads processing vehicles' data; each vehicle is processed by one worker at a time, in order.

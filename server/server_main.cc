@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -67,6 +68,15 @@ int main(int argc, char** argv) {
   }
   if (!listen.empty()) config->server.listen_address = listen;
   if (!state_dir.empty()) config->server.state_dir = state_dir;
+  std::string shutdown_state;
+  if (!config->server.save_state_on_shutdown.empty()) {
+    auto path = fleetslam::ResolveStatePath(config->server.state_dir, config->server.save_state_on_shutdown);
+    if (!path.ok()) {
+      std::fprintf(stderr, "fleetslam-server: server.save_state_on_shutdown: %s\n", path.status().ToString().c_str());
+      return 2;
+    }
+    shutdown_state = *path;
+  }
   spdlog::set_level(spdlog::level::from_str(config->server.log_level));
 
   fleetslam::FleetEngine engine(config->engine);
@@ -115,6 +125,21 @@ int main(int argc, char** argv) {
   engine.BeginShutdown();
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(config->server.shutdown_grace_s));
   server->Wait();
+  if (!shutdown_state.empty()) {
+    // Everything accepted is processed first, so the file holds every acknowledged message's effect.
+    for (const auto& v : engine.ListVehicles("")) {
+      const auto waited = engine.WaitProcessed(v.vehicle_id, std::chrono::seconds(config->server.shutdown_grace_s));
+      if (!waited.ok()) spdlog::warn("saving state: {}", waited.status().ToString());
+    }
+    std::error_code error;
+    std::filesystem::create_directories(std::filesystem::path(shutdown_state).parent_path(), error);
+    const auto bytes = fleetslam::WriteStateFile(shutdown_state, engine.CaptureState(), FLEETSLAM_VERSION);
+    if (!bytes.ok()) {
+      spdlog::error("saving state to {}: {}", shutdown_state, bytes.status().ToString());
+      return 1;
+    }
+    spdlog::info("state saved to {} ({} bytes)", shutdown_state, *bytes);
+  }
   spdlog::info("stopped");
   return 0;  // the engine's destructor processes what is still queued
 }

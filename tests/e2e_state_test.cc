@@ -4,6 +4,7 @@
 // a second drive of the same route localizes in the loaded map and leaves it unchanged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -103,6 +104,33 @@ TEST(StateE2eTest, SavedMapLoadsIntoANewServerAndALocalizingDriveLeavesItUnchang
   const double fresh_m = WorldRmse(dir + "/again.json", "demo-car", dir + "/fresh/trajectory_demo-car.tum");
   EXPECT_LT(localized_m, 0.5);
   EXPECT_LT(localized_m, fresh_m + 0.05) << "localized " << localized_m << " m, mapped afresh " << fresh_m << " m";
+}
+
+// server.save_state_on_shutdown: SIGTERM processes what was accepted, saves, and exits 0; the next server
+// starts from the file (--load-state) with the same trajectory.
+TEST(StateE2eTest, ServerSavesItsStateOnShutdownAndTheNextOneStartsFromIt) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string config = dir + "/server.yaml";
+  std::ofstream(config) << "server:\n  state_dir: " << dir << "/state\n  save_state_on_shutdown: last/shutdown.fsstate\n";
+  const std::string log = dir + "/drive.log";
+  ASSERT_EQ(RunCli({"sim", "--scenario", "demo-loop", "--seed", "3", "--duration", "20", "-o", log}).exit_code, 0);
+  std::string before;
+  {
+    testing::ServerProcess server(config);
+    ASSERT_TRUE(server.ready());
+    ASSERT_EQ(RunCli({"--server", server.address(), "replay", log, "--no-progress"}).exit_code, 0);
+    ASSERT_EQ(RunCli({"--server", server.address(), "trajectory", "demo-car", "-o", dir + "/before.tum"}).exit_code, 0);
+    before = ReadFile(dir + "/before.tum");
+    ASSERT_GT(std::count(before.begin(), before.end(), '\n'), 100) << "the drive left no trajectory";
+    EXPECT_EQ(server.Terminate(), 0);
+  }
+  const std::string saved = dir + "/state/last/shutdown.fsstate";
+  ASSERT_FALSE(ReadFile(saved).empty()) << "nothing saved on shutdown";
+  std::ofstream(dir + "/plain.yaml") << "server:\n  state_dir: " << dir << "/state\n";
+  testing::ServerProcess next(dir + "/plain.yaml", {"--load-state", saved});
+  ASSERT_TRUE(next.ready());
+  ASSERT_EQ(RunCli({"--server", next.address(), "trajectory", "demo-car", "-o", dir + "/after.tum"}).exit_code, 0);
+  EXPECT_EQ(ReadFile(dir + "/after.tum"), before);
 }
 
 }  // namespace

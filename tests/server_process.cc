@@ -38,9 +38,11 @@ std::string MakeTempDir() {
   return dir ? dir : "/tmp";
 }
 
-ServerProcess::ServerProcess(const std::string& config) : dir_(MakeTempDir()) {
+ServerProcess::ServerProcess(const std::string& config, const std::vector<std::string>& extra_args)
+    : dir_(MakeTempDir()) {
   const std::string ready = dir_ + "/ready";
   std::vector<std::string> args = {FLEETSLAM_SERVER_BIN, "--config", config, "--listen", "127.0.0.1:0", "--ready-file", ready};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

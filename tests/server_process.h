@@ -7,10 +7,10 @@
 
 namespace fleetslam::testing {
 
-// Starts fleetslam-server with `config` on 127.0.0.1:0 and waits for its ready file.
+// Starts fleetslam-server with `config` (and `extra_args`) on 127.0.0.1:0 and waits for its ready file.
 class ServerProcess {
  public:
-  explicit ServerProcess(const std::string& config = "config/server.yaml");
+  explicit ServerProcess(const std::string& config = "config/server.yaml", const std::vector<std::string>& extra_args = {});
   ~ServerProcess();  // SIGTERM if still running
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;

@@ -20,6 +20,7 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("log_level", &o->log_level));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("state_dir", &o->state_dir));
   if (o->state_dir.empty()) return InvalidArgument("server.state_dir: must not be empty");
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("save_state_on_shutdown", &o->save_state_on_shutdown));
   static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error"};
   if (kLevels.count(o->log_level) == 0) {
     return InvalidArgument("server.log_level: \"" + o->log_level + "\" is not one of trace, debug, info, warn, error");

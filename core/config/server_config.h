@@ -19,6 +19,7 @@ struct ServerOptions {
   int subscriber_queue = 256;                      // updates buffered per subscriber before dropping the oldest
   std::string log_level = "info";                  // trace, debug, info, warn, error
   std::string state_dir = "state";                 // SaveState / LoadState paths are relative to it
+  std::string save_state_on_shutdown;              // relative to state_dir; empty = do not save on SIGTERM
 };
 
 struct ServerConfig {
