@@ -27,21 +27,24 @@
 
 namespace fleetslam {
 
-struct SavedVehicle {
+// What a restored vehicle's queries answer (GetTrajectory, GetPose, ExportPoseGraph, GetStatus).
+struct TrajectoryRecord {
+  std::vector<StampedPose2d> trajectory;
+  bool optimized = false;  // the trajectory is the pose graph's solution
+  PoseGraphData pose_graph;  // nodes, submap origins and relative-pose factors; empty without a graph
+  uint64_t scans_processed = 0;
+  uint64_t detections_inserted = 0;
+  double distance_travelled_m = 0.0;
+};
+
+struct SavedVehicle : TrajectoryRecord {
   VehicleDescription vehicle;
   SessionCounters counters;
   bool finished = false;   // whether the trajectory had been finished before the save (restored ones always are)
-  bool optimized = false;  // the trajectory is the pose graph's solution
-  std::vector<StampedPose2d> trajectory;
   // Its share of the map's grid (map_assembly.h); empty when the pose graph is disabled (then the map's
   // grid itself is saved, SavedMap::grid).
   std::vector<WorldSubmap> submaps;
   std::vector<WorldNodeRays> recent_nodes;
-  PoseGraphData pose_graph;  // nodes, submap origins and relative-pose factors; empty without a graph
-  // What GetStatus reports for it.
-  uint64_t scans_processed = 0;
-  uint64_t detections_inserted = 0;
-  double distance_travelled_m = 0.0;
 };
 
 struct SavedMap {

@@ -89,9 +89,6 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
     graph = std::move(*created);
     graph->AddPriorSubmaps(prior_submaps);
   }
-  if (vehicle.mode == SessionMode::kLocalization && existing == maps_.end()) {
-    return NotFound("vehicle \"" + vehicle.vehicle_id + "\": map \"" + vehicle.map_id + "\" was removed");
-  }
   auto& map = maps_[vehicle.map_id];
   if (!map) {
     map = std::make_shared<MapState>(vehicle.map_id, origin, options_.grid, options_.boundary_map);
@@ -616,14 +613,16 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
     info.boundaries = s->boundary_tracker.counters();
     info.point_cloud_map = s->point_cloud_map;
     info.world_alignment = AlignmentStateName(s->builder.alignment().state());
-    info.optimized = s->restored ? s->restored->optimized : s->builder.optimized();
-    info.scans_processed = info.builder.scans;
-    info.detections_inserted = info.builder.detections_inserted;
-    info.distance_travelled_m = s->builder.distance_travelled_m();
     if (s->restored) {
+      info.optimized = s->restored->optimized;
       info.scans_processed = s->restored->scans_processed;
       info.detections_inserted = s->restored->detections_inserted;
       info.distance_travelled_m = s->restored->distance_travelled_m;
+    } else {
+      info.optimized = s->builder.optimized();
+      info.scans_processed = info.builder.scans;
+      info.detections_inserted = info.builder.detections_inserted;
+      info.distance_travelled_m = s->builder.distance_travelled_m();
     }
     out.push_back(std::move(info));
   }

@@ -41,12 +41,7 @@ EngineState FleetEngine::CaptureState() const {
       saved.finished = s->finished;
     }
     if (s->restored) {
-      saved.trajectory = s->restored->trajectory;
-      saved.optimized = s->restored->optimized;
-      saved.pose_graph = s->restored->pose_graph;
-      saved.scans_processed = s->restored->scans_processed;
-      saved.detections_inserted = s->restored->detections_inserted;
-      saved.distance_travelled_m = s->restored->distance_travelled_m;
+      static_cast<TrajectoryRecord&>(saved) = *s->restored;
     } else {
       if (s->graph) {
         std::lock_guard<std::mutex> lock(s->graph_mutex);
@@ -118,8 +113,7 @@ Status FleetEngine::RestoreState(EngineState state) {
                                                     options_.road_boundaries);
     session->finished = true;
     session->counters = saved.counters;
-    session->restored = RestoredTrajectory{std::move(saved.trajectory), saved.optimized, std::move(saved.pose_graph),
-                                           saved.scans_processed, saved.detections_inserted, saved.distance_travelled_m};
+    session->restored = static_cast<TrajectoryRecord&&>(saved);  // moves only the record part of `saved`
     if (!saved.submaps.empty() || !saved.recent_nodes.empty()) {
       m->second->parts[saved.vehicle.vehicle_id] = VehicleMapPart::Frozen(saved.submaps, saved.recent_nodes);
     }

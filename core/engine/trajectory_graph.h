@@ -67,7 +67,8 @@ struct TrajectoryGraphOptions {
   double min_scan_match_sigma_rad = 0.002;
   // Localisation: floors on a match to the map's submaps. The map's submaps carry their own placement error
   // (their trajectory's), so a match to the map is trusted less than one within the trajectory; measured on
-  // demo-loop (docs/localization.md), 0.02 m / 0.002 rad made RPE rise by a third, 0.1 m / 0.01 rad did not.
+  // demo-loop (docs/localization.md), 0.02 m / 0.002 rad raised RPE from 0.061 to 0.085 m, 0.1 m / 0.01 rad
+  // did not.
   double min_map_match_sigma_m = 0.1;
   double min_map_match_sigma_rad = 0.01;
   double unmatched_insertion_sigma_m = 1.0;

@@ -14,6 +14,7 @@
 
 #include "core/boundaries/boundary_map.h"
 #include "core/boundaries/road_boundary_tracker.h"
+#include "core/engine/engine_state.h"
 #include "core/engine/fleet_engine.h"
 #include "core/engine/map_assembly.h"
 #include "core/engine/trajectory_builder.h"
@@ -22,7 +23,6 @@
 #include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/submap_2d.h"
-#include "core/optimization/pose_graph_data.h"
 
 namespace fleetslam {
 
@@ -47,16 +47,6 @@ struct MapState {
   std::unique_ptr<OctoMap3d> octomap;  // guarded by mutex; null when engine.octomap.enabled is false
 };
 
-// A trajectory restored from a saved state (engine_state.h): what its queries answer. It takes no data.
-struct RestoredTrajectory {
-  std::vector<StampedPose2d> trajectory;
-  bool optimized = false;
-  PoseGraphData pose_graph;
-  uint64_t scans_processed = 0;
-  uint64_t detections_inserted = 0;
-  double distance_travelled_m = 0.0;
-};
-
 struct VehicleSession {
   VehicleSession(const VehicleDescription& v, std::shared_ptr<MapState> m, TrajectoryBuilder b,
                  const LiveGridOptions& live_options, const RoadBoundaryOptions& boundary_options)
@@ -66,8 +56,9 @@ struct VehicleSession {
   const std::shared_ptr<MapState> map;
   // Localisation-only (SessionMode::kLocalization): the vehicle's data never changes its map.
   bool localization() const { return vehicle.mode == SessionMode::kLocalization; }
-  // Set once at restore, before the session is shared; read without a lock.
-  std::optional<RestoredTrajectory> restored;
+  // A trajectory restored from a saved state: what its queries answer; it takes no data. Set once at
+  // restore, before the session is shared; read without a lock.
+  std::optional<TrajectoryRecord> restored;
 
   // Queue side: acceptance, ordering checks and counters.
   mutable std::mutex mutex;
