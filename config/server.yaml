@@ -276,11 +276,16 @@ engine:
     roi_outer_m: 20.0
     # Width of the band template around a RANSAC line candidate, m (seed 000 Alg. 2's delta).
     band_width_m: 0.6
+    # Live-grid cells at or above this occupancy probability are occupied; their outline is the edge map.
+    occupied_probability: 0.65
     # Distance between the two boundaries for the width evidence (seed 002 eq. 23), m; 0: learned from
     # confidently detected pairs.
     road_width_m: 0.0
     # A side's track is dropped after this much driving without evidence, m.
-    drop_after_m: 80.0
+    drop_after_m: 300.0
+    # An inner structure that the track rejects replaces it once confirmed over this much driving and
+    # along this much road (or as much as the track itself was seen along, if less), m.
+    challenge_after_m: 20.0
     # Ablations (seed 002 Table 3): the Kalman tracking (and its delta-direction / delta-distance evidence),
     # the road-width evidence, the direction-against-the-path evidence.
     use_tracking: true

@@ -259,13 +259,19 @@ int EvalBoundaries(const Global& g, const EvalOptions& o) {
     if (!c.ok()) return Fail("eval boundaries", c.status());
     const auto w = EvaluateBoundaries(world_frames, options);
     if (!w.ok()) return Fail("eval boundaries", w.status());
+    nlohmann::json regions = nlohmann::json::array();
+    for (const auto& r : m->regions) {
+      regions.push_back({{"side", r.left ? "left" : "right"}, {"x_min_m", r.x_min_m}, {"x_max_m", r.x_max_m},
+                         {"precision", r.precision()}, {"recall", r.recall()}, {"estimated_cells", r.estimated},
+                         {"reference_cells", r.reference}});
+    }
     const nlohmann::json out = {{"precision", m->precision}, {"recall", m->recall}, {"f_score", m->f_score},
                                 {"detection_rate", m->detection_rate}, {"tpr", m->tpr}, {"fpr", m->fpr},
                                 {"frames", m->frames}, {"ms_per_frame", ms_total / static_cast<double>(frames.size())},
                                 {"carriageway_f_score", c->f_score},
                                 {"reference", own_road ? "own_road" : "all_boundaries"},
                                 {"frames_off_road", frames_off_road}, {"frames_relative_to_vehicle", frames_relative},
-                                {"world_f_score", w->f_score}};
+                                {"world_f_score", w->f_score}, {"regions", regions}};
     if (g.json) PrintJson(out);
     else std::printf("boundaries: P %.3f R %.3f F %.3f, detection rate %.3f (F against carriageway edges %.3f)\n",
                      m->precision, m->recall, m->f_score, m->detection_rate, c->f_score);

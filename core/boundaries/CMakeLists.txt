@@ -18,6 +18,7 @@ if(FLEETSLAM_BUILD_TESTS)
       line_kalman_test.cc
       path_frame_test.cc
       band_ransac_test.cc
+      edge_map_test.cc
       road_boundary_tracker_test.cc
       boundary_map_test.cc
     DEPS fleetslam_boundaries)

@@ -14,7 +14,10 @@
 namespace fleetslam {
 
 struct EdgeMapOptions {
-  double occupied_probability = 0.6;
+  // Between 0.5 and one radar hit's peak (RayInsertionOptions::p_hit, 0.7): with the live grid's forgetting
+  // (half-life 4 s) a lone hit, such as a clutter detection, is an edge for 1.8 s (4.3 s at 0.6), a structure
+  // seen again for as long as it is seen. At 0.7 a structure seen at long range, a few hits per cell, fades.
+  double occupied_probability = 0.65;
 };
 
 // Centres (world frame) of the edge cells within `radius_m` of `centre_world_m`.

@@ -66,11 +66,19 @@ RoadBoundaryTracker::RoadBoundaryTracker(const RoadBoundaryOptions& options) : o
   if (options.road_width_m > 0.0) width_m_ = options.road_width_m;
 }
 
+void RoadBoundaryTracker::Cover(const std::vector<Eigen::Vector2d>& points_sd, Track* track) const {
+  for (const auto& p : points_sd) {
+    track->evidence_from_m = std::min(track->evidence_from_m, odometer_m_ + p.x());
+    track->evidence_to_m = std::max(track->evidence_to_m, odometer_m_ + p.x());
+  }
+}
+
 std::optional<BoundaryFrameResult> RoadBoundaryTracker::AddNode(const StampedPose2d& node, const LiveGrid& grid) {
   const Eigen::Vector3d pose(node.T_world_vehicle.x_m(), node.T_world_vehicle.y_m(), node.T_world_vehicle.yaw_rad());
   if (!poses_.empty()) {
     const double step = (pose.head<2>() - poses_.back().head<2>()).norm();
     path_length_m_ += step;
+    odometer_m_ += step;
     since_frame_m_ += step;
   }
   poses_.push_back(pose);
@@ -263,6 +271,11 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       }
       for (const auto& p : line.inliers) pts.push_back(p);
     }
+    // A track that has come inside the region of interest at the vehicle describes no boundary of its road.
+    if (track && track->kf.b() < o.roi_inner_m) {
+      track.reset();
+      ++counters_.tracks_dropped;
+    }
     if (pts.empty()) {
       if (track && track->since_evidence_m > o.drop_after_m) {
         track.reset();
@@ -287,17 +300,22 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
         a = x(0);
         b = x(1);
       }
+      // A vehicle keeping its lane drives along its boundaries: evidence that only a line at a slant the
+      // direction source rejects would explain (segments at different offsets) starts no track yet.
+      if (!track && std::abs(std::atan(a)) > o.direction_threshold_rad) continue;
       if (!track) ++counters_.tracks_started;
       const uint64_t id = track ? track->id : next_track_id_++;
       track = Track{id, LineKalman(o.kalman, a, b), 0.0};
     }
     track->kf.Update(pts, sigma);
     track->since_evidence_m = 0.0;
+    Cover(pts, &*track);
   }
 
   // Challengers: structure that the tracking sources reject because it lies inside the track, but that the
   // other sources accept, is followed by a second filter; once it has been confirmed over challenge_after_m
-  // of driving it replaces the track (the road's own boundary is the innermost structure). A track started
+  // of driving, and its evidence covers as much road as the track's (at most challenge_after_m), it replaces
+  // the track (the road's own boundary is the innermost structure). A track started
   // on clutter beyond the real boundary (trees behind sparse delineators) does not lock it out for good.
   for (int side = 0; side < 2; ++side) {
     auto& track = tracks_[side];
@@ -326,14 +344,18 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       ch->kf.Update(pts, InlierSigma(o, pts.size()));
       ch->evidence_m += driven;
       ch->since_evidence_m = 0.0;
+      Cover(pts, &*ch);
     } else if (innermost && (!ch || ch->since_evidence_m > o.segment_length_m)) {
       ch = Track{0, LineKalman(o.kalman, innermost->a, innermost->b), 0.0};
+      Cover(innermost->inliers, &*ch);
       ch->kf.Update(innermost->inliers, o.point_sigma_m);
     } else if (ch && ch->since_evidence_m > o.drop_after_m) {
       ch.reset();
     }
-    if (ch && ch->evidence_m >= o.challenge_after_m) {
-      track = Track{next_track_id_++, ch->kf, 0.0};
+    if (ch && ch->evidence_m >= o.challenge_after_m && ch->covered_m() >= std::min(o.challenge_after_m, track->covered_m())) {
+      track = *ch;
+      track->id = next_track_id_++;
+      track->since_evidence_m = track->evidence_m = 0.0;
       ch.reset();
       ++counters_.tracks_started;
       ++counters_.tracks_dropped;

@@ -14,11 +14,17 @@
 //    The boundary of the road the vehicle is on is the innermost accepted candidate.
 // 4. A Kalman filter per side (line_kalman.h, seed 002 section 4.4) fuses the accepted segments, predicts
 //    segments without evidence (so a frame with weak evidence still has a boundary, with its uncertainty) and
-//    is dropped after drop_after_m of driving without evidence.
+//    is dropped after drop_after_m of driving without evidence, or when it comes inside roi_inner_m. A track
+//    starts only from evidence a line within the direction source's threshold explains. An inner structure
+//    the tracking sources reject is followed by a challenger, which replaces the track once it has been seen
+//    over challenge_after_m of driving and along as much road as the track (at most challenge_after_m): one
+//    object lingering in the live grid covers no road.
 // Output: per side, a polyline in the world frame with one confidence per segment and the combined masses.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -55,8 +61,12 @@ struct RoadBoundaryOptions {
   LineKalmanOptions kalman;
   double point_sigma_m = 0.3;          // per inlier, with at most points_per_segment effective points
   double points_per_segment = 5.0;
-  double drop_after_m = 80.0;
-  double challenge_after_m = 20.0;     // an inner structure confirmed over this replaces the track
+  // Long enough to bridge the gaps of sparse evidence (posts 50 m apart with some missing): a track dropped
+  // there restarts on whatever lies beyond (bushes, trees) until a challenger brings it back.
+  double drop_after_m = 300.0;
+  // An inner structure confirmed over this much driving, and along as much road as the track it replaces
+  // (at most this much), replaces the track.
+  double challenge_after_m = 20.0;
   // Ablations (seed 002 Table 3).
   bool use_tracking = true, use_width = true, use_direction = true;
 
@@ -106,12 +116,18 @@ class RoadBoundaryTracker {
     LineKalman kf;
     double since_evidence_m = 0.0;
     double evidence_m = 0.0;  // challengers: distance driven while confirmed
+    // The stretch of road (odometer_m_ + s) the track's evidence has covered. One object seen frame after
+    // frame (a post, a clutter blob lingering in the live grid) covers almost none.
+    double evidence_from_m = INFINITY, evidence_to_m = -INFINITY;
+    double covered_m() const { return std::max(0.0, evidence_to_m - evidence_from_m); }
   };
+  void Cover(const std::vector<Eigen::Vector2d>& points_sd, Track* track) const;
   BoundaryFrameResult RunFrame(const StampedPose2d& node, const LiveGrid& grid);
 
   RoadBoundaryOptions options_;
   std::deque<Eigen::Vector3d> poses_;  // x, y, yaw; newest last; about behind_m of path
   double path_length_m_ = 0.0;
+  double odometer_m_ = 0.0;  // distance driven since the first node
   double since_frame_m_ = 0.0;
   std::optional<int64_t> last_frame_ns_;
   std::optional<Track> tracks_[2];       // left, right

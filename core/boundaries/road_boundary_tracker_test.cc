@@ -130,6 +130,43 @@ TEST(RoadBoundaryTrackerTest, SparsePostsAreBridgedByTracking) {
   EXPECT_EQ(with_both, checked);
 }
 
+// Drives along x at 15 m/s with a rail 4 m to the left, 10 cycles per second, adding `inner(s)`'s world
+// points as further static detections. Returns the left boundary's lateral distance in the last frame.
+double LeftAfterInnerStructure(const std::function<std::vector<Eigen::Vector2d>(double)>& inner, double seconds) {
+  LiveGrid grid(LiveGridOptions{});
+  RoadBoundaryTracker tracker(RoadBoundaryOptions{});
+  std::optional<BoundaryFrameResult> last;
+  for (int k = 0; k * 0.1 <= seconds; ++k) {
+    const double s = 1.5 * k;
+    std::vector<Ray> rays;
+    for (double b = std::max(0.0, std::floor(s) - 30.0); b <= s + 30.0; b += 1.0) rays.push_back({{s, 0.0}, {b, 4.0}, 0.1});
+    for (const auto& p : inner(s)) rays.push_back({{s, 0.0}, p, 0.1});
+    const int64_t stamp = (k + 1) * 100 * kMs;
+    grid.Update(stamp, {s, 0.0}, rays);
+    if (auto f = tracker.AddNode({stamp, Rigid2d({s, 0.0}, 0.0)}, grid)) last = f;
+  }
+  for (const auto& b : last->boundaries) {
+    if (b.side == BoundarySideKind::kLeft) return b.lateral_distance_m;
+  }
+  return 0.0;
+}
+
+TEST(RoadBoundaryTrackerTest, AnInnerStructureAlongTheRoadReplacesTheTrackALoneObjectDoesNot) {
+  // From s = 100 m on, a second rail 2 m left of the path: the road's own boundary is the innermost.
+  const auto rail = [](double s) {
+    std::vector<Eigen::Vector2d> p;
+    for (double b = std::max(100.0, std::floor(s) - 30.0); b <= s + 30.0; b += 1.0) p.emplace_back(b, 2.0);
+    return p;
+  };
+  EXPECT_NEAR(LeftAfterInnerStructure(rail, 12.0), 2.0, 0.2);
+  // One object 2 m left at s = 100 m, seen in every cycle while it is within 30 m: it stays in the window
+  // for 60 m of driving, but covers no road. The track stays on the rail.
+  const auto object = [](double s) {
+    return std::abs(s - 100.0) <= 30.0 ? std::vector<Eigen::Vector2d>{{100.0, 2.0}} : std::vector<Eigen::Vector2d>{};
+  };
+  EXPECT_NEAR(LeftAfterInnerStructure(object, 9.0), 4.0, 0.2);
+}
+
 TEST(RoadBoundaryTrackerTest, TrackIsDroppedWhenEvidenceStaysAbsent) {
   RoadBoundaryOptions o;
   o.drop_after_m = 30.0;

@@ -47,8 +47,10 @@ Status ReadRoadBoundaries(YamlSection s, EngineOptions* e) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("roi_inner_m", &o->roi_inner_m, 0.0, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("roi_outer_m", &o->roi_outer_m, 0.1, 200.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("band_width_m", &o->ransac.band_width_m, 0.01, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("occupied_probability", &o->edges.occupied_probability, 0.5, 0.999));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("road_width_m", &o->road_width_m, 0.0, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("drop_after_m", &o->drop_after_m, 0.1, 100000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("challenge_after_m", &o->challenge_after_m, 0.1, 100000.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("use_tracking", &o->use_tracking));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("use_width", &o->use_width));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("use_direction", &o->use_direction));

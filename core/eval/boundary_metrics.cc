@@ -28,17 +28,43 @@ std::set<Cell> Rasterize(const std::vector<Polyline>& lines, const Eigen::Vector
   return cells;
 }
 
-// How many cells of `a` have a cell of `b` within `r` cells.
-std::size_t Matched(const std::set<Cell>& a, const std::set<Cell>& b, int r) {
-  std::size_t n = 0;
+// The cells of `a` that have a cell of `b` within `r` cells.
+std::vector<bool> Matched(const std::set<Cell>& a, const std::set<Cell>& b, int r) {
+  std::vector<bool> matched;
+  matched.reserve(a.size());
   for (const auto& c : a) {
     bool hit = false;
     for (int dx = -r; dx <= r && !hit; ++dx) {
       for (int dy = -r; dy <= r && !hit; ++dy) hit = b.count({c.first + dx, c.second + dy}) > 0;
     }
-    n += hit ? 1 : 0;
+    matched.push_back(hit);
   }
-  return n;
+  return matched;
+}
+
+std::size_t Count(const std::vector<bool>& v) { return static_cast<std::size_t>(std::count(v.begin(), v.end(), true)); }
+
+// Adds the cells of one frame to their regions (`regions` laid out as in BoundaryMetrics::regions).
+void AddToRegions(const std::set<Cell>& cells, const std::vector<bool>& matched, const Rigid2d& T_world_vehicle,
+                  const BoundaryMetricsOptions& o, bool estimated, std::vector<BoundaryRegionMetrics>* regions) {
+  const std::size_t bins = regions->size() / 2;
+  const Rigid2d T_vehicle_world = T_world_vehicle.inverse();
+  std::size_t i = 0;
+  for (const auto& c : cells) {
+    const Eigen::Vector2d p = T_vehicle_world * Eigen::Vector2d((static_cast<double>(c.first) + 0.5) * o.cell_m,
+                                                                (static_cast<double>(c.second) + 0.5) * o.cell_m);
+    const auto bin = static_cast<std::size_t>(std::clamp(std::floor((p.x() + o.radius_m) / o.region_length_m), 0.0,
+                                                         static_cast<double>(bins - 1)));
+    BoundaryRegionMetrics& r = (*regions)[(p.y() >= 0.0 ? 0 : bins) + bin];
+    const bool hit = matched[i++];
+    if (estimated) {
+      ++r.estimated;
+      r.estimated_matched += hit ? 1 : 0;
+    } else {
+      ++r.reference;
+      r.reference_matched += hit ? 1 : 0;
+    }
+  }
 }
 
 double F(double p, double r) { return p + r > 0 ? 2 * p * r / (p + r) : 0.0; }
@@ -78,17 +104,30 @@ std::vector<Polyline> LinesOfRoads(const std::vector<Polyline>& lines, const std
 
 StatusOr<BoundaryMetrics> EvaluateBoundaries(const std::vector<BoundaryFrame>& frames, const BoundaryMetricsOptions& o) {
   if (frames.empty()) return InvalidArgument("no frames to evaluate");
-  if (!(o.cell_m > 0) || !(o.radius_m > 0) || !(o.tolerance_m >= 0)) {
-    return InvalidArgument("cell_m and radius_m must be > 0, tolerance_m >= 0");
+  if (!(o.cell_m > 0) || !(o.radius_m > 0) || !(o.tolerance_m >= 0) || !(o.region_length_m > 0)) {
+    return InvalidArgument("cell_m, radius_m and region_length_m must be > 0, tolerance_m >= 0");
   }
   const int r = static_cast<int>(std::ceil(o.tolerance_m / o.cell_m - 1e-9));
   BoundaryMetrics m;
+  const auto bins = static_cast<std::size_t>(std::ceil(2.0 * o.radius_m / o.region_length_m - 1e-9));
+  for (bool left : {true, false}) {
+    for (std::size_t b = 0; b < bins; ++b) {
+      BoundaryRegionMetrics region;
+      region.left = left;
+      region.x_min_m = -o.radius_m + static_cast<double>(b) * o.region_length_m;
+      region.x_max_m = std::min(o.radius_m, region.x_min_m + o.region_length_m);
+      m.regions.push_back(region);
+    }
+  }
   std::size_t est_total = 0, est_matched = 0, ref_total = 0, ref_matched = 0;
   for (const auto& f : frames) {
     ++m.frames;
     const auto est = Rasterize(f.estimated, f.T_world_vehicle.translation(), o);
     const auto ref = Rasterize(f.reference, f.T_world_vehicle.translation(), o);
-    const std::size_t em = Matched(est, ref, r), rm = Matched(ref, est, r);
+    const auto est_hits = Matched(est, ref, r), ref_hits = Matched(ref, est, r);
+    AddToRegions(est, est_hits, f.T_world_vehicle, o, true, &m.regions);
+    AddToRegions(ref, ref_hits, f.T_world_vehicle, o, false, &m.regions);
+    const std::size_t em = Count(est_hits), rm = Count(ref_hits);
     est_total += est.size();
     est_matched += em;
     ref_total += ref.size();

@@ -29,12 +29,24 @@ struct BoundaryMetricsOptions {
   double cell_m = 0.2;
   double tolerance_m = 0.5;
   double frame_correct_f = 0.8;
+  double region_length_m = 10.0;  // along the vehicle's x axis, for BoundaryMetrics::regions
+};
+
+// The score of the cells in one region around the vehicle: one side (left: y >= 0 in the vehicle frame) and
+// one stretch [x_min_m, x_max_m) along its x axis. Where a method fails (far ahead, one side) shows here.
+struct BoundaryRegionMetrics {
+  bool left = true;
+  double x_min_m = 0.0, x_max_m = 0.0;
+  std::size_t estimated = 0, estimated_matched = 0, reference = 0, reference_matched = 0;
+  double precision() const { return estimated ? static_cast<double>(estimated_matched) / static_cast<double>(estimated) : 0.0; }
+  double recall() const { return reference ? static_cast<double>(reference_matched) / static_cast<double>(reference) : 0.0; }
 };
 
 struct BoundaryMetrics {
   double precision = 0.0, recall = 0.0, f_score = 0.0;
   double detection_rate = 0.0, tpr = 0.0, fpr = 0.0;
   std::size_t frames = 0, frames_with_road = 0, frames_correct = 0, frames_pseudo = 0;
+  std::vector<BoundaryRegionMetrics> regions;  // left then right, each from -radius_m ahead to +radius_m
 };
 
 // A road as the evaluator sees it (the truth file's "roads"): its centreline sampled as a polyline, and its

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace fleetslam {
 namespace {
 
@@ -43,6 +45,39 @@ TEST(BoundaryMetricsTest, OffsetWithinToleranceAndPseudoFrames) {
   EXPECT_EQ(m->frames_pseudo, 1u);
   EXPECT_DOUBLE_EQ(m->detection_rate, 0.5);
   EXPECT_DOUBLE_EQ(m->fpr, 1.0);  // as many false cells as true ones
+}
+
+TEST(BoundaryMetricsTest, RegionsShowWhereAlongTheVehicleAndOnWhichSideItFails) {
+  // The vehicle at (100, 0) heading +y: its left is -x. The left estimate is right behind it and 1 m off
+  // ahead of it (beyond the tolerance); the right one is missing.
+  const Rigid2d T_world_vehicle({100.0, 0.0}, M_PI / 2);
+  const BoundaryFrame f{T_world_vehicle,
+                        {{{96.5, -30.0}, {96.5, 0.0}}, {{95.5, 0.0}, {95.5, 30.0}}},
+                        {{{96.5, -30.0}, {96.5, 30.0}}, {{103.5, -30.0}, {103.5, 30.0}}}};
+  const auto m = EvaluateBoundaries({f}, {});
+  ASSERT_TRUE(m.ok());
+  ASSERT_EQ(m->regions.size(), 12u);  // 6 stretches of 10 m per side
+  for (const auto& r : m->regions) {
+    SCOPED_TRACE(::testing::Message() << (r.left ? "left " : "right ") << r.x_min_m);
+    EXPECT_DOUBLE_EQ(r.x_max_m - r.x_min_m, 10.0);
+    EXPECT_GT(r.reference, 0u);
+    if (!r.left) {
+      EXPECT_EQ(r.estimated, 0u);
+      EXPECT_DOUBLE_EQ(r.recall(), 0.0);
+    } else if (r.x_max_m <= 0.0) {
+      EXPECT_DOUBLE_EQ(r.precision(), 1.0);
+      EXPECT_DOUBLE_EQ(r.recall(), 1.0);
+    } else if (r.x_min_m >= 10.0) {
+      EXPECT_DOUBLE_EQ(r.precision(), 0.0);
+      EXPECT_DOUBLE_EQ(r.recall(), 0.0);
+    }
+  }
+  std::size_t reference = 0, matched = 0;
+  for (const auto& r : m->regions) {
+    reference += r.reference;
+    matched += r.reference_matched;
+  }
+  EXPECT_DOUBLE_EQ(static_cast<double>(matched) / static_cast<double>(reference), m->recall);
 }
 
 // A dual carriageway along x like the simulator's highway: each carriageway 14.75 m wide, its centre 9.375 m
