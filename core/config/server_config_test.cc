@@ -170,6 +170,8 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(rb.ransac.band_width_m, e.road_boundaries.ransac.band_width_m);
   EXPECT_EQ(rb.road_width_m, e.road_boundaries.road_width_m);
   EXPECT_EQ(rb.drop_after_m, e.road_boundaries.drop_after_m);
+  EXPECT_EQ(rb.challenge_after_m, e.road_boundaries.challenge_after_m);
+  EXPECT_EQ(rb.edges.occupied_probability, e.road_boundaries.edges.occupied_probability);
   EXPECT_EQ(rb.use_tracking, e.road_boundaries.use_tracking);
   EXPECT_EQ(rb.use_width, e.road_boundaries.use_width);
   EXPECT_EQ(rb.use_direction, e.road_boundaries.use_direction);
