@@ -312,10 +312,16 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     Cover(pts, &*track);
   }
 
+  // How long one radar hit stays occupied in the live grid (eq. 6 forgetting from the hit's peak log-odds
+  // down to the edge map's threshold): evidence seen for longer was seen again.
+  const auto logit = [](double p) { return std::log(p / (1.0 - p)); };
+  const LiveGridOptions& go = grid.options();
+  const double lone_hit_s = o.edges.occupied_probability < go.sensor.p_hit
+                                ? go.half_life_s * std::log2(logit(go.sensor.p_hit) / std::max(1e-6, logit(o.edges.occupied_probability)))
+                                : 0.0;
   // Challengers: structure that the tracking sources reject because it lies inside the track, but that the
-  // other sources accept, is followed by a second filter; once it has been confirmed over challenge_after_m
-  // of driving, and its evidence covers as much road as the track's (at most challenge_after_m), it replaces
-  // the track (the road's own boundary is the innermost structure). A track started
+  // other sources accept, is followed by a second filter; once confirmed it replaces the track (the road's
+  // own boundary is the innermost structure). A track started
   // on clutter beyond the real boundary (trees behind sparse delineators) does not lock it out for good.
   for (int side = 0; side < 2; ++side) {
     auto& track = tracks_[side];
@@ -345,14 +351,24 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       ch->evidence_m += driven;
       ch->since_evidence_m = 0.0;
       Cover(pts, &*ch);
+      ch->last_evidence_ns = node.stamp_ns;
     } else if (innermost && (!ch || ch->since_evidence_m > o.segment_length_m)) {
       ch = Track{0, LineKalman(o.kalman, innermost->a, innermost->b), 0.0};
       Cover(innermost->inliers, &*ch);
+      ch->first_evidence_ns = ch->last_evidence_ns = node.stamp_ns;
       ch->kf.Update(innermost->inliers, o.point_sigma_m);
     } else if (ch && ch->since_evidence_m > o.drop_after_m) {
       ch.reset();
     }
-    if (ch && ch->evidence_m >= o.challenge_after_m && ch->covered_m() >= std::min(o.challenge_after_m, track->covered_m())) {
+    // Confirmed: seen over challenge_after_m of driving and either along as much road as the track (up to
+    // challenge_after_m), or - while the track itself goes unseen - for longer than a lone hit lasts.
+    const auto confirmed = [&] {
+      if (ch->evidence_m < o.challenge_after_m) return false;
+      if (ch->covered_m() >= std::min(o.challenge_after_m, track->covered_m())) return true;
+      const double seen_s = 1e-9 * static_cast<double>(ch->last_evidence_ns - ch->first_evidence_ns);
+      return track->since_evidence_m > 0.0 && seen_s > lone_hit_s + o.frame_interval_s;
+    };
+    if (ch && confirmed()) {
       track = *ch;
       track->id = next_track_id_++;
       track->since_evidence_m = track->evidence_m = 0.0;

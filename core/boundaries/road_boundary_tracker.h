@@ -17,8 +17,9 @@
 //    is dropped after drop_after_m of driving without evidence, or when it comes inside roi_inner_m. A track
 //    starts only from evidence a line within the direction source's threshold explains. An inner structure
 //    the tracking sources reject is followed by a challenger, which replaces the track once it has been seen
-//    over challenge_after_m of driving and along as much road as the track (at most challenge_after_m): one
-//    object lingering in the live grid covers no road.
+//    over challenge_after_m of driving and either along as much road as the track (at most
+//    challenge_after_m) or, while the track goes unseen, for longer than one radar hit stays in the live grid:
+//    one clutter hit lingering there neither covers road nor is seen again; a post bridged between trees is.
 // Output: per side, a polyline in the world frame with one confidence per segment and the combined masses.
 #pragma once
 
@@ -65,7 +66,7 @@ struct RoadBoundaryOptions {
   // there restarts on whatever lies beyond (bushes, trees) until a challenger brings it back.
   double drop_after_m = 300.0;
   // An inner structure confirmed over this much driving, and along as much road as the track it replaces
-  // (at most this much), replaces the track.
+  // (at most this much) or seen again while the track is not, replaces the track.
   double challenge_after_m = 20.0;
   // Ablations (seed 002 Table 3).
   bool use_tracking = true, use_width = true, use_direction = true;
@@ -120,6 +121,7 @@ class RoadBoundaryTracker {
     // frame (a post, a clutter blob lingering in the live grid) covers almost none.
     double evidence_from_m = INFINITY, evidence_to_m = -INFINITY;
     double covered_m() const { return std::max(0.0, evidence_to_m - evidence_from_m); }
+    int64_t first_evidence_ns = 0, last_evidence_ns = 0;  // challengers
   };
   void Cover(const std::vector<Eigen::Vector2d>& points_sd, Track* track) const;
   BoundaryFrameResult RunFrame(const StampedPose2d& node, const LiveGrid& grid);

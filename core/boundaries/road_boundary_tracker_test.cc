@@ -130,17 +130,27 @@ TEST(RoadBoundaryTrackerTest, SparsePostsAreBridgedByTracking) {
   EXPECT_EQ(with_both, checked);
 }
 
-// Drives along x at 15 m/s with a rail 4 m to the left, 10 cycles per second, adding `inner(s)`'s world
-// points as further static detections. Returns the left boundary's lateral distance in the last frame.
-double LeftAfterInnerStructure(const std::function<std::vector<Eigen::Vector2d>(double)>& inner, double seconds) {
+using Seen = std::function<std::vector<Eigen::Vector2d>(double)>;
+
+// The objects at x = k * spacing_m (k >= 0), `left_m` left of the x axis, within 30 m of s.
+std::vector<Eigen::Vector2d> Every(double spacing_m, double from_m, double left_m, double s) {
+  std::vector<Eigen::Vector2d> p;
+  for (double b = from_m; b <= s + 30.0; b += spacing_m) {
+    if (b >= s - 30.0) p.emplace_back(b, left_m);
+  }
+  return p;
+}
+
+// Drives along x at 15 m/s, 10 cycles per second, seeing `seen(s)`'s world points as static detections.
+// Returns the left boundary's lateral distance in the last frame.
+double LeftAfter(const Seen& seen, double seconds) {
   LiveGrid grid(LiveGridOptions{});
   RoadBoundaryTracker tracker(RoadBoundaryOptions{});
   std::optional<BoundaryFrameResult> last;
   for (int k = 0; k * 0.1 <= seconds; ++k) {
     const double s = 1.5 * k;
     std::vector<Ray> rays;
-    for (double b = std::max(0.0, std::floor(s) - 30.0); b <= s + 30.0; b += 1.0) rays.push_back({{s, 0.0}, {b, 4.0}, 0.1});
-    for (const auto& p : inner(s)) rays.push_back({{s, 0.0}, p, 0.1});
+    for (const auto& p : seen(s)) rays.push_back({{s, 0.0}, p, 0.1});
     const int64_t stamp = (k + 1) * 100 * kMs;
     grid.Update(stamp, {s, 0.0}, rays);
     if (auto f = tracker.AddNode({stamp, Rigid2d({s, 0.0}, 0.0)}, grid)) last = f;
@@ -152,19 +162,35 @@ double LeftAfterInnerStructure(const std::function<std::vector<Eigen::Vector2d>(
 }
 
 TEST(RoadBoundaryTrackerTest, AnInnerStructureAlongTheRoadReplacesTheTrackALoneObjectDoesNot) {
-  // From s = 100 m on, a second rail 2 m left of the path: the road's own boundary is the innermost.
-  const auto rail = [](double s) {
-    std::vector<Eigen::Vector2d> p;
-    for (double b = std::max(100.0, std::floor(s) - 30.0); b <= s + 30.0; b += 1.0) p.emplace_back(b, 2.0);
+  // A rail 4 m left; from s = 100 m on, a second rail 2 m left of the path: the road's own boundary is the
+  // innermost.
+  const Seen rails = [](double s) {
+    auto p = Every(1.0, 0.0, 4.0, s);
+    for (const auto& q : Every(1.0, 100.0, 2.0, s)) p.push_back(q);
     return p;
   };
-  EXPECT_NEAR(LeftAfterInnerStructure(rail, 12.0), 2.0, 0.2);
+  EXPECT_NEAR(LeftAfter(rails, 12.0), 2.0, 0.2);
   // One object 2 m left at s = 100 m, seen in every cycle while it is within 30 m: it stays in the window
-  // for 60 m of driving, but covers no road. The track stays on the rail.
-  const auto object = [](double s) {
-    return std::abs(s - 100.0) <= 30.0 ? std::vector<Eigen::Vector2d>{{100.0, 2.0}} : std::vector<Eigen::Vector2d>{};
+  // for 60 m of driving, but covers no road, and the rail's track is seen all along. It stays on the rail.
+  const Seen rail_and_object = [](double s) {
+    auto p = Every(1.0, 0.0, 4.0, s);
+    if (std::abs(s - 100.0) <= 30.0) p.emplace_back(100.0, 2.0);
+    return p;
   };
-  EXPECT_NEAR(LeftAfterInnerStructure(object, 9.0), 4.0, 0.2);
+  EXPECT_NEAR(LeftAfter(rail_and_object, 9.0), 4.0, 0.2);
+}
+
+TEST(RoadBoundaryTrackerTest, APostSeenAgainReplacesATrackBridgingAGap) {
+  // Trees 8 m left every 100 m start the track; posts 4 m left every 50 m from s = 130 m. At s = 145 m the
+  // track has had no evidence since the tree at 100 m left the window (s = 130 m), and the post at 130 m
+  // has been seen for 3 s, longer than one radar hit stays in the live grid: the post's line is the
+  // boundary, before a second post (in view from s = 150 m) would cover road.
+  const Seen trees_and_posts = [](double s) {
+    auto p = Every(100.0, 0.0, 8.0, s);
+    for (const auto& q : Every(50.0, 130.0, 4.0, s)) p.push_back(q);
+    return p;
+  };
+  EXPECT_NEAR(LeftAfter(trees_and_posts, 145.0 / 15.0), 4.0, 0.2);
 }
 
 TEST(RoadBoundaryTrackerTest, TrackIsDroppedWhenEvidenceStaysAbsent) {

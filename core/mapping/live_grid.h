@@ -44,6 +44,7 @@ class LiveGrid {
   void Update(int64_t stamp_ns, const Eigen::Vector2d& centre_world_m, const std::vector<Ray>& rays);
 
   double resolution_m() const { return options_.resolution_m; }
+  const LiveGridOptions& options() const { return options_; }
   int size_cells() const { return size_; }
   CellIndex CellOf(const Eigen::Vector2d& p_world_m) const;
   Eigen::Vector2d CellCenter(const CellIndex& cell) const;
