@@ -60,6 +60,14 @@ std::optional<PathFrame> MakePathFrame(const std::vector<Eigen::Vector3d>& poses
       since = 0.0;
     }
   }
+  // A path shorter than behind_m (the first seconds of a drive, or of detections held back) is extended
+  // straight back along its oldest heading, so the window behind the vehicle is not blind meanwhile.
+  if (travelled < behind_m) {
+    const Eigen::Vector2d first = poses.front().head<2>();
+    if ((back.back() - first).norm() > 1e-3) back.push_back(first);
+    const Eigen::Vector2d backwards(-std::cos(poses.front().z()), -std::sin(poses.front().z()));
+    for (double d = step_m; travelled + d <= behind_m + 1e-9; d += step_m) back.push_back(first + d * backwards);
+  }
   std::vector<Eigen::Vector2d> points(back.rbegin(), back.rend());
   const std::size_t vehicle_index = points.size() - 1;
   // Ahead: the clothoid, integrated in sub-steps of at most 0.5 m (exact arcs within each).

@@ -39,5 +39,21 @@ TEST(PathFrameTest, ArcAheadFollowsTheBendAndRoundTrips) {
   EXPECT_LT((f->ToWorld(sd->x(), sd->y()) - p).norm(), 0.05);
 }
 
+TEST(PathFrameTest, AShortPathIsContinuedStraightBack) {
+  // 6 m driven along a line at 30 deg (the first frames of a drive): the frame still reaches 30 m back, along
+  // the oldest heading, so what the grid holds behind the vehicle is in its window.
+  const double yaw = M_PI / 6;
+  const Eigen::Vector2d u(std::cos(yaw), std::sin(yaw)), n(-u.y(), u.x());
+  std::vector<Eigen::Vector3d> poses;
+  for (double s = -6.0; s <= 0.0; s += 0.5) poses.emplace_back(s * u.x(), s * u.y(), yaw);
+  const auto f = MakePathFrame(poses, 0.0, 30.0, 30.0, 2.0);
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(f->s_min(), -30.0, 2.0);
+  const auto sd = f->ToPath(-20.0 * u + 4.0 * n);
+  ASSERT_TRUE(sd);
+  EXPECT_NEAR(sd->x(), -20.0, 1e-9);
+  EXPECT_NEAR(sd->y(), 4.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace fleetslam

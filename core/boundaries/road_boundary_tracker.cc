@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include <Eigen/Dense>
 
@@ -283,9 +285,41 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       }
       continue;
     }
+    if (!track && o.use_tracking) {
+      // A new track starts on the innermost accepted segment (the road's own boundary is the innermost
+      // structure) where the path frame is the path driven (up to one segment ahead), else on the accepted
+      // segment nearest the vehicle: ahead, the extrapolated path bends away from a road that bends. It takes
+      // the evidence along that line; one line through all segments would mix offsets into a slant.
+      const LineCandidate* inner = nullptr;
+      double inner_u = 0.0, inner_s = 0.0;
+      bool inner_driven = false;
+      for (std::size_t k = 0; k < n_seg; ++k) {
+        if (accepted_at[side][k] < 0) continue;
+        const auto& line = cands[side][k][static_cast<std::size_t>(accepted_at[side][k])].line;
+        const double s_mid = 0.5 * (seg_start[k] + seg_end(k)), u = UAt(line, s_mid);
+        const bool driven = seg_end(k) <= o.segment_length_m + 1e-6;
+        const bool better = !inner || (driven && !inner_driven) ||
+                            (driven == inner_driven && (driven ? u < inner_u : std::abs(s_mid) < std::abs(inner_s)));
+        if (better) {
+          inner = &line;
+          inner_u = u;
+          inner_s = s_mid;
+          inner_driven = driven;
+        }
+      }
+      // Parallel to the path (a vehicle keeping its lane drives along its boundaries).
+      const LineKalman start(o.kalman, 0.0, inner_u);
+      std::vector<Eigen::Vector2d> along;
+      for (const auto& p : pts) {
+        if (std::abs(p.y() - UAt(*inner, p.x())) <= o.delta_distance_tolerance_m) along.push_back(p);
+      }
+      pts = std::move(along);
+      ++counters_.tracks_started;
+      track = Track{next_track_id_++, start, 0.0};
+    }
     const double sigma = InlierSigma(o, pts.size());
-    if (!track || !o.use_tracking) {
-      // Start from the least-squares line of the accepted evidence.
+    if (!o.use_tracking) {
+      // Without tracking (the ablation), each frame's line is the least-squares line of its accepted evidence.
       double a = 0.0, b = 0.0;
       {
         Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
@@ -300,9 +334,6 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
         a = x(0);
         b = x(1);
       }
-      // A vehicle keeping its lane drives along its boundaries: evidence that only a line at a slant the
-      // direction source rejects would explain (segments at different offsets) starts no track yet.
-      if (!track && std::abs(std::atan(a)) > o.direction_threshold_rad) continue;
       if (!track) ++counters_.tracks_started;
       const uint64_t id = track ? track->id : next_track_id_++;
       track = Track{id, LineKalman(o.kalman, a, b), 0.0};
@@ -364,10 +395,15 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     // challenge_after_m), or - while the track itself goes unseen - for longer than a lone hit lasts.
     const auto confirmed = [&] {
       if (ch->evidence_m < o.challenge_after_m) return false;
-      if (ch->covered_m() >= std::min(o.challenge_after_m, track->covered_m())) return true;
+      if (track->covered_m() < o.challenge_after_m || ch->covered_m() >= o.challenge_after_m) return true;
       const double seen_s = 1e-9 * static_cast<double>(ch->last_evidence_ns - ch->first_evidence_ns);
       return track->since_evidence_m > 0.0 && seen_s > lone_hit_s + o.frame_interval_s;
     };
+    if (getenv("FSDBG")) {
+      fprintf(stderr, "DBG %.2f side %d track b=%.2f cov=%.1f since=%.1f", node.stamp_ns*1e-9-1.7e9, side, track->kf.b(), track->covered_m(), track->since_evidence_m);
+      if (ch) fprintf(stderr, " ch b=%.2f ev=%.1f cov=%.1f seen=%.2f", ch->kf.b(), ch->evidence_m, ch->covered_m(), 1e-9*(ch->last_evidence_ns-ch->first_evidence_ns));
+      fprintf(stderr, " innermost=%.2f pts=%zu\n", innermost ? innermost->b : -1.0, pts.size());
+    }
     if (ch && confirmed()) {
       track = *ch;
       track->id = next_track_id_++;

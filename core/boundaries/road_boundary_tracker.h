@@ -15,7 +15,7 @@
 // 4. A Kalman filter per side (line_kalman.h, seed 002 section 4.4) fuses the accepted segments, predicts
 //    segments without evidence (so a frame with weak evidence still has a boundary, with its uncertainty) and
 //    is dropped after drop_after_m of driving without evidence, or when it comes inside roi_inner_m. A track
-//    starts only from evidence a line within the direction source's threshold explains. An inner structure
+//    starts parallel to the path on the innermost accepted segment of the path driven. An inner structure
 //    the tracking sources reject is followed by a challenger, which replaces the track once it has been seen
 //    over challenge_after_m of driving and either along as much road as the track (at most
 //    challenge_after_m) or, while the track goes unseen, for longer than one radar hit stays in the live grid:

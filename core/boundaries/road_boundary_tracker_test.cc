@@ -180,6 +180,17 @@ TEST(RoadBoundaryTrackerTest, AnInnerStructureAlongTheRoadReplacesTheTrackALoneO
   EXPECT_NEAR(LeftAfter(rail_and_object, 9.0), 4.0, 0.2);
 }
 
+TEST(RoadBoundaryTrackerTest, ATrackStartsOnTheInnermostStructureParallelToThePath) {
+  // In the first frame, a hedge 9 m left all along and a rail 4 m left beside the vehicle (s <= 12 m) only:
+  // the left boundary starts on the rail, not on a line through the rail and the hedge farther ahead.
+  const Seen hedge_and_rail = [](double s) {
+    auto p = Every(1.0, 0.0, 9.0, s);
+    for (const auto& q : Every(1.0, 0.0, 4.0, std::min(s, -18.0))) p.push_back(q);
+    return p;
+  };
+  EXPECT_NEAR(LeftAfter(hedge_and_rail, 0.0), 4.0, 0.2);
+}
+
 TEST(RoadBoundaryTrackerTest, APostSeenAgainReplacesATrackBridgingAGap) {
   // Trees 8 m left every 100 m start the track; posts 4 m left every 50 m from s = 130 m. At s = 145 m the
   // track has had no evidence since the tree at 100 m left the window (s = 130 m), and the post at 130 m
