@@ -392,12 +392,14 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       ch.reset();
     }
     // Confirmed: seen over challenge_after_m of driving and either along as much road as the track (up to
-    // challenge_after_m), or - while the track itself goes unseen - for longer than a lone hit lasts.
+    // challenge_after_m), or - while the track itself goes unseen - for more than twice as long as a lone
+    // hit lasts (a mover passing beside the vehicle, static-looking for a moment, leaves hits that last
+    // one lifetime after the pass).
     const auto confirmed = [&] {
       if (ch->evidence_m < o.challenge_after_m) return false;
       if (track->covered_m() < o.challenge_after_m || ch->covered_m() >= o.challenge_after_m) return true;
       const double seen_s = 1e-9 * static_cast<double>(ch->last_evidence_ns - ch->first_evidence_ns);
-      return track->since_evidence_m > 0.0 && seen_s > lone_hit_s + o.frame_interval_s;
+      return track->since_evidence_m > 0.0 && seen_s > 2.0 * lone_hit_s;
     };
     if (getenv("FSDBG")) {
       fprintf(stderr, "DBG %.2f side %d track b=%.2f cov=%.1f since=%.1f", node.stamp_ns*1e-9-1.7e9, side, track->kf.b(), track->covered_m(), track->since_evidence_m);

@@ -18,7 +18,7 @@
 //    starts parallel to the path on the innermost accepted segment of the path driven. An inner structure
 //    the tracking sources reject is followed by a challenger, which replaces the track once it has been seen
 //    over challenge_after_m of driving and either along as much road as the track (at most
-//    challenge_after_m) or, while the track goes unseen, for longer than one radar hit stays in the live grid:
+//    challenge_after_m) or, while the track goes unseen, for twice as long as one radar hit stays in the grid:
 //    one clutter hit lingering there neither covers road nor is seen again; a post bridged between trees is.
 // Output: per side, a polyline in the world frame with one confidence per segment and the combined masses.
 #pragma once

@@ -192,16 +192,32 @@ TEST(RoadBoundaryTrackerTest, ATrackStartsOnTheInnermostStructureParallelToThePa
 }
 
 TEST(RoadBoundaryTrackerTest, APostSeenAgainReplacesATrackBridgingAGap) {
-  // Trees 8 m left every 100 m start the track; posts 4 m left every 50 m from s = 130 m. At s = 145 m the
-  // track has had no evidence since the tree at 100 m left the window (s = 130 m), and the post at 130 m
-  // has been seen for 3 s, longer than one radar hit stays in the live grid: the post's line is the
-  // boundary, before a second post (in view from s = 150 m) would cover road.
+  // Trees 8 m left every 100 m start the track; posts 4 m left every 80 m from s = 130 m. From s = 130 m the
+  // track has no evidence (the tree at 100 m has left the window, the next is in view from s = 170 m), and
+  // the post at 130 m, in view from s = 100 m, is seen for more than twice as long as one radar hit stays
+  // in the live grid (3.6 s) by s = 155 m: at s = 175 m the post's line is the boundary, before a second
+  // post (in view from s = 180 m) would cover road.
   const Seen trees_and_posts = [](double s) {
     auto p = Every(100.0, 0.0, 8.0, s);
-    for (const auto& q : Every(50.0, 130.0, 4.0, s)) p.push_back(q);
+    for (const auto& q : Every(80.0, 130.0, 4.0, s)) p.push_back(q);
     return p;
   };
-  EXPECT_NEAR(LeftAfter(trees_and_posts, 145.0 / 15.0), 4.0, 0.2);
+  EXPECT_NEAR(LeftAfter(trees_and_posts, 175.0 / 15.0), 4.0, 0.2);
+}
+
+TEST(RoadBoundaryTrackerTest, AMoverPassingBesideTheVehicleDoesNotReplaceATrackBridgingAGap) {
+  // Posts 4 m left every 100 m; the track goes unseen from s = 130 m to 170 m. Meanwhile an oncoming
+  // vehicle passes 2 m left (s = 132-138 m) and its static-looking detections are mapped: hits along 4 m
+  // for 0.4 s, which stay edges for one lone-hit lifetime (1.8 s) after. At s = 168 m the track is still
+  // the posts' line.
+  const Seen posts_and_pass = [](double s) {
+    auto p = Every(100.0, 0.0, 4.0, s);
+    if (s >= 132.0 && s <= 138.0) {
+      for (double d = -2.0; d <= 2.0; d += 0.5) p.emplace_back(s + d, 2.0);
+    }
+    return p;
+  };
+  EXPECT_NEAR(LeftAfter(posts_and_pass, 168.0 / 15.0), 4.0, 0.2);
 }
 
 TEST(RoadBoundaryTrackerTest, TrackIsDroppedWhenEvidenceStaysAbsent) {
