@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/Dense>
 
@@ -297,14 +295,14 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
         if (accepted_at[side][k] < 0) continue;
         const auto& line = cands[side][k][static_cast<std::size_t>(accepted_at[side][k])].line;
         const double s_mid = 0.5 * (seg_start[k] + seg_end(k)), u = UAt(line, s_mid);
-        const bool driven = seg_end(k) <= o.segment_length_m + 1e-6;
-        const bool better = !inner || (driven && !inner_driven) ||
-                            (driven == inner_driven && (driven ? u < inner_u : std::abs(s_mid) < std::abs(inner_s)));
+        const bool on_driven = seg_end(k) <= o.segment_length_m + 1e-6;
+        const bool better = !inner || (on_driven && !inner_driven) ||
+                            (on_driven == inner_driven && (on_driven ? u < inner_u : std::abs(s_mid) < std::abs(inner_s)));
         if (better) {
           inner = &line;
           inner_u = u;
           inner_s = s_mid;
-          inner_driven = driven;
+          inner_driven = on_driven;
         }
       }
       // Parallel to the path (a vehicle keeping its lane drives along its boundaries).
@@ -352,8 +350,8 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
                                 : 0.0;
   // Challengers: structure that the tracking sources reject because it lies inside the track, but that the
   // other sources accept, is followed by a second filter; once confirmed it replaces the track (the road's
-  // own boundary is the innermost structure). A track started
-  // on clutter beyond the real boundary (trees behind sparse delineators) does not lock it out for good.
+  // own boundary is the innermost structure). A track started on clutter beyond the real boundary (trees
+  // behind sparse delineators) does not lock it out for good.
   for (int side = 0; side < 2; ++side) {
     auto& track = tracks_[side];
     auto& ch = challengers_[side];
@@ -401,11 +399,6 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
       const double seen_s = 1e-9 * static_cast<double>(ch->last_evidence_ns - ch->first_evidence_ns);
       return track->since_evidence_m > 0.0 && seen_s > 2.0 * lone_hit_s;
     };
-    if (getenv("FSDBG")) {
-      fprintf(stderr, "DBG %.2f side %d track b=%.2f cov=%.1f since=%.1f", node.stamp_ns*1e-9-1.7e9, side, track->kf.b(), track->covered_m(), track->since_evidence_m);
-      if (ch) fprintf(stderr, " ch b=%.2f ev=%.1f cov=%.1f seen=%.2f", ch->kf.b(), ch->evidence_m, ch->covered_m(), 1e-9*(ch->last_evidence_ns-ch->first_evidence_ns));
-      fprintf(stderr, " innermost=%.2f pts=%zu\n", innermost ? innermost->b : -1.0, pts.size());
-    }
     if (ch && confirmed()) {
       track = *ch;
       track->id = next_track_id_++;
