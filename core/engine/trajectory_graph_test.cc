@@ -20,7 +20,7 @@ std::vector<Ray> SeeRoom(const Rigid2d& T_room_vehicle, std::mt19937* rng) {
     points.push_back({-10.0, t});
     points.push_back({10.0, t});
   }
-  for (const Eigen::Vector2d c : {Eigen::Vector2d(3.0, 4.0), Eigen::Vector2d(-4.0, -2.0), Eigen::Vector2d(5.0, -5.0)}) {
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(3.0, 4.0), Eigen::Vector2d(-4.0, -2.0), Eigen::Vector2d(5.0, -5.0)}) {
     for (double a = 0.0; a < 2 * kPi; a += 0.3) points.push_back(c + 0.5 * Eigen::Vector2d(std::cos(a), std::sin(a)));
   }
   const Rigid2d T_vehicle_room = T_room_vehicle.inverse();
@@ -177,7 +177,9 @@ TEST(TrajectoryGraphTest, PriorSubmapsPlaceALocalizingTrajectoryInTheMap) {
     std::vector<TrajectoryGraphNodeInput> inputs = MakeNodes(truth, local, &drive_rng);
     for (int k = 0; k < n; ++k) {
       (*graph)->AddNode(std::move(inputs[static_cast<std::size_t>(k)]));
-      if (k == 0) EXPECT_TRUE((*graph)->Start(T_world_local_guess).ok());
+      if (k == 0) {
+        EXPECT_TRUE((*graph)->Start(T_world_local_guess).ok());
+      }
       EXPECT_TRUE((*graph)->OptimizeIfDue().ok());
     }
     EXPECT_TRUE((*graph)->OptimizeFull().ok());
