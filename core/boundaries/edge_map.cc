@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/mapping/probability_grid.h"
+
 namespace fleetslam {
 
 std::vector<Eigen::Vector2d> EdgePoints(const LiveGrid& grid, const Eigen::Vector2d& centre, double radius_m,
@@ -29,6 +31,13 @@ std::vector<Eigen::Vector2d> EdgePoints(const LiveGrid& grid, const Eigen::Vecto
     }
   }
   return out;
+}
+
+double LoneHitEdgeSeconds(const LiveGridOptions& grid, const EdgeMapOptions& edges) {
+  if (!(edges.occupied_probability < grid.sensor.p_hit)) return 0.0;
+  const double peak = ProbabilityToLogOdds(grid.sensor.p_hit);
+  const double threshold = std::max(1e-6, static_cast<double>(ProbabilityToLogOdds(edges.occupied_probability)));
+  return grid.half_life_s * std::log2(peak / threshold);
 }
 
 }  // namespace fleetslam

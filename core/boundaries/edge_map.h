@@ -20,6 +20,10 @@ struct EdgeMapOptions {
   double occupied_probability = 0.65;
 };
 
+// How long one lone radar hit stays an edge: eq. 6 forgetting (grid.half_life_s) from the hit's peak
+// log-odds (grid.sensor.p_hit) down to edges.occupied_probability; 0 when the threshold is at or above the peak.
+double LoneHitEdgeSeconds(const LiveGridOptions& grid, const EdgeMapOptions& edges);
+
 // Centres (world frame) of the edge cells within `radius_m` of `centre_world_m`.
 std::vector<Eigen::Vector2d> EdgePoints(const LiveGrid& grid, const Eigen::Vector2d& centre_world_m, double radius_m,
                                         const EdgeMapOptions& options);

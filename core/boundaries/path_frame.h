@@ -31,8 +31,9 @@ class PathFrame {
 };
 
 // The path around a vehicle: its own poses behind it (newest last, world frame), resampled every `step_m` up
-// to `behind_m` back (a shorter path continued straight back along its oldest heading), and ahead of it the clothoid kappa(s) = curvature_per_m + curvature_rate_per_m2 s
-// (roads are laid out in clothoid transitions) from its current pose up to `ahead_m`, |kappa| at most
+// to `behind_m` back (a shorter path continued straight back along its oldest heading), and ahead of it the
+// clothoid kappa(s) = curvature_per_m + curvature_rate_per_m2 s (roads are laid out in clothoid transitions)
+// from its current pose up to `ahead_m`, |kappa| at most
 // max_curvature_per_m. Returns nullopt when fewer than two distinct points result.
 std::optional<PathFrame> MakePathFrame(const std::vector<Eigen::Vector3d>& poses_x_y_yaw, double curvature_per_m,
                                        double behind_m, double ahead_m, double step_m,

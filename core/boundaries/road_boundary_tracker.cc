@@ -341,13 +341,8 @@ BoundaryFrameResult RoadBoundaryTracker::RunFrame(const StampedPose2d& node, con
     Cover(pts, &*track);
   }
 
-  // How long one radar hit stays occupied in the live grid (eq. 6 forgetting from the hit's peak log-odds
-  // down to the edge map's threshold): evidence seen for longer was seen again.
-  const auto logit = [](double p) { return std::log(p / (1.0 - p)); };
-  const LiveGridOptions& go = grid.options();
-  const double lone_hit_s = o.edges.occupied_probability < go.sensor.p_hit
-                                ? go.half_life_s * std::log2(logit(go.sensor.p_hit) / std::max(1e-6, logit(o.edges.occupied_probability)))
-                                : 0.0;
+  // Evidence seen for longer than one radar hit stays an edge was seen again.
+  const double lone_hit_s = LoneHitEdgeSeconds(grid.options(), o.edges);
   // Challengers: structure that the tracking sources reject because it lies inside the track, but that the
   // other sources accept, is followed by a second filter; once confirmed it replaces the track (the road's
   // own boundary is the innermost structure). A track started on clutter beyond the real boundary (trees

@@ -46,7 +46,7 @@ struct BoundaryMetrics {
   double precision = 0.0, recall = 0.0, f_score = 0.0;
   double detection_rate = 0.0, tpr = 0.0, fpr = 0.0;
   std::size_t frames = 0, frames_with_road = 0, frames_correct = 0, frames_pseudo = 0;
-  std::vector<BoundaryRegionMetrics> regions;  // left then right, each from -radius_m ahead to +radius_m
+  std::vector<BoundaryRegionMetrics> regions;  // left then right, each from -radius_m (behind) to +radius_m (ahead)
 };
 
 // A road as the evaluator sees it (the truth file's "roads"): its centreline sampled as a polyline, and its
