@@ -1,5 +1,6 @@
 #include "core/optimization/pose_graph_3d.h"
 
+#include <ceres/loss_function.h>
 #include <ceres/solver.h>
 
 #include <string>

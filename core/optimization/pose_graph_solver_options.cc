@@ -1,5 +1,8 @@
 #include "core/optimization/pose_graph_solver_options.h"
 
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
 namespace fleetslam {
 
 bool PoseGraphSolverOptions::IsValid(std::string* error) const {

@@ -9,13 +9,14 @@
 // drops their factors from the linear system), which bounds it. OptimizeFull runs to convergence.
 #pragma once
 
-#include <ceres/problem.h>
-#include <ceres/solver.h>
 #include <cstddef>
-
 #include <string>
 
 #include "core/common/status.h"
+
+namespace ceres {
+class Problem;  // <ceres/problem.h>: included by the solvers, not by every options header
+}  // namespace ceres
 
 namespace fleetslam {
 

@@ -3,10 +3,12 @@
 // is multiplied by its square-root information first.
 #pragma once
 
-#include <ceres/loss_function.h>
-
 #include <memory>
 #include <string>
+
+namespace ceres {
+class LossFunction;  // <ceres/loss_function.h>: included by the solvers, not by every options header
+}  // namespace ceres
 
 namespace fleetslam {
 

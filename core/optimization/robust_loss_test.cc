@@ -1,5 +1,7 @@
 #include "core/optimization/robust_loss.h"
 
+#include <ceres/loss_function.h>
+
 #include <gtest/gtest.h>
 
 namespace fleetslam {
