@@ -1,9 +1,8 @@
 // FleetSlamService::Subscribe: pushes pose and map updates until the client cancels or the server stops.
-#include <condition_variable>
 #include <deque>
-#include <mutex>
 #include <set>
 
+#include "core/common/mutex.h"
 #include "server/fleetslam_service.h"
 #include "server/translate.h"
 
@@ -40,9 +39,12 @@ class UpdateQueue final : public EngineListener {
   }
 
   // Waits up to `timeout` for an update; false if none came.
-  bool Pop(std::chrono::milliseconds timeout, v1::Update* out) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (!cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return false;
+  bool Pop(std::chrono::milliseconds timeout, v1::Update* out) FLEETSLAM_EXCLUDES(mu_) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    MutexLock lock(&mu_);
+    while (queue_.empty()) {
+      if (!pushed_.WaitUntil(&mu_, deadline) && queue_.empty()) return false;
+    }
     *out = std::move(queue_.front());
     queue_.pop_front();
     out->set_dropped_before(dropped_);
@@ -52,25 +54,25 @@ class UpdateQueue final : public EngineListener {
 
  private:
   bool Wants(int kind) const { return kinds_.empty() || kinds_.count(kind) > 0; }
-  void Push(v1::Update u) {
+  void Push(v1::Update u) FLEETSLAM_EXCLUDES(mu_) {
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mu_);
       if (queue_.size() >= capacity_) {
         queue_.pop_front();
         ++dropped_;
       }
       queue_.push_back(std::move(u));
     }
-    cv_.notify_one();
+    pushed_.NotifyOne();
   }
 
   const std::set<std::string> vehicles_;
   std::set<int> kinds_;
   const std::size_t capacity_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<v1::Update> queue_;  // guarded by mutex_
-  uint64_t dropped_ = 0;          // guarded by mutex_
+  Mutex mu_;
+  CondVar pushed_;
+  std::deque<v1::Update> queue_ FLEETSLAM_GUARDED_BY(mu_);
+  uint64_t dropped_ FLEETSLAM_GUARDED_BY(mu_) = 0;
 };
 
 }  // namespace

@@ -1,12 +1,12 @@
 // A fixed-size pool of worker threads running queued tasks in FIFO order.
 #pragma once
 
-#include <condition_variable>
 #include <deque>
 #include <functional>
-#include <mutex>
 #include <thread>
 #include <vector>
+
+#include "core/common/mutex.h"
 
 namespace fleetslam {
 
@@ -17,16 +17,16 @@ class ThreadPool {
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
-  void Schedule(std::function<void()> task);
+  void Schedule(std::function<void()> task) FLEETSLAM_EXCLUDES(mu_);
   int num_threads() const { return static_cast<int>(workers_.size()); }
 
  private:
-  void Run();
+  void Run() FLEETSLAM_EXCLUDES(mu_);
 
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<std::function<void()>> tasks_;  // guarded by mutex_
-  bool stopping_ = false;                    // guarded by mutex_
+  Mutex mu_;
+  CondVar changed_;  // a task was scheduled, or the pool is stopping
+  std::deque<std::function<void()>> tasks_ FLEETSLAM_GUARDED_BY(mu_);
+  bool stopping_ FLEETSLAM_GUARDED_BY(mu_) = false;
   std::vector<std::thread> workers_;
 };
 
