@@ -15,4 +15,6 @@ fleetslam_warnings(fleetslam-server)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_server_test SOURCES translate_test.cc state_file_test.cc DEPS fleetslam_translate fleetslam_state)
+  fleetslam_test(fleetslam_service_test SOURCES fleetslam_service_test.cc DEPS fleetslam_service)
+  target_compile_definitions(fleetslam_service_test PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 endif()

@@ -20,7 +20,7 @@ grpc::Status NotYet(const char* rpc, const char* capability) {
 
 }  // namespace
 
-FleetSlamService::FleetSlamService(FleetEngine* engine, const ServerOptions& options)
+FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions& options)
     : engine_(engine), options_(options) {}
 
 void FleetSlamService::BeginShutdown() { shutting_down_ = true; }

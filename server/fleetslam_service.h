@@ -1,20 +1,20 @@
-// The gRPC service: translates fleetslam.v1 requests into FleetEngine calls and engine answers back into
-// responses. It holds no SLAM logic; each RPC is a short method (ingest and subscribe, which are streams,
-// live in their own files).
+// The gRPC service: translates fleetslam.v1 requests into engine calls (EngineInterface, which FleetEngine
+// implements and a unit test fakes) and engine answers back into responses. It holds no SLAM logic; each RPC
+// is a short method (ingest and subscribe, which are streams, live in their own files).
 #pragma once
 
 #include <atomic>
 #include <chrono>
 
 #include "core/config/server_config.h"
-#include "core/engine/fleet_engine.h"
+#include "core/engine/engine_interface.h"
 #include "fleetslam/v1/service.grpc.pb.h"
 
 namespace fleetslam {
 
 class FleetSlamService final : public v1::FleetSlam::Service {
  public:
-  FleetSlamService(FleetEngine* engine, const ServerOptions& options);
+  FleetSlamService(EngineInterface* engine, const ServerOptions& options);
 
   // After this, new streams and data are refused with UNAVAILABLE and Subscribe streams end.
   void BeginShutdown();
@@ -45,7 +45,7 @@ class FleetSlamService final : public v1::FleetSlam::Service {
  private:
   void FillAck(const std::string& vehicle_id, v1::IngestAck* ack) const;
 
-  FleetEngine* const engine_;  // not owned
+  EngineInterface* const engine_;  // not owned
   const ServerOptions options_;
   const std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   std::atomic<bool> shutting_down_{false};

@@ -13,13 +13,13 @@ using Stream = grpc::ServerReaderWriter<v1::IngestResponse, v1::IngestRequest>;
 // Closes the vehicle's stream slot however the handler returns.
 class StreamSlot {
  public:
-  StreamSlot(FleetEngine* engine, std::string vehicle_id) : engine_(engine), vehicle_id_(std::move(vehicle_id)) {}
+  StreamSlot(EngineInterface* engine, std::string vehicle_id) : engine_(engine), vehicle_id_(std::move(vehicle_id)) {}
   ~StreamSlot() { engine_->CloseStream(vehicle_id_); }
   StreamSlot(const StreamSlot&) = delete;
   StreamSlot& operator=(const StreamSlot&) = delete;
 
  private:
-  FleetEngine* engine_;
+  EngineInterface* engine_;
   std::string vehicle_id_;
 };
 

@@ -203,10 +203,10 @@ v1::StateFile ToProto(const EngineState& state, const std::string& server_versio
       *sn->mutable_t_world_node() = ToProto(n.T_world_node);
       for (const Ray& r : *n.rays_node) {
         v1::SavedRay* ray = sn->add_rays();
-        ray->set_origin_x_m(r.origin_world_m.x());
-        ray->set_origin_y_m(r.origin_world_m.y());
-        ray->set_hit_x_m(r.hit_world_m.x());
-        ray->set_hit_y_m(r.hit_world_m.y());
+        ray->set_origin_x_m(r.origin_m.x());
+        ray->set_origin_y_m(r.origin_m.y());
+        ray->set_hit_x_m(r.hit_m.x());
+        ray->set_hit_y_m(r.hit_m.y());
         ray->set_range_sigma_m(r.range_sigma_m);
       }
     }
@@ -295,7 +295,7 @@ StatusOr<EngineState> FromProto(const v1::StateFile& file) {
       auto rays = std::make_shared<std::vector<Ray>>();
       for (const v1::SavedRay& r : sn.rays()) {
         Ray ray{{r.origin_x_m(), r.origin_y_m()}, {r.hit_x_m(), r.hit_y_m()}, r.range_sigma_m()};
-        if (!ray.origin_world_m.allFinite() || !ray.hit_world_m.allFinite() || !(ray.range_sigma_m >= 0.0)) {
+        if (!ray.origin_m.allFinite() || !ray.hit_m.allFinite() || !(ray.range_sigma_m >= 0.0)) {
           return InvalidArgument(field + ".rays: a ray with non-finite values");
         }
         rays->push_back(ray);

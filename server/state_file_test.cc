@@ -109,7 +109,7 @@ TEST(StateFileTest, EveryItemRoundTripsThroughTheProto) {
   ASSERT_EQ(v.recent_nodes.size(), 1u);
   EXPECT_EQ(v.recent_nodes[0].index, 41);
   ASSERT_EQ(v.recent_nodes[0].rays_node->size(), 1u);
-  EXPECT_DOUBLE_EQ((*v.recent_nodes[0].rays_node)[0].hit_world_m.x(), 10.0);
+  EXPECT_DOUBLE_EQ((*v.recent_nodes[0].rays_node)[0].hit_m.x(), 10.0);
   EXPECT_DOUBLE_EQ((*v.recent_nodes[0].rays_node)[0].range_sigma_m, 0.25);
   EXPECT_EQ(v.pose_graph.poses_2d.size(), 2u);
   EXPECT_EQ(v.pose_graph.fixed_ids.count(0), 1u);

@@ -118,7 +118,8 @@ int Run(const Global& g, const RunOptions& o) {
     if (message.ok()) {
       if (first_ns == 0) first_ns = message->stamp_ns;
       last_ns = std::max(last_ns, message->stamp_ns);
-      outcome = engine.Accept(record.vehicle_id() + o.vehicles.id_suffix, std::move(*message));
+      // Offline there is no client to resume after a RESOURCE_EXHAUSTED: the reader waits for the pipeline.
+      outcome = engine.Accept(record.vehicle_id() + o.vehicles.id_suffix, std::move(*message), Backpressure::kWait);
     } else {
       outcome = {AcceptOutcome::Kind::kRejected, message.status()};
     }

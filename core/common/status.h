@@ -90,3 +90,14 @@ class [[nodiscard]] StatusOr {
     ::fleetslam::Status fleetslam_status_ = (expr); \
     if (!fleetslam_status_.ok()) return fleetslam_status_; \
   } while (false)
+
+// `lhs = value of expr` (a StatusOr) or, when it holds no value, returns its Status from the enclosing function:
+//   FLEETSLAM_ASSIGN_OR_RETURN(auto session, FindSession(id));
+#define FLEETSLAM_ASSIGN_OR_RETURN(lhs, expr) \
+  FLEETSLAM_ASSIGN_OR_RETURN_IMPL_(FLEETSLAM_STATUS_CONCAT_(fleetslam_statusor_, __LINE__), lhs, expr)
+#define FLEETSLAM_ASSIGN_OR_RETURN_IMPL_(statusor, lhs, expr) \
+  auto statusor = (expr);                                     \
+  if (!statusor.ok()) return statusor.status();               \
+  lhs = std::move(statusor).value()
+#define FLEETSLAM_STATUS_CONCAT_(a, b) FLEETSLAM_STATUS_CONCAT_INNER_(a, b)
+#define FLEETSLAM_STATUS_CONCAT_INNER_(a, b) a##b

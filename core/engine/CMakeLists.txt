@@ -6,6 +6,14 @@ fleetslam_library(fleetslam_engine
     trajectory_graph.cc
     map_assembly.cc
     trajectory_builder.cc
+    engine_listener.cc
+    ingest_queue.cc
+    vehicle_pipeline.cc
+    fleet_map.cc
+    trajectory_optimizer.cc
+    vehicle_session.cc
+    vehicle_registry.cc
+    pose_graph_export.cc
     fleet_engine.cc
     fleet_engine_state.cc
   DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_boundaries)
@@ -18,6 +26,11 @@ if(FLEETSLAM_BUILD_TESTS)
       trajectory_graph_test.cc
       map_assembly_test.cc
       trajectory_builder_test.cc
+      engine_listener_test.cc
+      vehicle_pipeline_test.cc
+      ingest_queue_test.cc
+      fleet_map_test.cc
+      vehicle_registry_test.cc
       fleet_engine_test.cc
     DEPS fleetslam_engine)
 endif()

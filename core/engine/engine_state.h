@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "core/boundaries/boundary_map.h"
-#include "core/engine/fleet_engine.h"
+#include "core/engine/engine_types.h"
 #include "core/engine/map_assembly.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/probability_grid.h"

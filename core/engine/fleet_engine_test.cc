@@ -103,13 +103,21 @@ TEST_F(FleetEngineTest, StreamsAreExclusiveAndFinishedTrajectoriesClosed) {
   EXPECT_EQ(engine_.Accept("car-1", Msg(1, 1.0, WheelSpeed{1.0})).kind, Kind::kStreamError);
 }
 
-TEST(FleetEngineQueueTest, FullQueueTimesOutWithResourceExhaustedAndLosesNothingAccepted) {
-  EngineOptions options;
-  options.worker_threads = 1;
-  options.queue_capacity_per_vehicle = 4;
-  options.enqueue_timeout_ms = 0;
-  FleetEngine engine(options);
-  ASSERT_TRUE(engine.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
+// One worker and a 4-message queue that is never waited for.
+class FleetEngineQueueTest : public ::testing::Test {
+ protected:
+  static EngineOptions SmallQueue() {
+    EngineOptions options;
+    options.worker_threads = 1;
+    options.queue_capacity_per_vehicle = 4;
+    options.enqueue_timeout_ms = 0;
+    return options;
+  }
+  void SetUp() override { ASSERT_TRUE(engine.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok()); }
+  FleetEngine engine{SmallQueue()};
+};
+
+TEST_F(FleetEngineQueueTest, FullQueueTimesOutWithResourceExhaustedAndLosesNothingAccepted) {
   uint64_t accepted = 0;
   bool exhausted = false;
   for (uint64_t seq = 1; seq <= 2000 && !exhausted; ++seq) {
@@ -124,6 +132,50 @@ TEST(FleetEngineQueueTest, FullQueueTimesOutWithResourceExhaustedAndLosesNothing
   const auto counters = engine.WaitProcessed("car-1", 10s);
   ASSERT_TRUE(counters.ok());
   EXPECT_EQ(counters->messages_processed, accepted);
+}
+
+TEST_F(FleetEngineQueueTest, AnOfflineReaderWaitsForThePipelineInsteadOfFailing) {
+  for (uint64_t seq = 1; seq <= 500; ++seq) {
+    const auto r = engine.Accept("car-1", Msg(seq, 1.0 + static_cast<double>(seq) * 1e-3, OneDetection(50.0)),
+                                 Backpressure::kWait);
+    ASSERT_EQ(r.kind, Kind::kAccepted) << "seq " << seq << ": " << r.status.ToString();
+  }
+  const auto counters = engine.WaitProcessed("car-1", 30s);
+  ASSERT_TRUE(counters.ok());
+  EXPECT_EQ(counters->messages_processed, 500u);
+}
+
+// Listeners are called outside the engine's locks: one may query the engine, and remove itself.
+class QueryingListener : public EngineListener {
+ public:
+  explicit QueryingListener(FleetEngine* engine) : engine_(engine) {}
+  void OnPose(const PoseEvent& e) override {
+    uint64_t seq = 0;
+    if (engine_->GetPose(e.vehicle_id, &seq).ok() && !engine_->GetVehicleStatus().empty()) ++answered;
+    if (answered == 3) engine_->RemoveListener(this);
+  }
+  void OnMap(const MapEvent&) override {}
+  std::atomic<int> answered{0};
+
+ private:
+  FleetEngine* engine_;
+};
+
+TEST(FleetEngineListenerTest, AListenerMayQueryTheEngineAndRemoveItself) {
+  FleetEngine engine{EngineOptions{}};
+  ASSERT_TRUE(engine.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
+  QueryingListener listener(&engine);
+  engine.AddListener(&listener);
+  for (uint64_t seq = 1; seq <= 10; ++seq) {
+    ASSERT_EQ(engine.Accept("car-1", Msg(seq, 1.0 + 0.1 * static_cast<double>(seq), WheelSpeed{3.0})).kind, Kind::kAccepted);
+  }
+  ASSERT_TRUE(engine.WaitProcessed("car-1", 10s).ok());
+  EXPECT_EQ(listener.answered, 3) << "removed after its third event";
+  uint64_t seq = 0;
+  const auto pose = engine.GetPose("car-1", &seq);
+  ASSERT_TRUE(pose.ok());
+  EXPECT_EQ(seq, 10u) << "the pose and the seq it reflects are read together";
+  EXPECT_EQ(pose->stamp_ns, SecondsToNanos(2.0));
 }
 
 TEST(FleetEngineConcurrencyTest, VehiclesIngestInParallelWhileQueriesRun) {

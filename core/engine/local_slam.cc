@@ -76,10 +76,10 @@ LocalSlamNode LocalSlam::MatchAndInsert() {
     const Rigid2d T_newest_cycle = T_newest_odom * c.T_odom_vehicle;
     for (const Ray& r : c.rays_vehicle) {
       Ray moved = r;
-      moved.origin_world_m = T_newest_cycle * r.origin_world_m;
-      moved.hit_world_m = T_newest_cycle * r.hit_world_m;
+      moved.origin_m = T_newest_cycle * r.origin_m;
+      moved.hit_m = T_newest_cycle * r.hit_m;
       rays_newest.push_back(moved);
-      if ((r.hit_world_m - r.origin_world_m).norm() <= options_.max_range_m) scan.points_scan_m.push_back(moved.hit_world_m);
+      if ((r.hit_m - r.origin_m).norm() <= options_.max_range_m) scan.points_scan_m.push_back(moved.hit_m);
     }
   }
   LocalSlamNode node;
@@ -128,8 +128,8 @@ LocalSlamNode LocalSlam::MatchAndInsert() {
   node.rays_node = std::make_shared<const std::vector<Ray>>(rays_newest);
   node.scan_node = std::move(scan);
   for (Ray& r : rays_newest) {
-    r.origin_world_m = T_local_newest * r.origin_world_m;
-    r.hit_world_m = T_local_newest * r.hit_world_m;
+    r.origin_m = T_local_newest * r.origin_m;
+    r.hit_m = T_local_newest * r.hit_m;
   }
   ActiveSubmaps2d::Insertion insertion = submaps_.InsertScan(T_local_newest, rays_newest, insertion_);
   for (const auto& submap : insertion.inserted_into) {

@@ -30,8 +30,8 @@ std::vector<Ray> SeeRoom(const Rigid2d& T_room_vehicle, std::mt19937* rng) {
     const Eigen::Vector2d q = T_vehicle_room * p;
     if (q.norm() > 25.0) continue;
     Ray r;
-    r.origin_world_m = Eigen::Vector2d::Zero();
-    r.hit_world_m = q + Eigen::Vector2d(noise(*rng), noise(*rng));
+    r.origin_m = Eigen::Vector2d::Zero();
+    r.hit_m = q + Eigen::Vector2d(noise(*rng), noise(*rng));
     r.range_sigma_m = 0.1;
     rays.push_back(r);
   }

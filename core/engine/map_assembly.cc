@@ -68,12 +68,12 @@ void VehicleMapPart::AddTo(const RayInsertionOptions& insertion, ProbabilityGrid
   for (const auto& submap : finished_) AddSubmapToGrid(submap->grid(), WorldPose(submap), grid);
   for (const auto& node : recent_) {
     const Rigid2d T_world_node = WorldPose(node);
-    std::vector<Ray> rays = *node.rays_node;
-    for (Ray& r : rays) {
-      r.origin_world_m = T_world_node * r.origin_world_m;
-      r.hit_world_m = T_world_node * r.hit_world_m;
+    std::vector<Ray> rays_world = *node.rays_node;
+    for (Ray& r : rays_world) {
+      r.origin_m = T_world_node * r.origin_m;
+      r.hit_m = T_world_node * r.hit_m;
     }
-    InsertRays(rays, insertion, grid);
+    InsertRays(rays_world, insertion, grid);
   }
 }
 

@@ -16,13 +16,13 @@ std::vector<TrajectoryGraphNodeInput> Drive(int n, ActiveSubmaps2d* submaps) {
     node.index = k;
     node.T_local_node = Rigid2d({1.0 * k, 0.0}, 0.0);
     Ray r;
-    r.origin_world_m = Eigen::Vector2d::Zero();
-    r.hit_world_m = {0.0, 4.0};
+    r.origin_m = Eigen::Vector2d::Zero();
+    r.hit_m = {0.0, 4.0};
     r.range_sigma_m = 0.1;
     node.rays_node = std::make_shared<const std::vector<Ray>>(std::vector<Ray>{r});
     Ray local = r;
-    local.origin_world_m = node.T_local_node * r.origin_world_m;
-    local.hit_world_m = node.T_local_node * r.hit_world_m;
+    local.origin_m = node.T_local_node * r.origin_m;
+    local.hit_m = node.T_local_node * r.hit_m;
     const auto insertion = submaps->InsertScan(node.T_local_node, {local}, {});
     for (const auto& s : insertion.inserted_into) {
       node.insertions.push_back({s->index(), s->T_local_submap().inverse() * node.T_local_node, std::nullopt});
@@ -62,8 +62,8 @@ TEST(VehicleMapPartTest, FinishedEvenSubmapsReplaceTheirNodesAndEveryScanCountsO
   part.AddTo({}, &assembled);
   for (int k = 0; k < 10; ++k) {
     Ray r;
-    r.origin_world_m = {100.0 + k, 50.0};
-    r.hit_world_m = {100.0 + k, 54.0};
+    r.origin_m = {100.0 + k, 50.0};
+    r.hit_m = {100.0 + k, 54.0};
     r.range_sigma_m = 0.1;
     InsertRays({r}, {}, &direct);
   }

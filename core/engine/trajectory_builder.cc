@@ -231,8 +231,8 @@ Rigid2d TrajectoryBuilder::T_world_local() const {
 void TrajectoryBuilder::ReleasePending(std::vector<Ray>* rays) {
   const Rigid2d& T = alignment_.T_world_odom();
   for (Ray r : pending_rays_odom_) {
-    r.origin_world_m = T * r.origin_world_m;
-    r.hit_world_m = T * r.hit_world_m;
+    r.origin_m = T * r.origin_m;
+    r.hit_m = T * r.hit_m;
     rays->push_back(r);
   }
   counters_.detections_inserted += pending_rays_odom_.size();
@@ -297,8 +297,8 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
       const RadarMount& mount = *vehicle_.rig.FindRadar(open_cycle_[d.scan_index].sensor_id);
       const RadarDetection& raw = open_cycle_[d.scan_index].detections[d.detection_index];
       Ray ray;
-      ray.origin_world_m = mount.T_vehicle_sensor_2d().translation();
-      ray.hit_world_m = d.point_vehicle_m;
+      ray.origin_m = mount.T_vehicle_sensor_2d().translation();
+      ray.hit_m = d.point_vehicle_m;
       ray.range_sigma_m = raw.range_rms_m > 0.0 ? raw.range_rms_m : mount.range_rms_m;
       rays_vehicle.push_back(ray);
     }
@@ -322,17 +322,17 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
   trajectory_node_index_.push_back(static_cast<int>(node_T_local_.size()) - 1);
   const bool hold_back = alignment_.state() == AlignmentState::kWaiting;
   const Rigid2d T_world_vehicle = T_world_local() * T_odom_vehicle;  // odometry frame while held back
-  std::vector<Ray> rays = rays_vehicle;
-  for (Ray& r : rays) {
-    r.origin_world_m = T_world_vehicle * r.origin_world_m;
-    r.hit_world_m = T_world_vehicle * r.hit_world_m;
+  std::vector<Ray> rays_world = rays_vehicle;  // in the odometry frame while held back
+  for (Ray& r : rays_world) {
+    r.origin_m = T_world_vehicle * r.origin_m;
+    r.hit_m = T_world_vehicle * r.hit_m;
   }
   if (hold_back) {
-    counters_.detections_held_back += rays.size();
-    pending_rays_odom_.insert(pending_rays_odom_.end(), rays.begin(), rays.end());
-    rays.clear();
+    counters_.detections_held_back += rays_world.size();
+    pending_rays_odom_.insert(pending_rays_odom_.end(), rays_world.begin(), rays_world.end());
+    rays_world.clear();
   }
-  counters_.detections_inserted += rays.size();
+  counters_.detections_inserted += rays_world.size();
 
   objects_odom_.clear();
   for (const DynamicObject& o : result->objects) {
@@ -348,7 +348,7 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
   }
   open_cycle_.clear();
   open_cycle_stamps_ns_.clear();
-  return rays;
+  return rays_world;
 }
 
 StampedPose2d TrajectoryBuilder::CurrentPose() const {

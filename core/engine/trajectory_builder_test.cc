@@ -96,7 +96,7 @@ TEST(TrajectoryBuilderTest, MapsOnlyStaticDetectionsAtTheFusedPoseAndTracksTheMo
   int far_from_static = 0;
   for (const Ray& r : rays) {
     double best = 1e9;
-    for (const auto& p : drive.static_world_m) best = std::min(best, (p - Eigen::Vector2d(8.0, 0.0) - r.hit_world_m).norm());
+    for (const auto& p : drive.static_world_m) best = std::min(best, (p - Eigen::Vector2d(8.0, 0.0) - r.hit_m).norm());
     if (best > 1.0) ++far_from_static;
   }
   EXPECT_LE(far_from_static, static_cast<int>(rays.size() / 100)) << "moving detections must not be mapped";
@@ -151,7 +151,7 @@ TEST(TrajectoryBuilderTest, GnssFixesPlaceTheTrajectoryAndItsMapInTheWorldFrame)
   int far = 0;
   for (const Ray& r : rays) {
     double best = 1e9;
-    for (const auto& p : drive.static_world_m) best = std::min(best, (T_world_drive * p - r.hit_world_m).norm());
+    for (const auto& p : drive.static_world_m) best = std::min(best, (T_world_drive * p - r.hit_m).norm());
     if (best > 1.5) ++far;
   }
   EXPECT_LE(far, static_cast<int>(rays.size() / 50));
@@ -215,8 +215,8 @@ TEST(TrajectoryBuilderTest, GenericRangeSensorDetectionsAreMappedOnlyWhenUnclass
     ASSERT_EQ(rays.size(), insert ? 1u : 0u);
     if (insert) {
       // Standing at the origin; radar mounted 3.6 m ahead; detection 20 m further.
-      EXPECT_NEAR(rays[0].origin_world_m.x(), 3.6, 1e-6);
-      EXPECT_NEAR(rays[0].hit_world_m.x(), 23.6, 1e-6);
+      EXPECT_NEAR(rays[0].origin_m.x(), 3.6, 1e-6);
+      EXPECT_NEAR(rays[0].hit_m.x(), 23.6, 1e-6);
       EXPECT_NEAR(rays[0].range_sigma_m, 0.3, 1e-12);  // the mount's default
     }
   }

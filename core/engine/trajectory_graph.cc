@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "core/optimization/information_matrix.h"
+#include "core/optimization/pose_graph_2d.h"
 
 namespace fleetslam {
 namespace {
@@ -74,6 +75,8 @@ bool TrajectoryGraphOptions::IsValid(std::string* error) const {
   if (!consistency.IsValid(&e)) return fail("loop_closure_consistency." + e);
   return true;
 }
+
+TrajectoryGraph::~TrajectoryGraph() = default;
 
 StatusOr<std::unique_ptr<TrajectoryGraph>> TrajectoryGraph::Create(const TrajectoryGraphOptions& options) {
   std::string error;

@@ -38,111 +38,23 @@
 #include <vector>
 
 #include "core/common/status.h"
-#include "core/ekf/ctra_ekf.h"
 #include "core/engine/local_slam.h"
+#include "core/engine/trajectory_graph_types.h"
 #include "core/mapping/submap_2d.h"
-#include "core/optimization/pose_graph_2d.h"
+#include "core/optimization/pose_graph_data.h"
 #include "core/scan_matching/loop_closure.h"
 
 namespace fleetslam {
 
-struct TrajectoryGraphOptions {
-  bool enabled = true;
-  int optimize_every_n_nodes = 20;
-  // The map's grid is reassembled from submaps after a solve at most this often (data time; always after a
-  // full solve): one assembly costs about as much as inserting every submap once.
-  double map_rebuild_interval_s = 10.0;
-  // ... and only when the time since the last assembly is at least its duration / this fraction (wall clock),
-  // so assembling a large map takes at most about this share of a worker. The final assembly after
-  // RunFinalOptimization always runs, so results do not depend on it.
-  double map_rebuild_max_busy_fraction = 0.1;
-  PoseGraphSolverOptions solver;
-  // Floors on the EKF relative-motion standard deviations (the filter can be over-confident over 0.3 s).
-  double min_odometry_sigma_m = 0.01;
-  double min_odometry_sigma_rad = 0.002;
-  // When the EKF cannot answer (a gap beyond its history): the local poses' difference with these sigmas.
-  double fallback_odometry_sigma_m = 1.0;
-  double fallback_odometry_sigma_rad = 0.1;
-  double min_scan_match_sigma_m = 0.02;
-  double min_scan_match_sigma_rad = 0.002;
-  // Localisation: floors on a match to the map's submaps. The map's submaps carry their own placement error
-  // (their trajectory's), so a match to the map is trusted less than one within the trajectory; measured on
-  // demo-loop (docs/localization.md), 0.02 m / 0.002 rad raised RPE from 0.061 to 0.085 m, 0.1 m / 0.01 rad
-  // did not.
-  double min_map_match_sigma_m = 0.1;
-  double min_map_match_sigma_rad = 0.01;
-  double unmatched_insertion_sigma_m = 1.0;
-  double unmatched_insertion_sigma_rad = 0.1;
-  bool gnss_priors = true;
-  RobustLossOptions gnss_loss = RobustLossOptions::Huber(3.0);
-
-  bool loop_closure = true;
-  int loop_closure_every_n_nodes = 5;   // every k-th node searches (Cartographer samples too)
-  int max_loop_candidates_per_node = 2; // the nearest finished submaps within the radius
-  double loop_search_radius_m = 15.0;   // node to the centre of a finished submap, current estimate
-  int loop_exclude_recent_submaps = 2;  // submaps this close in index to the node's own are not searched
-  int max_cached_matchers = 8;          // precomputed branch-and-bound grids kept (each is several MB)
-  double loop_refinement_smoothing_sigma_m = 0.3;
-  // The closure's loss: Huber at 10 sigma (Cartographer's choice). A redescending loss (Cauchy) would let a
-  // closure that found metres of drift pull with almost no force; consistency checking guards against wrong
-  // closures instead.
-  LoopClosureOptions matcher = [] {
-    LoopClosureOptions o;
-    o.loss = RobustLossOptions::Huber(10.0);
-    return o;
-  }();
-  LoopClosureConsistencyOptions consistency;
-
-  bool IsValid(std::string* error) const;
-};
-
-// What the builder knows about a node beyond local SLAM's output.
-struct TrajectoryGraphNodeInput {
-  LocalSlamNode node;
-  // EKF relative motion from the previous node to this one (nullopt for the first node or when the filter
-  // could not answer).
-  std::optional<RelativeMotionEstimate> odometry;
-  struct GnssPrior {
-    Eigen::Vector2d p_world_antenna_m = Eigen::Vector2d::Zero();
-    Eigen::Vector2d p_node_antenna_m = Eigen::Vector2d::Zero();  // the antenna at the fix time, node frame
-    double stddev_m = 1.0;
-  };
-  std::vector<GnssPrior> gnss;
-};
-
-struct TrajectoryGraphCounters {
-  uint64_t nodes = 0;
-  uint64_t submaps = 0;
-  uint64_t optimizations = 0;
-  uint64_t loop_searches = 0;            // node-to-submap searches run
-  uint64_t loop_candidates_matched = 0;  // passed the matcher's gates
-  uint64_t loop_closures_added = 0;      // consistent, in the graph
-  uint64_t map_searches = 0;             // localisation: node-to-map-submap searches run
-  uint64_t map_matches_added = 0;        // localisation: consistent matches to the map's submaps, in the graph
-  uint64_t matchers_built = 0;           // branch-and-bound grids precomputed (cache misses of max_cached_matchers)
-  uint64_t gnss_priors = 0;
-  uint64_t odometry_fallbacks = 0;
-  // Nodes whose pose or some factor the graph refused (non-finite values, which local SLAM and the EKF should
-  // never produce): reported rather than hidden; expected to stay 0.
-  uint64_t nodes_rejected = 0;       // node pairs without an EKF relative motion (local poses, loosely)
-  double last_optimization_wall_s = 0.0;
-  double last_loop_search_wall_s = 0.0;
-};
-
-// The solution as queries see it.
-struct TrajectoryGraphSnapshot {
-  bool started = false;
-  std::vector<Rigid2d> T_world_node;         // by node index; the nodes in the graph at the last solve
-  std::map<int, Rigid2d> T_world_submap;     // by submap index
-  // For nodes newer than the last solve: T_world_local * T_local_node.
-  Rigid2d T_world_local;
-  uint64_t optimizations = 0;
-};
+class PoseGraph2d;  // core/optimization/pose_graph_2d.h (Ceres), kept out of this header
 
 class TrajectoryGraph {
  public:
   // INVALID_ARGUMENT for invalid options.
   static StatusOr<std::unique_ptr<TrajectoryGraph>> Create(const TrajectoryGraphOptions& options);
+  ~TrajectoryGraph();
+  TrajectoryGraph(const TrajectoryGraph&) = delete;
+  TrajectoryGraph& operator=(const TrajectoryGraph&) = delete;
 
   void AddNode(TrajectoryGraphNodeInput input);
   // Submaps finished without a node (the trajectory ended: LocalSlam::FinishSubmaps).

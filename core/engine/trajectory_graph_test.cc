@@ -29,8 +29,8 @@ std::vector<Ray> SeeRoom(const Rigid2d& T_room_vehicle, std::mt19937* rng) {
     const Eigen::Vector2d q = T_vehicle_room * p;
     if (q.norm() > 12.0) continue;
     Ray r;
-    r.origin_world_m = Eigen::Vector2d::Zero();
-    r.hit_world_m = q + Eigen::Vector2d(noise(*rng), noise(*rng));
+    r.origin_m = Eigen::Vector2d::Zero();
+    r.hit_m = q + Eigen::Vector2d(noise(*rng), noise(*rng));
     r.range_sigma_m = 0.05;
     rays.push_back(r);
   }
@@ -56,10 +56,10 @@ std::vector<TrajectoryGraphNodeInput> MakeNodes(const std::vector<Rigid2d>& trut
     const auto rays_node = SeeRoom(truth[k], rng);
     std::vector<Ray> rays_local = rays_node;
     for (Ray& r : rays_local) {
-      r.origin_world_m = node.T_local_node * r.origin_world_m;
-      r.hit_world_m = node.T_local_node * r.hit_world_m;
+      r.origin_m = node.T_local_node * r.origin_m;
+      r.hit_m = node.T_local_node * r.hit_m;
     }
-    for (const Ray& r : rays_node) node.scan_node.points_scan_m.push_back(r.hit_world_m);
+    for (const Ray& r : rays_node) node.scan_node.points_scan_m.push_back(r.hit_m);
     node.rays_node = std::make_shared<const std::vector<Ray>>(rays_node);
     const auto insertion = submaps.InsertScan(node.T_local_node, rays_local, {});
     for (const auto& s : insertion.inserted_into) {

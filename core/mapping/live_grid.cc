@@ -79,7 +79,7 @@ void LiveGrid::MoveTo(const CellIndex& new_min) {
   placed_ = true;
 }
 
-void LiveGrid::Update(int64_t stamp_ns, const Eigen::Vector2d& centre_world_m, const std::vector<Ray>& rays) {
+void LiveGrid::Update(int64_t stamp_ns, const Eigen::Vector2d& centre_world_m, const std::vector<Ray>& rays_world) {
   if (placed_ && stamp_ns > stamp_ns_) {
     const double dt_s = 1e-9 * static_cast<double>(stamp_ns - stamp_ns_);
     const float omega = static_cast<float>(std::pow(0.5, dt_s / options_.half_life_s));
@@ -89,7 +89,7 @@ void LiveGrid::Update(int64_t stamp_ns, const Eigen::Vector2d& centre_world_m, c
   const CellIndex c = CellOf(centre_world_m);
   MoveTo({c.x - size_ / 2, c.y - size_ / 2});
   const auto cell_of = [this](const Eigen::Vector2d& p) { return CellOf(p); };
-  for (const Ray& ray : rays) {
+  for (const Ray& ray : rays_world) {
     TraceRay(ray, options_.sensor, options_.resolution_m, cell_of, [&](const CellIndex& cell, float update) {
       if (!Contains(cell)) return;
       float& l = log_odds_[Slot(cell)];

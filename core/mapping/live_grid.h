@@ -40,8 +40,9 @@ class LiveGrid {
   explicit LiveGrid(const LiveGridOptions& options);  // options must be valid
 
   // Forgets (eq. 6) for the time since the previous update, moves the window to `centre_world_m`, then adds
-  // the rays. Stamps going backwards forget nothing.
-  void Update(int64_t stamp_ns, const Eigen::Vector2d& centre_world_m, const std::vector<Ray>& rays);
+  // the rays (in the same frame as the centre). Stamps going backwards forget nothing. "World" is whichever
+  // frame the caller keeps the grid in: the engine keeps it in the continuous frame (docs/frames.md).
+  void Update(int64_t stamp_ns, const Eigen::Vector2d& centre_world_m, const std::vector<Ray>& rays_world);
 
   double resolution_m() const { return options_.resolution_m; }
   const LiveGridOptions& options() const { return options_; }

@@ -21,10 +21,12 @@ struct RayInsertionOptions {
   double max_free_ray_m = 80.0;   // free space is traced at most this far back from the detection
 };
 
-// One detection to insert: where the ray starts and where it ended, in the world frame.
+// One detection to insert: where the ray starts (the sensor) and where it ended. A Ray has no frame of its
+// own: the container that holds it names it (`rays_world`, `rays_node`, `rays_continuous`, `pending_rays_odom_`;
+// docs/frames.md lists the engine's frames), and a grid takes rays in its own frame.
 struct Ray {
-  Eigen::Vector2d origin_world_m;
-  Eigen::Vector2d hit_world_m;
+  Eigen::Vector2d origin_m;
+  Eigen::Vector2d hit_m;
   double range_sigma_m = 0.0;  // 1-sigma range uncertainty
 };
 
@@ -34,7 +36,7 @@ struct Ray {
 template <typename CellOf, typename Visit>
 void TraceRay(const Ray& ray, const RayInsertionOptions& options, double resolution_m, const CellOf& cell_of,
               const Visit& visit) {
-  const Eigen::Vector2d delta = ray.hit_world_m - ray.origin_world_m;
+  const Eigen::Vector2d delta = ray.hit_m - ray.origin_m;
   const double range_m = delta.norm();
   if (!(range_m > 1e-6)) return;
   const Eigen::Vector2d dir = delta / range_m;
@@ -46,7 +48,7 @@ void TraceRay(const Ray& ray, const RayInsertionOptions& options, double resolut
   CellIndex last{INT64_MIN, INT64_MIN};
   const double step = 0.5 * resolution_m;
   for (double r = start_m; r <= end_m; r += step) {
-    const CellIndex cell = cell_of(Eigen::Vector2d(ray.origin_world_m + r * dir));
+    const CellIndex cell = cell_of(Eigen::Vector2d(ray.origin_m + r * dir));
     if (cell == last) continue;
     last = cell;
     const double d = r - range_m;

@@ -16,8 +16,8 @@ void Submap2d::InsertRays(const std::vector<Ray>& rays_local, const RayInsertion
   const Rigid2d T_submap_local = T_local_submap_.inverse();
   std::vector<Ray> rays_submap = rays_local;
   for (Ray& r : rays_submap) {
-    r.origin_world_m = T_submap_local * r.origin_world_m;
-    r.hit_world_m = T_submap_local * r.hit_world_m;
+    r.origin_m = T_submap_local * r.origin_m;
+    r.hit_m = T_submap_local * r.hit_m;
   }
   ::fleetslam::InsertRays(rays_submap, insertion, &grid_);
   ++num_scans_;

@@ -9,8 +9,8 @@ namespace {
 
 std::vector<Ray> OneRay(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
   Ray r;
-  r.origin_world_m = from;
-  r.hit_world_m = to;
+  r.origin_m = from;
+  r.hit_m = to;
   r.range_sigma_m = 0.1;
   return {r};
 }

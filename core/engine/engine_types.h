@@ -1,0 +1,94 @@
+// The values the engine's interface (engine_interface.h) takes and returns: outcomes of registration and
+// acceptance, and the status of vehicles and maps. Plain structs; the counters' meanings are documented
+// where they are counted (trajectory_builder.h, trajectory_graph_types.h, road_boundary_tracker.h) and in
+// the API (proto/fleetslam/v1/service.proto), which carries every one of them.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/boundaries/road_boundary_tracker.h"
+#include "core/engine/engine_options.h"
+#include "core/engine/trajectory_builder.h"
+#include "core/engine/trajectory_graph_types.h"
+#include "core/mapping/grid_raster.h"
+#include "core/sensor/rig.h"
+
+namespace fleetslam {
+
+struct RegisterOutcome {
+  bool created = false;
+  uint64_t last_accepted_seq = 0;
+};
+
+// What became of one message offered to Accept.
+struct AcceptOutcome {
+  enum class Kind {
+    kAccepted,
+    kDuplicate,    // seq <= last accepted: ignored (a resumed stream re-sending)
+    kRejected,     // this message is bad; `status` says why; the stream goes on
+    kStreamError,  // the stream must end with `status` (finished, shutting down, queue full too long)
+  };
+  Kind kind = Kind::kAccepted;
+  Status status;
+};
+
+// How Accept waits for space in a vehicle's full queue.
+enum class Backpressure {
+  // Up to engine.enqueue_timeout_ms, then kStreamError RESOURCE_EXHAUSTED: a streaming client resumes from
+  // its last acknowledged seq, and one slow vehicle cannot hold a stream forever.
+  kBounded,
+  // Until there is space: an offline reader (`fleetslam run`), which has no client to resume, waits for the
+  // pipeline instead of failing.
+  kWait,
+};
+
+struct SessionCounters {
+  uint64_t messages_accepted = 0;
+  uint64_t messages_rejected = 0;
+  uint64_t messages_processed = 0;
+  uint64_t last_accepted_seq = 0;
+  uint64_t last_processed_seq = 0;
+};
+
+// What became of a vehicle's point clouds in its map's OctoMap (engine.octomap).
+struct PointCloudMapCounters {
+  uint64_t clouds_inserted = 0;
+  uint64_t clouds_waiting_for_alignment = 0;  // arrived while the world alignment was undecided: not mapped
+  uint64_t points_inserted = 0;
+  uint64_t points_out_of_bounds = 0;          // outside the OctoMap's cube (core/mapping/octo_map_3d.h)
+};
+
+struct VehicleStatusInfo {
+  VehicleDescription vehicle;
+  bool finished = false;
+  bool streaming = false;
+  SessionCounters counters;
+  uint64_t scans_processed = 0;
+  uint64_t detections_inserted = 0;
+  std::size_t queue_depth = 0;
+  double distance_travelled_m = 0.0;
+  TrajectoryBuilderCounters builder;  // front end and EKF counts
+  RoadBoundaryCounters boundaries;
+  std::optional<TrajectoryGraphCounters> pose_graph;  // nullopt when the pose graph is disabled
+  bool optimized = false;             // poses come from the pose graph's solution
+  bool restored = false;              // restored from a saved state (finished; engine_state.h)
+  PointCloudMapCounters point_cloud_map;
+  std::string world_alignment;        // how the trajectory is placed in the map: AlignmentStateName()
+};
+
+struct MapStatusInfo {
+  std::string map_id;
+  GeodeticOrigin origin;
+  double resolution_m = 0.0;
+  std::size_t tiles = 0;
+  std::size_t memory_bytes = 0;
+  std::optional<WorldRegion> extent;
+  uint64_t rebuilds = 0;               // times the grid was assembled from submaps at optimised poses
+  double last_rebuild_wall_s = 0.0;
+  std::size_t octomap_nodes = 0;         // 0 without 3D data (or with engine.octomap.enabled false)
+  std::size_t octomap_memory_bytes = 0;
+};
+
+}  // namespace fleetslam

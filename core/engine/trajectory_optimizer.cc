@@ -1,0 +1,75 @@
+#include "core/engine/trajectory_optimizer.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "core/common/time.h"
+
+namespace fleetslam {
+
+TrajectoryOptimizer::TrajectoryOptimizer(std::unique_ptr<TrajectoryGraph> graph) : graph_(std::move(graph)) {
+  MutexLock lock(&counters_mu_);
+  counters_ = graph_->counters();  // not yet shared
+}
+
+std::optional<TrajectoryOptimizer::Step> TrajectoryOptimizer::Advance(VehiclePipeline* pipeline, FleetMap* map,
+                                                                      const std::string& vehicle_id, bool full) {
+  MutexLock lock(&mu_);
+  GraphInput input = pipeline->TakeGraphInput();
+  if (input.nodes.empty() && input.finished.empty() && !full && (graph_->started() || !input.T_world_local)) {
+    return std::nullopt;
+  }
+  Step step;
+  for (const TrajectoryGraphNodeInput& n : input.nodes) step.newest_node_ns = std::max(step.newest_node_ns, n.node.stamp_ns);
+  const bool was_started = graph_->started();
+  for (const TrajectoryGraphNodeInput& n : input.nodes) graph_->AddNode(n);
+  graph_->AddFinishedSubmaps(input.finished);
+  if (input.T_world_local && !was_started) {
+    if (Status st = graph_->Start(*input.T_world_local); !st.ok()) {
+      PublishCounters();
+      return std::nullopt;
+    }
+  }
+  if (full) {
+    step.solved = graph_->OptimizeFull().ok() && graph_->started();
+  } else {
+    const auto due = graph_->OptimizeIfDue();
+    step.solved = due.ok() && *due;
+  }
+  step.snapshot = graph_->Snapshot();
+  if (step.solved) pipeline->SetGraphSnapshot(step.snapshot);
+  if (map != nullptr) map->UpdateShare(vehicle_id, input.nodes, input.finished, step.snapshot);
+  step.nodes = std::move(input.nodes);
+  step.finished = std::move(input.finished);
+  PublishCounters();
+  return step;
+}
+
+bool TrajectoryOptimizer::AssemblyDue(const Step& step, double interval_s) const {
+  MutexLock lock(&mu_);
+  const int64_t newest_ns = step.nodes.empty() ? last_rebuild_stamp_ns_ : step.newest_node_ns;
+  return NanosToSeconds(newest_ns - last_rebuild_stamp_ns_) >= interval_s;
+}
+
+void TrajectoryOptimizer::RecordAssembly(const Step& step) {
+  MutexLock lock(&mu_);
+  if (!step.nodes.empty()) last_rebuild_stamp_ns_ = step.newest_node_ns;
+}
+
+void TrajectoryOptimizer::PublishCounters() {
+  MutexLock lock(&counters_mu_);
+  counters_ = graph_->counters();
+}
+
+TrajectoryGraphCounters TrajectoryOptimizer::counters() const {
+  MutexLock lock(&counters_mu_);
+  return counters_;
+}
+
+PoseGraphData TrajectoryOptimizer::ToPoseGraphData() const {
+  MutexLock lock(&mu_);
+  if (!graph_->started()) return {};
+  return graph_->ToPoseGraphData();
+}
+
+}  // namespace fleetslam

@@ -1,0 +1,66 @@
+// One vehicle's pose graph (trajectory_graph.h) as the engine runs it: fed with the pipeline's new nodes and
+// submaps, solved when due or to convergence, its counters published for status queries.
+//
+// Locking: the graph's lock is held across a solve. Only the vehicle's own worker, RunFinalOptimization,
+// ExportPoseGraph and CaptureState take it (the latter two wait for a running solve, so what they save is a
+// solved graph); status reads the counters published after each step without it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/common/mutex.h"
+#include "core/common/status.h"
+#include "core/engine/fleet_map.h"
+#include "core/engine/map_assembly.h"
+#include "core/engine/trajectory_graph.h"
+#include "core/engine/vehicle_pipeline.h"
+#include "core/optimization/pose_graph_data.h"
+
+namespace fleetslam {
+
+class TrajectoryOptimizer {
+ public:
+  explicit TrajectoryOptimizer(std::unique_ptr<TrajectoryGraph> graph);
+  TrajectoryOptimizer(const TrajectoryOptimizer&) = delete;
+  TrajectoryOptimizer& operator=(const TrajectoryOptimizer&) = delete;
+
+  // What one step did.
+  struct Step {
+    std::vector<TrajectoryGraphNodeInput> nodes;  // the input, for the map's share
+    std::vector<std::shared_ptr<const Submap2d>> finished;
+    TrajectoryGraphSnapshot snapshot;
+    bool solved = false;
+    int64_t newest_node_ns = 0;  // 0 without nodes
+  };
+  // Takes the pipeline's new graph input, adds it to the graph (starting it at input.T_world_local once known)
+  // and solves when due, or to convergence with `full`; a solution goes back to the pipeline, and the input and
+  // the solution to the vehicle's share of `map` (null: the vehicle has no share, localisation). All under the
+  // graph's lock, so that concurrent steps (the worker's and RunFinalOptimization's) apply in order. nullopt
+  // when there was nothing to do.
+  std::optional<Step> Advance(VehiclePipeline* pipeline, FleetMap* map, const std::string& vehicle_id, bool full)
+      FLEETSLAM_EXCLUDES(mu_, counters_mu_);
+
+  // Map assembly pacing (engine.pose_graph.map_rebuild_interval_s): whether `step`'s data time since the last
+  // assembly this vehicle caused is at least `interval_s`; RecordAssembly once the assembly ran.
+  bool AssemblyDue(const Step& step, double interval_s) const FLEETSLAM_EXCLUDES(mu_);
+  void RecordAssembly(const Step& step) FLEETSLAM_EXCLUDES(mu_);
+
+  TrajectoryGraphCounters counters() const FLEETSLAM_EXCLUDES(counters_mu_);
+  // Nodes, submaps and factors (empty before the graph started); waits for a running solve.
+  PoseGraphData ToPoseGraphData() const FLEETSLAM_EXCLUDES(mu_);
+
+ private:
+  void PublishCounters() FLEETSLAM_REQUIRES(mu_) FLEETSLAM_EXCLUDES(counters_mu_);
+
+  mutable Mutex mu_ FLEETSLAM_ACQUIRED_BEFORE(counters_mu_);
+  const std::unique_ptr<TrajectoryGraph> graph_ FLEETSLAM_PT_GUARDED_BY(mu_);
+  int64_t last_rebuild_stamp_ns_ FLEETSLAM_GUARDED_BY(mu_) = 0;  // newest node stamp at the last assembly
+
+  mutable Mutex counters_mu_;
+  TrajectoryGraphCounters counters_ FLEETSLAM_GUARDED_BY(counters_mu_);
+};
+
+}  // namespace fleetslam

@@ -1,0 +1,116 @@
+#include "core/engine/vehicle_session.h"
+
+#include <utility>
+#include <variant>
+
+namespace fleetslam {
+namespace {
+
+// The planar pose as a 3D one: the vehicle frame's origin on the world's z = 0 plane, rotated by yaw about z.
+Eigen::Isometry3d To3d(const Rigid2d& T) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translate(Eigen::Vector3d(T.x_m(), T.y_m(), 0.0));
+  out.rotate(Eigen::AngleAxisd(T.yaw_rad(), Eigen::Vector3d::UnitZ()));
+  return out;
+}
+
+std::chrono::milliseconds EnqueueTimeout(const EngineOptions& options) {
+  return std::chrono::milliseconds(options.enqueue_timeout_ms);
+}
+
+}  // namespace
+
+VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_ptr<FleetMap> map,
+                               TrajectoryBuilder builder, std::unique_ptr<TrajectoryGraph> graph,
+                               const EngineOptions& options)
+    : vehicle_(vehicle),
+      map_(std::move(map)),
+      options_(options),
+      queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options)),
+      pipeline_(vehicle, std::move(builder), options),
+      optimizer_(graph ? std::make_unique<TrajectoryOptimizer>(std::move(graph)) : nullptr) {}
+
+VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_ptr<FleetMap> map,
+                               TrajectoryBuilder builder, const EngineOptions& options, TrajectoryRecord record,
+                               const SessionCounters& counters)
+    : vehicle_(vehicle),
+      map_(std::move(map)),
+      options_(options),
+      restored_(std::move(record)),
+      queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options)),
+      pipeline_(vehicle, std::move(builder), options) {
+  queue_.Restore(counters);
+}
+
+EngineEvents VehicleSession::Process(const SensorMessage& message) {
+  EngineEvents events;
+  PipelineStep step = pipeline_.Process(message);
+  events.pose = PoseEvent{id(), step.pose, message.seq};
+  if (!localization()) {
+    if (step.boundaries) map_->AddBoundaryFrame(id(), *step.boundaries);
+    if (auto inserted = map_->InsertRays(step.rays_world)) events.maps.push_back(std::move(*inserted));
+  }
+  if (auto rebuilt = AdvanceGraph(/*full=*/false)) events.maps.push_back(std::move(*rebuilt));
+  if (step.map_cloud) {
+    // The vehicle's pose at the cloud's stamp (the newest message): CurrentPose() after the message.
+    pipeline_.CountCloudInserted(InsertIntoOctoMap(std::get<PointCloud>(message.payload), step.pose.T_world_vehicle));
+  }
+  if (step.boundaries) events.boundaries = BoundaryEvent{id(), std::move(*step.boundaries)};
+  pipeline_.Publish(message.seq);
+  queue_.MarkProcessed(message.seq);
+  return events;
+}
+
+EngineEvents VehicleSession::FinishOpenCycle() {
+  EngineEvents events;
+  const std::vector<Ray> rays_world = pipeline_.Flush();
+  if (!localization()) {
+    if (auto inserted = map_->InsertRays(rays_world)) events.maps.push_back(std::move(*inserted));
+  }
+  if (auto rebuilt = AdvanceGraph(/*full=*/false)) events.maps.push_back(std::move(*rebuilt));
+  pipeline_.Publish(std::nullopt);
+  return events;
+}
+
+std::optional<MapEvent> VehicleSession::AdvanceGraph(bool full) {
+  if (!optimizer_) {  // pose graph disabled: local SLAM's nodes have no taker
+    pipeline_.TakeGraphInput();
+    return std::nullopt;
+  }
+  FleetMap* share = localization() ? nullptr : map_.get();  // a localising vehicle has no share in the map
+  const auto step = optimizer_->Advance(&pipeline_, share, id(), full);
+  if (full) pipeline_.Publish(std::nullopt);
+  if (!step || share == nullptr || !step->solved || full) return std::nullopt;
+  if (!optimizer_->AssemblyDue(*step, options_.pose_graph.map_rebuild_interval_s)) return std::nullopt;
+  auto event = map_->RebuildWithinBudget(options_.pose_graph.map_rebuild_max_busy_fraction);
+  if (event) optimizer_->RecordAssembly(*step);
+  return event;
+}
+
+OctoInsertCounts VehicleSession::InsertIntoOctoMap(const PointCloud& cloud, const Rigid2d& T_world_vehicle) {
+  const PointCloudMount* mount = vehicle_.rig.FindPointCloud(cloud.sensor_id);  // Accept validated the id
+  if (mount == nullptr || !map_->has_octomap()) return {};
+  const Eigen::Isometry3d T_world_sensor = To3d(T_world_vehicle) * mount->T_vehicle_sensor;
+  std::vector<Eigen::Vector3d> points_world_m;
+  points_world_m.reserve(cloud.points_m.size());
+  for (const Eigen::Vector3f& p_sensor_m : cloud.points_m) points_world_m.push_back(T_world_sensor * p_sensor_m.cast<double>());
+  return map_->InsertPointCloud(T_world_sensor.translation(), points_world_m);
+}
+
+SavedVehicle VehicleSession::Capture() const {
+  SavedVehicle saved;
+  saved.vehicle = vehicle_;
+  const IngestQueue::State queue = queue_.state();
+  saved.counters = queue.counters;
+  saved.finished = queue.finished;
+  if (restored_) {
+    static_cast<TrajectoryRecord&>(saved) = *restored_;
+    return saved;
+  }
+  const PoseGraphData graph = optimizer_ ? optimizer_->ToPoseGraphData() : PoseGraphData{};
+  static_cast<TrajectoryRecord&>(saved) = pipeline_.Record();
+  saved.pose_graph = graph;
+  return saved;
+}
+
+}  // namespace fleetslam
