@@ -36,6 +36,7 @@ if(FLEETSLAM_BUILD_TESTS)
     SOURCES
       common/status_test.cc
       common/identifier_test.cc
+      common/testing/shared_data_test.cc
       transform/rigid2_test.cc
       transform/rigid_alignment_test.cc
       sensor/rig_test.cc
