@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test with ctest; exits non-zero on any failure.
 # Slow evaluations on ../shared/data carry the ctest label `slow` and run only with FLEETSLAM_SLOW=1.
+# Tests on ../shared/data (or $FLEETSLAM_SHARED_DATA) skip when it is absent, and fail then under CI=true.
 #   scripts/test.sh [extra ctest arguments, e.g. -R Engine]
 set -euo pipefail
 cd "$(dirname "$0")/.."

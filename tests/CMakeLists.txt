@@ -15,7 +15,7 @@ fleetslam_test(fleetslam_e2e_test
 add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)
 
 # The real nuScenes extract (../shared/data) through dataset nuscenes, eval doppler, replay and run; skips
-# when the data are absent.
+# when the data are absent, fails under CI=true (core/common/testing/shared_data.h).
 fleetslam_test(fleetslam_e2e_nuscenes_test
   SOURCES e2e_nuscenes_test.cc
   DEPS fleetslam_test_support fleetslam_dataset nlohmann_json::nlohmann_json
@@ -23,7 +23,7 @@ fleetslam_test(fleetslam_e2e_nuscenes_test
 add_dependencies(fleetslam_e2e_nuscenes_test fleetslam-server fleetslam)
 
 # The CARMEN Intel log (../shared/data) through dataset carmen, run (laser profile) and eval trajectory; skips
-# when the data are absent.
+# when the data are absent, fails under CI=true.
 fleetslam_test(fleetslam_e2e_carmen_test
   SOURCES e2e_carmen_test.cc
   DEPS fleetslam_test_support nlohmann_json::nlohmann_json

@@ -1,12 +1,12 @@
 // The Intel Research Lab laser log (../shared/data/carmen, issue "SLAM core", real data 2): `dataset carmen`,
 // `run` with the laser profile (config/server-laser2d.yaml) and `eval trajectory` must give a relative error
 // below 0.05 m and 1 degree against the reference poses, with noise-free (seed 0) and drifting (seed 1)
-// odometry. Label `slow`: needs ../shared/data, skips without it; about 20 s.
+// odometry. Label `slow`: needs ../shared/data, skips without it (fails under CI=true); about 20 s.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/common/testing/shared_data.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -14,17 +14,14 @@ namespace {
 
 using testing::RunCli;
 
-constexpr char kIntel[] = "../shared/data/carmen/intel-corrected.log.gz";
-
 class CarmenE2eTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(CarmenE2eTest, IntelWithTheLaserProfileMeetsTheRelativeErrorTarget) {
-  if (!std::filesystem::exists(kIntel)) {
-    GTEST_SKIP() << kIntel << " not found (run from the repository root with ../shared/data; see its MANIFEST.md)";
-  }
+  const std::string intel = testing::SharedDataPath("carmen/intel-corrected.log.gz");
+  FLEETSLAM_REQUIRE_SHARED_DATA(intel);
   const std::string dir = testing::MakeTempDir();
   const std::string seed = std::to_string(GetParam());
-  const auto convert = RunCli({"dataset", "carmen", kIntel, "-o", dir + "/intel.log", "--reference", dir + "/intel.tum",
+  const auto convert = RunCli({"dataset", "carmen", intel, "-o", dir + "/intel.log", "--reference", dir + "/intel.tum",
                                "--odom-noise", seed});
   ASSERT_EQ(convert.exit_code, 0) << convert.out;
   const auto run = RunCli({"run", dir + "/intel.log", "--config", "config/server-laser2d.yaml", "--out", dir + "/run"});

@@ -1,5 +1,6 @@
 // The real nuScenes extract through the real CLI: `dataset nuscenes` -> `eval doppler`, `replay` into the
-// real server, and `run`. Skips when ../shared/data is absent (tests run from the repository root).
+// real server, and `run`. Skips when ../shared/data is absent (tests run from the repository root); under
+// CI=true the absence fails.
 //
 // Bounds are set by the physics, not by the figures of one run: ARS 408 range rates have ~0.1 m/s noise and
 // a cycle holds hundreds of static detections, so the ego speed is good to a few tenths of a m/s at worst;
@@ -15,6 +16,7 @@
 
 #include "core/dataset/doppler_eval.h"
 #include "core/dataset/nuscenes_reader.h"
+#include "core/dataset/testing/nuscenes_fixture.h"
 #include "core/io/tum_trajectory.h"
 #include "tests/server_process.h"
 
@@ -23,16 +25,15 @@ namespace {
 
 using testing::RunCli;
 
-constexpr char kScene[] = "../shared/data/nuscenes-radar/scene-0523";
-
 class NuScenesE2eTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!std::filesystem::exists(kScene)) return;
+    const std::string scene = testing::RealScene0523Path();
+    if (!std::filesystem::exists(scene)) return;  // SetUp() skips or fails each test
     dir_ = new std::string(testing::MakeTempDir());
     log_ = new std::string(*dir_ + "/scene-0523.log");
     reference_ = new std::string(*dir_ + "/reference.tum");
-    const auto convert = RunCli({"dataset", "nuscenes", kScene, "-o", *log_, "--reference", *reference_, "--json"});
+    const auto convert = RunCli({"dataset", "nuscenes", scene, "-o", *log_, "--reference", *reference_, "--json"});
     ASSERT_EQ(convert.exit_code, 0) << convert.out;
     convert_ = new nlohmann::json(nlohmann::json::parse(convert.out));
   }
@@ -43,9 +44,7 @@ class NuScenesE2eTest : public ::testing::Test {
     delete dir_;
   }
   void SetUp() override {
-    if (!std::filesystem::exists(kScene)) {
-      GTEST_SKIP() << kScene << " not found (run from the repository root with ../shared/data; see its MANIFEST.md)";
-    }
+    FLEETSLAM_REQUIRE_SHARED_DATA(testing::RealScene0523Path());
     ASSERT_NE(convert_, nullptr) << "the conversion failed";
   }
 
@@ -103,7 +102,7 @@ TEST_F(NuScenesE2eTest, DopplerFiguresArePlausibleAndEqualTheDirectEvaluation) {
     EXPECT_LE(j[key].get<double>(), 1.0) << key;
   }
   // The log keeps everything the evaluation uses: the same figures as straight from the dataset folder.
-  const StatusOr<NuScenesScene> scene = ReadNuScenesScene(kScene);
+  const StatusOr<NuScenesScene> scene = ReadNuScenesScene(testing::RealScene0523Path());
   ASSERT_TRUE(scene.ok()) << scene.status().ToString();
   const StatusOr<DopplerEvalReport> direct = EvaluateDoppler(*scene, DopplerEvalOptions{});
   ASSERT_TRUE(direct.ok()) << direct.status().ToString();

@@ -3,17 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <random>
 
 #include "core/common/math.h"
 #include "core/common/time.h"
+#include "core/dataset/testing/nuscenes_fixture.h"
 #include "core/radar/testing/simulated_radar.h"
 
 namespace fleetslam {
 namespace {
-
-constexpr char kRealScene[] = "../shared/data/nuscenes-radar/scene-0523";
 
 void Print(const char* name, const DopplerEvalReport& r) {
   std::printf("[%s] %s %s: cycles %d valid %d (%.3f) | speed rmse %.3f m/s (long %.3f, lat %.3f, max %.3f, e/sigma %.2f)"
@@ -122,8 +120,9 @@ TEST(DopplerEvalTest, SyntheticSceneScoresNearPerfect) {
 class DopplerEvalRealDataTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(kRealScene)) GTEST_SKIP() << kRealScene << " not found (run from the repo root)";
-    StatusOr<NuScenesScene> scene = ReadNuScenesScene(kRealScene);
+    const std::string path = testing::RealScene0523Path();
+    FLEETSLAM_REQUIRE_SHARED_DATA(path);
+    StatusOr<NuScenesScene> scene = ReadNuScenesScene(path);
     ASSERT_TRUE(scene.ok()) << scene.status().ToString();
     scene_ = std::move(*scene);
   }

@@ -13,8 +13,6 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-constexpr char kRealScene[] = "../shared/data/nuscenes-radar/scene-0523";
-
 json Pose(const std::string& token, int64_t t_us, double x) {
   return {{"token", token}, {"timestamp", t_us}, {"rotation", {1, 0, 0, 0}}, {"translation", {x, 0.0, 0.0}}};
 }
@@ -97,8 +95,9 @@ TEST(NuScenesReaderTest, ReadsTinyScene) {
 }
 
 TEST(NuScenesReaderTest, ReadsRealScene0523) {
-  if (!fs::exists(kRealScene)) GTEST_SKIP() << kRealScene << " not found (run from the repo root with ../shared/data)";
-  const StatusOr<NuScenesScene> scene = ReadNuScenesScene(kRealScene);
+  const std::string path = testing::RealScene0523Path();
+  FLEETSLAM_REQUIRE_SHARED_DATA(path);
+  const StatusOr<NuScenesScene> scene = ReadNuScenesScene(path);
   ASSERT_TRUE(scene.ok()) << scene.status().ToString();
   EXPECT_EQ(scene->sensor_data.scene_name, "scene-0523");
   EXPECT_EQ(scene->sensor_data.rig.radars.size(), 5u);

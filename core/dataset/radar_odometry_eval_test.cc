@@ -5,24 +5,23 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "core/common/math.h"
 #include "core/dataset/ground_truth.h"
 #include "core/dataset/nuscenes_reader.h"
+#include "core/dataset/testing/nuscenes_fixture.h"
 #include "core/ekf/ctra_ekf.h"
 #include "core/radar/radar_frontend.h"
 
 namespace fleetslam {
 namespace {
 
-constexpr char kRealScene[] = "../shared/data/nuscenes-radar/scene-0523";
-
 // The CTRA EKF fed only with the front end's Doppler ego-velocity of each sample (2 Hz): radar odometry.
 // Scored per sample pair with RelativeMotion() against the ground-truth relative pose; figures for the report.
 TEST(RadarOdometryEvalTest, RadarOnlyEkfRelativeMotionOnScene0523) {
-  if (!std::filesystem::exists(kRealScene)) GTEST_SKIP() << kRealScene << " not found (run from the repo root)";
-  const StatusOr<NuScenesScene> read = ReadNuScenesScene(kRealScene);
+  const std::string path = testing::RealScene0523Path();
+  FLEETSLAM_REQUIRE_SHARED_DATA(path);
+  const StatusOr<NuScenesScene> read = ReadNuScenesScene(path);
   ASSERT_TRUE(read.ok()) << read.status().ToString();
   const NuScenesScene& scene = *read;
   const NuScenesSensorData& data = scene.sensor_data;

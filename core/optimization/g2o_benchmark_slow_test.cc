@@ -9,17 +9,14 @@
 #include <filesystem>
 #include <ostream>
 
+#include "core/common/testing/shared_data.h"
 #include "core/optimization/g2o_benchmark.h"
 
 namespace fleetslam {
 namespace {
 
-const std::string kDir = "../shared/data/posegraphs/";
-
-#define SKIP_IF_MISSING(path)                                                                     \
-  if (!std::filesystem::exists(path)) {                                                           \
-    GTEST_SKIP() << (path) << " not found (tests run from the repository root; see MANIFEST.md)"; \
-  }
+// A file of ../shared/data/posegraphs (MANIFEST.md).
+std::string PoseGraphFile(const std::string& name) { return testing::SharedDataPath("posegraphs/" + name); }
 
 struct Published {
   const char* file;
@@ -31,8 +28,8 @@ void PrintTo(const Published& p, std::ostream* os) { *os << p.file << " f*=" << 
 class PublishedOptimumTest : public ::testing::TestWithParam<Published> {};
 
 TEST_P(PublishedOptimumTest, ReachesSeSyncOptimum) {
-  const std::string path = kDir + GetParam().file;
-  SKIP_IF_MISSING(path);
+  const std::string path = PoseGraphFile(GetParam().file);
+  FLEETSLAM_REQUIRE_SHARED_DATA(path);
   const StatusOr<G2oBenchmarkReport> report = RunG2oBenchmark(path, {});
   ASSERT_TRUE(report.ok()) << report.status().ToString();
   EXPECT_TRUE(report->converged) << report->solver_summary;
@@ -51,10 +48,10 @@ INSTANTIATE_TEST_SUITE_P(SeSyncTables, PublishedOptimumTest,
                          });
 
 TEST(HardStartTest, M3500bFromChordalReachesTheGoodStartOptimum) {
-  const std::string path = kDir + "M3500b.g2o";
-  const std::string truth = kDir + "groundtruth/manhattanOlson3500_groundtruth.txt";
-  SKIP_IF_MISSING(path);
-  SKIP_IF_MISSING(truth);
+  const std::string path = PoseGraphFile("M3500b.g2o");
+  const std::string truth = PoseGraphFile("groundtruth/manhattanOlson3500_groundtruth.txt");
+  FLEETSLAM_REQUIRE_SHARED_DATA(path);
+  FLEETSLAM_REQUIRE_SHARED_DATA(truth);
   // Good start: M3500b's edges with the noise-free Manhattan trajectory as vertices.
   StatusOr<PoseGraphData> graph = ReadPoseGraphFile(path);
   StatusOr<PoseGraphData> reference = ReadReferenceTrajectory(truth);
@@ -90,11 +87,11 @@ void PrintTo(const WithTruth& p, std::ostream* os) { *os << p.file << " vs " << 
 class GroundTruthTest : public ::testing::TestWithParam<WithTruth> {};
 
 TEST_P(GroundTruthTest, AteIsSmall) {
-  const std::string path = kDir + GetParam().file;
+  const std::string path = PoseGraphFile(GetParam().file);
   G2oBenchmarkOptions options;
-  options.ground_truth_path = kDir + "groundtruth/" + GetParam().truth;
-  SKIP_IF_MISSING(path);
-  SKIP_IF_MISSING(options.ground_truth_path);
+  options.ground_truth_path = PoseGraphFile(std::string("groundtruth/") + GetParam().truth);
+  FLEETSLAM_REQUIRE_SHARED_DATA(path);
+  FLEETSLAM_REQUIRE_SHARED_DATA(options.ground_truth_path);
   const StatusOr<G2oBenchmarkReport> report = RunG2oBenchmark(path, options);
   ASSERT_TRUE(report.ok()) << report.status().ToString();
   ASSERT_TRUE(report->ate.has_value());

@@ -6,13 +6,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/common/testing/shared_data.h"
 #include "core/optimization/test_graphs_test_util.h"
 
 namespace fleetslam {
 namespace {
-
-// Benchmark data lives outside the repository (MANIFEST.md); tests run from the repository root.
-const char kPoseGraphDir[] = "../shared/data/posegraphs";
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const std::string path = (std::filesystem::temp_directory_path() / name).string();
@@ -74,10 +72,8 @@ TEST(G2oBenchmarkTest, BadFilesAreErrorsWithTheLine) {
 
 // The real Intel Research Lab graph (1728 poses, ~0.1 s): the SE-Sync optimum f* = 52.35 (Rosen et al. 2019).
 TEST(G2oBenchmarkTest, IntelReachesThePublishedSeSyncOptimum) {
-  const std::string path = std::string(kPoseGraphDir) + "/intel.g2o";
-  if (!std::filesystem::exists(path)) {
-    GTEST_SKIP() << path << " not found (tests run from the repository root; see ../shared/data/MANIFEST.md)";
-  }
+  const std::string path = testing::SharedDataPath("posegraphs/intel.g2o");
+  FLEETSLAM_REQUIRE_SHARED_DATA(path);
   const StatusOr<G2oBenchmarkReport> report = RunG2oBenchmark(path, {});
   ASSERT_TRUE(report.ok()) << report.status().ToString();
   EXPECT_EQ(report->poses, 1728u);

@@ -1,4 +1,5 @@
-// Test support (header-only, tests only): nuScenes radar PCD bytes and a tiny scene folder on disk.
+// Test support (header-only, tests only): nuScenes radar PCD bytes, a tiny scene folder on disk, and where the
+// real scene of ../shared/data is.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,8 @@
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "core/common/testing/shared_data.h"
 
 namespace fleetslam {
 namespace testing {
@@ -46,6 +49,9 @@ inline void WriteFile(const std::filesystem::path& path, const std::string& cont
   std::filesystem::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary) << content;
 }
+
+// The real nuScenes extract (../shared/data/MANIFEST.md): scene-0523, 40 samples of five ARS 408 radars.
+inline std::string RealScene0523Path() { return SharedDataPath("nuscenes-radar/scene-0523"); }
 
 // A fresh empty folder under the system temp directory.
 inline std::filesystem::path FreshTempDir(const std::string& name) {
