@@ -1,5 +1,6 @@
 // Real-data check of the CTRA EKF with the radar front end's Doppler ego-velocity as its only input (radar
-// odometry), against nuScenes ground truth. Built when core/ekf is staged; prints figures for the report.
+// odometry), against nuScenes ground truth. Built when core/ekf is staged; holds the figures recorded in
+// docs/radar-frontend.md ("The EKF alone").
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -17,7 +18,9 @@ namespace fleetslam {
 namespace {
 
 // The CTRA EKF fed only with the front end's Doppler ego-velocity of each sample (2 Hz): radar odometry.
-// Scored per sample pair with RelativeMotion() against the ground-truth relative pose; figures for the report.
+// Scored per sample pair with RelativeMotion() against the ground-truth relative pose. Bounds: the figures
+// recorded in docs/radar-frontend.md ("The EKF alone"), errors 5 % above them; the mean NEES is held below 3,
+// the value of a consistent 3-DOF covariance (recorded 0.27: pessimistic, which is the safe side).
 TEST(RadarOdometryEvalTest, RadarOnlyEkfRelativeMotionOnScene0523) {
   const std::string path = testing::RealScene0523Path();
   FLEETSLAM_REQUIRE_SHARED_DATA(path);
@@ -55,19 +58,27 @@ TEST(RadarOdometryEvalTest, RadarOnlyEkfRelativeMotionOnScene0523) {
     nees += e.dot(rel->covariance.inverse() * e);
     ++n;
   }
-  ASSERT_GT(n, 30);
+  ASSERT_GE(n, 39);  // recorded 39 pairs of the 40 samples
   const auto whole = ekf->RelativeMotion(stamps.front(), stamps.back());
   const auto a = InterpolatePose2d(scene.ground_truth.ego_poses, stamps.front());
   const auto b = InterpolatePose2d(scene.ground_truth.ego_poses, stamps.back());
   ASSERT_TRUE(whole.ok() && a.ok() && b.ok());
   const Rigid2d truth = a->inverse() * *b;
+  const double translation_rmse_m = std::sqrt(sq_t / n);
+  const double yaw_rmse_deg = std::sqrt(sq_yaw / n) * 180.0 / kPi;
+  const double mean_nees = nees / n;
+  const double end_point_error_m = (whole->T_0_1.translation() - truth.translation()).norm();
+  const double end_yaw_error_deg = NormalizeAngle(whole->T_0_1.yaw_rad() - truth.yaw_rad()) * 180.0 / kPi;
   std::printf("[radar-only EKF] %d sample pairs (~0.5 s): translation rmse %.3f m, yaw rmse %.3f deg, mean NEES %.2f |"
               " whole scene (%.1f m): end-point error %.2f m (sigma %.2f m), yaw error %.2f deg (sigma %.2f deg)\n",
-              n, std::sqrt(sq_t / n), std::sqrt(sq_yaw / n) * 180.0 / kPi, nees / n, truth.translation().norm(),
-              (whole->T_0_1.translation() - truth.translation()).norm(),
-              std::sqrt(whole->covariance(0, 0) + whole->covariance(1, 1)),
-              NormalizeAngle(whole->T_0_1.yaw_rad() - truth.yaw_rad()) * 180.0 / kPi,
+              n, translation_rmse_m, yaw_rmse_deg, mean_nees, truth.translation().norm(), end_point_error_m,
+              std::sqrt(whole->covariance(0, 0) + whole->covariance(1, 1)), end_yaw_error_deg,
               std::sqrt(whole->covariance(2, 2)) * 180.0 / kPi);
+  EXPECT_LT(translation_rmse_m, 1.05 * 0.077);
+  EXPECT_LT(yaw_rmse_deg, 1.05 * 0.647);
+  EXPECT_LT(mean_nees, 3.0);
+  EXPECT_LT(end_point_error_m, 1.05 * 9.54);
+  EXPECT_LT(std::abs(end_yaw_error_deg), 1.05 * 9.80);
 }
 
 }  // namespace
