@@ -145,29 +145,22 @@ TEST_F(DopplerEvalRealDataTest, AllRadarsPerSampleMeetsTheTargets) {
   RecordProperty("dynamic_precision", std::to_string(r->dynamic_precision));
 }
 
-// Figures for the report, not assertions: the per-radar alternative and the sensitivity to the choices the
-// issue leaves open.
-TEST_F(DopplerEvalRealDataTest, AlternativesAndSensitivity) {
+// One cycle per radar scan, the alternative the headline is compared with. Bounds: the figures recorded in
+// docs/radar-frontend.md ("Per radar scan"), errors 5 % above them and fractions 0.01 below. The sensitivity to
+// the other choices the issue leaves open (box margin, fixed threshold, pdh0, ground-truth window) has no
+// recorded figure to hold: bench/doppler_eval_bench prints it.
+TEST_F(DopplerEvalRealDataTest, PerRadarScanMatchesTheRecordedFigures) {
   DopplerEvalOptions per_radar;
   per_radar.cycle_mode = DopplerCycleMode::kPerRadarScan;
-  const auto run = [&](const char* name, const DopplerEvalOptions& o) {
-    const StatusOr<DopplerEvalReport> r = EvaluateDoppler(scene_, o);
-    ASSERT_TRUE(r.ok()) << r.status().ToString();
-    Print(name, *r);
-  };
-  run("per radar scan", per_radar);
-  DopplerEvalOptions margin;
-  margin.box_margin_m = 1.0;
-  run("box margin 1.0 m", margin);
-  DopplerEvalOptions fixed;
-  fixed.frontend.ego_velocity.static_threshold_sigmas = 0.0;
-  run("fixed 0.3 m/s threshold", fixed);
-  DopplerEvalOptions pdh0;
-  pdh0.frontend.filter.ars408_max_pdh0 = 2;  // false-alarm probability <= 50 %
-  run("pdh0 <= 50 %", pdh0);
-  DopplerEvalOptions window;
-  window.gt_half_window_s = 0.1;
-  run("gt window +-0.1 s", window);
+  const StatusOr<DopplerEvalReport> r = EvaluateDoppler(scene_, per_radar);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  Print("per radar scan", *r);
+  EXPECT_EQ(r->num_cycles, 190);
+  EXPECT_GT(r->valid_cycle_fraction, 0.605 - 0.01);  // 115 of 190
+  EXPECT_LT(r->speed_rmse_mps, 1.05 * 0.151);
+  EXPECT_LT(r->yaw_rate_rmse_dps, 1.05 * 5.05);
+  EXPECT_GT(r->clustered_labels.precision(), 0.935 - 0.01);
+  EXPECT_GT(r->clustered_labels.recall(), 0.729 - 0.01);
 }
 
 }  // namespace
