@@ -141,24 +141,34 @@ TEST(FleetEngineConcurrencyTest, VehiclesIngestInParallelWhileQueriesRun) {
       (void)engine.GetVehicleStatus();
     }
   });
+  // Workers only record; the main thread asserts after every join (a fatal assertion that returned early here
+  // would destroy a joinable thread: std::terminate, the whole binary lost instead of one failed test).
+  std::vector<std::string> refused(kVehicles);  // per writer: its first message not accepted
   std::vector<std::thread> writers;
   for (int v = 0; v < kVehicles; ++v) {
     writers.emplace_back([&, v] {
       const std::string id = "car-" + std::to_string(v);
       for (int i = 1; i <= kMessages; ++i) {
         SensorPayload p = (i % 2) ? SensorPayload(WheelSpeed{2.0}) : SensorPayload(OneDetection(30.0));
-        ASSERT_EQ(engine.Accept(id, Msg(static_cast<uint64_t>(i), i * 0.01, p)).kind, Kind::kAccepted);
+        const AcceptOutcome outcome = engine.Accept(id, Msg(static_cast<uint64_t>(i), i * 0.01, p));
+        if (outcome.kind != Kind::kAccepted) {
+          refused[v] = id + " message " + std::to_string(i) + " (kind " +
+                       std::to_string(static_cast<int>(outcome.kind)) + "): " + outcome.status.ToString();
+          return;
+        }
       }
     });
   }
   for (auto& w : writers) w.join();
-  for (int v = 0; v < kVehicles; ++v) {
-    const auto c = engine.WaitProcessed("car-" + std::to_string(v), 10s);
-    ASSERT_TRUE(c.ok());
-    EXPECT_EQ(c->messages_processed, static_cast<uint64_t>(kMessages));
-  }
+  std::vector<StatusOr<SessionCounters>> processed;
+  for (int v = 0; v < kVehicles; ++v) processed.push_back(engine.WaitProcessed("car-" + std::to_string(v), 10s));
   done = true;
   reader.join();
+  for (int v = 0; v < kVehicles; ++v) {
+    EXPECT_EQ(refused[v], "");
+    ASSERT_TRUE(processed[v].ok()) << processed[v].status().ToString();
+    EXPECT_EQ(processed[v]->messages_processed, static_cast<uint64_t>(kMessages));
+  }
 }
 
 // A lidar on the roof looking left (yaw +90 deg, 2 m up, 1 m ahead of the rear axle) sees a wall 6.1 m away.
