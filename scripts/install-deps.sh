@@ -3,7 +3,7 @@
 # Idempotent: packages already installed are skipped, and nothing is done when all are present.
 # Used by scripts/demo.sh, scripts/test.sh, CI and the Dockerfile's build stage.
 #
-#   scripts/install-deps.sh            build + test dependencies (default)
+#   scripts/install-deps.sh            build + test dependencies, and clang-format-14 for scripts/format.sh (default)
 #   scripts/install-deps.sh --container  also buildah and debootstrap for scripts/container-test.sh
 set -euo pipefail
 
@@ -14,7 +14,7 @@ packages=(
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
   libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
   libgeographiclib-dev libpng-dev libsqlite3-dev
-  googletest libgtest-dev libgmock-dev libbenchmark-dev
+  googletest libgtest-dev libgmock-dev libbenchmark-dev clang-format-14
   python3
 )
 if [[ "${1:-}" == "--container" ]]; then
