@@ -45,6 +45,7 @@ endif()
 
 add_subdirectory(proto)
 add_subdirectory(core)
+add_subdirectory(api)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(tools)

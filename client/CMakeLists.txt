@@ -4,7 +4,7 @@ fleetslam_library(fleetslam_client SOURCES fleet_client.cc DEPS fleetslam_grpc f
 fleetslam_library(fleetslam_products SOURCES products.cc boundary_geojson.cc DEPS fleetslam_core nlohmann_json::nlohmann_json)
 # Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
 fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc
-                  DEPS fleetslam_log fleetslam_translate fleetslam_dataset)
+                  DEPS fleetslam_log fleetslam_api_translate fleetslam_dataset)
 
 add_executable(fleetslam
   cli_main.cc
@@ -16,7 +16,7 @@ add_executable(fleetslam
   commands/eval_command.cc
   commands/optimize_command.cc
   commands/state_commands.cc)
-target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_products fleetslam_translate fleetslam_state
+target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_products fleetslam_api_translate fleetslam_api_state
                                         fleetslam_config fleetslam_sim fleetslam_optimization CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)

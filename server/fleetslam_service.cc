@@ -3,10 +3,10 @@
 #include <cmath>
 #include <filesystem>
 
+#include "api/state_file.h"
+#include "api/translate.h"
 #include "core/io/map_image.h"
 #include "server/grpc_status.h"
-#include "server/state_file.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

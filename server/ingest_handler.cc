@@ -1,9 +1,9 @@
 // FleetSlamService::Ingest: one vehicle's bidirectional sensor stream (protocol in service.proto).
 #include <spdlog/spdlog.h>
 
+#include "api/translate.h"
 #include "server/fleetslam_service.h"
 #include "server/grpc_status.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

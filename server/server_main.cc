@@ -15,10 +15,10 @@
 #include <fstream>
 #include <thread>
 
+#include "api/state_file.h"
 #include "core/config/server_config.h"
 #include "core/engine/fleet_engine.h"
 #include "server/fleetslam_service.h"
-#include "server/state_file.h"
 
 namespace {
 

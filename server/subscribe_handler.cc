@@ -4,8 +4,8 @@
 #include <mutex>
 #include <set>
 
+#include "api/translate.h"
 #include "server/fleetslam_service.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "api/translate.h"
 #include "client/fleet_client.h"
 #include "client/log_file.h"
-#include "server/translate.h"
 #include "tests/server_process.h"
 #include "tools/sim/default_rig.h"
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <limits>
 
+#include "api/translate.h"
 #include "client/fleet_client.h"
-#include "server/translate.h"
 #include "tests/server_process.h"
 #include "tools/sim/default_rig.h"
 

@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "api/translate.h"
 #include "client/fleet_client.h"
 #include "client/log_file.h"
 #include "core/common/time.h"
-#include "server/translate.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {

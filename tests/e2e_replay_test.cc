@@ -7,10 +7,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "api/translate.h"
 #include "client/log_file.h"
 #include "core/engine/fleet_engine.h"
 #include "core/engine/trajectory_builder.h"
-#include "server/translate.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {

@@ -11,5 +11,5 @@ fleetslam_library(fleetslam_sim
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_sim_test
     SOURCES sim/simulator_test.cc sim/path_test.cc sim/radar_model_test.cc sim/scenarios_test.cc
-    DEPS fleetslam_sim fleetslam_config fleetslam_log fleetslam_translate)
+    DEPS fleetslam_sim fleetslam_config fleetslam_log fleetslam_api_translate)
 endif()

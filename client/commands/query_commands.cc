@@ -7,12 +7,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "api/translate.h"
 #include "client/boundary_geojson.h"
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/products.h"
 #include "core/io/map_image.h"
-#include "server/translate.h"
 
 namespace fleetslam::cli {
 namespace {

@@ -9,11 +9,11 @@
 #include <mutex>
 #include <thread>
 
+#include "api/translate.h"
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/log_file.h"
 #include "core/config/vehicle_config.h"
-#include "server/translate.h"
 
 namespace fleetslam::cli {
 namespace {

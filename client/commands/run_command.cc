@@ -5,6 +5,8 @@
 #include <mutex>
 #include <set>
 
+#include "api/state_file.h"
+#include "api/translate.h"
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/boundary_geojson.h"
@@ -12,8 +14,6 @@
 #include "client/products.h"
 #include "core/config/server_config.h"
 #include "core/engine/fleet_engine.h"
-#include "server/state_file.h"
-#include "server/translate.h"
 
 namespace fleetslam::cli {
 namespace {

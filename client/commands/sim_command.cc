@@ -1,11 +1,11 @@
 // `fleetslam sim`: writes a simulated drive as a log, and its ground truth.
 #include <cstdio>
 
+#include "api/translate.h"
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/log_file.h"
 #include "client/products.h"
-#include "server/translate.h"
 #include "tools/sim/simulator.h"
 #include "tools/sim/truth.h"
 

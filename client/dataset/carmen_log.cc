@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "api/translate.h"
 #include "core/common/math.h"
 #include "core/sensor/message_validation.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <variant>
 
+#include "api/translate.h"
 #include "client/log_file.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

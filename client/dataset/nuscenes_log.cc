@@ -5,9 +5,9 @@
 #include <map>
 #include <unordered_map>
 
+#include "api/translate.h"
 #include "client/log_file.h"
 #include "core/sensor/message_validation.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

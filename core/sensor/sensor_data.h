@@ -1,5 +1,5 @@
 // Sensor data as core/ sees it: plain structs, SI units in every name, frames as in docs/frames.md.
-// server/translate converts the API's protobuf messages into these after validation.
+// api/translate converts the API's protobuf messages into these after validation.
 #pragma once
 
 #include <Eigen/Core>

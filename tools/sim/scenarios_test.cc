@@ -10,10 +10,10 @@
 #include <set>
 #include <sstream>
 
+#include "api/translate.h"
 #include "client/log_file.h"
 #include "core/common/math.h"
 #include "core/sensor/message_validation.h"
-#include "server/translate.h"
 #include "tools/sim/radar_model.h"
 #include "tools/sim/simulator.h"
 #include "tools/sim/truth.h"

@@ -1,4 +1,4 @@
-#include "server/state_file.h"
+#include "api/state_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -12,7 +12,7 @@
 #include <cstring>
 #include <memory>
 
-#include "server/translate.h"
+#include "api/translate.h"
 
 namespace fleetslam {
 namespace {

@@ -1,4 +1,4 @@
-#include "server/translate.h"
+#include "api/translate.h"
 
 #include <algorithm>
 #include <cmath>
