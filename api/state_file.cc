@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "api/translate.h"
+#include "core/common/identifier.h"
 
 namespace fleetslam {
 namespace {
@@ -363,9 +364,7 @@ StatusOr<std::string> ResolveStatePath(const std::string& state_dir, const std::
   if (relative.empty()) return InvalidArgument("path: empty (a file name inside server.state_dir)");
   if (relative.front() == '/') return InvalidArgument("path: \"" + relative + "\" is absolute; give it relative to server.state_dir");
   for (const char c : relative) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
-                    c == '-' || c == '/';
-    if (!ok) return InvalidArgument("path: \"" + relative + "\" has a character outside [A-Za-z0-9._/-]");
+    if (!IsIdentifierCharacter(c) && c != '/') return InvalidArgument("path: \"" + relative + "\" has a character outside [A-Za-z0-9._/-]");
   }
   std::size_t begin = 0;
   while (begin <= relative.size()) {

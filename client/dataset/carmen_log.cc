@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "api/translate.h"
+#include "core/common/identifier.h"
 #include "core/common/math.h"
 #include "core/sensor/message_validation.h"
 
@@ -48,15 +49,7 @@ v1::TruthPose TruthPose(const CarmenReferencePose& p) {
 
 }  // namespace
 
-std::string CarmenVehicleId(const std::string& log_name) {
-  std::string id = "carmen-" + log_name;
-  for (char& c : id) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
-                    c == '_' || c == '-';
-    if (!ok) c = '-';
-  }
-  return id.substr(0, 64);
-}
+std::string CarmenVehicleId(const std::string& log_name) { return SanitizeIdentifier("carmen-" + log_name); }
 
 StatusOr<CarmenConversion> CarmenToLog(const CarmenLog& log, const CarmenOdometryOptions& odometry_options) {
   if (log.scans.size() < 2) return InvalidArgument(log.name + ": at least two FLASER scans are needed");

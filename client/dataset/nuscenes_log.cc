@@ -7,6 +7,7 @@
 
 #include "api/translate.h"
 #include "client/log_file.h"
+#include "core/common/identifier.h"
 #include "core/sensor/message_validation.h"
 
 namespace fleetslam {
@@ -76,15 +77,7 @@ NuScenesBox BoxFromProto(const v1::AnnotatedBox& p) {
 
 }  // namespace
 
-std::string NuScenesVehicleId(const std::string& scene_name) {
-  std::string id = "nuscenes-" + scene_name;
-  for (char& c : id) {
-    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
-                    c == '_' || c == '-';
-    if (!ok) c = '-';
-  }
-  return id.substr(0, 64);
-}
+std::string NuScenesVehicleId(const std::string& scene_name) { return SanitizeIdentifier("nuscenes-" + scene_name); }
 
 StatusOr<NuScenesLog> NuScenesSceneToLog(const NuScenesScene& scene) {
   const NuScenesSensorData& data = scene.sensor_data;

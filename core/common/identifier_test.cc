@@ -19,5 +19,13 @@ TEST(IdentifierTest, RejectsEmptyLongAndOddCharactersNamingTheField) {
   EXPECT_FALSE(ValidateIdentifier("id", "../etc").ok());
 }
 
+TEST(IdentifierTest, SanitizeReplacesOddCharactersAndCutsToTheMaximumLength) {
+  EXPECT_EQ(SanitizeIdentifier("nuscenes-scene-0061"), "nuscenes-scene-0061");
+  EXPECT_EQ(SanitizeIdentifier("carmen-intel lab/2003 ü"), "carmen-intel-lab-2003---");  // ü is two bytes
+  EXPECT_EQ(SanitizeIdentifier(std::string(70, 'a')), std::string(64, 'a'));
+  EXPECT_TRUE(ValidateIdentifier("id", SanitizeIdentifier("any name: \t\n?*")).ok());
+  EXPECT_EQ(SanitizeIdentifier(""), "");
+}
+
 }  // namespace
 }  // namespace fleetslam
