@@ -61,8 +61,6 @@ v1::RadarModel ModelToProto(RadarModel m) {
   return v1::RADAR_MODEL_UNSPECIFIED;
 }
 
-std::string OrDefault(const std::string& s) { return s.empty() ? "default" : s; }
-
 Ars408Cluster ArsFromProto(const v1::Ars408Cluster& a) {
   Ars408Cluster c;
   c.cluster_id = a.cluster_id();
@@ -127,8 +125,8 @@ v1::GnssFix::FixType FixToProto(GnssFixType t) {
 StatusOr<VehicleDescription> FromProto(const v1::Vehicle& p) {
   VehicleDescription v;
   v.vehicle_id = p.vehicle_id();
-  v.fleet_id = OrDefault(p.fleet_id());
-  v.map_id = OrDefault(p.map_id());
+  v.fleet_id = p.fleet_id().empty() ? kDefaultFleetId : p.fleet_id();
+  v.map_id = MapIdOrDefault(p.map_id());
   v.mode = p.mode() == v1::SESSION_MODE_LOCALIZATION ? SessionMode::kLocalization : SessionMode::kMapping;
   for (int i = 0; i < p.rig().radars_size(); ++i) {
     const auto& r = p.rig().radars(i);

@@ -15,7 +15,7 @@ TEST(TranslateTest, VehicleRoundTripsThroughProto) {
   const auto back = FromProto(ToProto(v));
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(back->vehicle_id, "truck-9");
-  EXPECT_EQ(back->map_id, "default");
+  EXPECT_EQ(back->map_id, kDefaultMapId);
   ASSERT_EQ(back->rig.radars.size(), 1u);
   EXPECT_TRUE(back->rig.radars[0].T_vehicle_sensor.isApprox(v.rig.radars[0].T_vehicle_sensor, 1e-12));
   EXPECT_EQ(back->rig.radars[0].model, RadarModel::kContinentalArs408);

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "client/commands/commands.h"
+#include "core/sensor/rig.h"
 
 int main(int argc, char** argv) {
   using namespace fleetslam::cli;
@@ -58,7 +59,7 @@ int main(int argc, char** argv) {
   pose->add_flag("--json", g.json, "machine-readable output");
   pose->callback([&] { rc = Pose(g, vehicle_id); });
 
-  std::string graph_map_id = "default", graph_out;
+  std::string graph_map_id = fleetslam::kDefaultMapId, graph_out;
   auto* optimize = app.add_subcommand("optimize", "run the final pose-graph optimisation of a map (RunFinalOptimization)");
   optimize->add_option("--map", graph_map_id, "map id (default: default)");
   optimize->add_flag("--json", g.json, "machine-readable output");

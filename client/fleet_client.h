@@ -74,7 +74,7 @@ class FleetClient {
   StatusOr<v1::ExportPoseGraphResponse> ExportPoseGraph(const std::string& map_id);
   StatusOr<v1::SaveStateResponse> SaveState(const std::string& path);
   StatusOr<v1::LoadStateResponse> LoadState(const std::string& path);
-  // The map's OctoMap `.bt` file (empty map_id: "default").
+  // The map's OctoMap `.bt` file (empty map_id: kDefaultMapId).
   StatusOr<v1::ExportOctoMapResponse> ExportOctoMap(const std::string& map_id);
   // The standard grpc.health.v1 check of the whole server: true when SERVING.
   StatusOr<bool> CheckHealth();

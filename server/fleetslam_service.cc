@@ -11,8 +11,6 @@
 namespace fleetslam {
 namespace {
 
-std::string MapIdOrDefault(const std::string& id) { return id.empty() ? "default" : id; }
-
 grpc::Status NotYet(const char* rpc, const char* capability) {
   return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
                       std::string(rpc) + " is not available in this server version: it arrives with " + capability);

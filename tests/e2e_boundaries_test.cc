@@ -78,7 +78,7 @@ TEST_F(BoundariesE2eTest, BadRequestsAreInvalidArgumentNamingTheFields) {
   auto r = Boundaries("", "");
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(r.status().message().find("vehicle_id, map_id"), std::string::npos) << r.status().message();
-  r = Boundaries(kCar, "default");
+  r = Boundaries(kCar, kDefaultMapId);
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(r.status().message().find("both"), std::string::npos) << r.status().message();
   v1::GetRoadBoundariesRequest with_region;
@@ -86,7 +86,7 @@ TEST_F(BoundariesE2eTest, BadRequestsAreInvalidArgumentNamingTheFields) {
   with_region.mutable_region()->set_max_x_m(10.0);
   EXPECT_NE(client_->GetRoadBoundaries(with_region).status().message().find("region"), std::string::npos);
   v1::GetRoadBoundariesRequest bad_region;
-  bad_region.set_map_id("default");
+  bad_region.set_map_id(kDefaultMapId);
   bad_region.mutable_region()->set_min_x_m(10.0);
   bad_region.mutable_region()->set_max_x_m(0.0);
   const auto b = client_->GetRoadBoundaries(bad_region);
@@ -141,7 +141,7 @@ TEST_F(BoundariesE2eTest, AfterTheDriveTheVehicleHasBoundariesOnBothSides) {
 }
 
 TEST_F(BoundariesE2eTest, TheMapHasFusedLinesSeenByTheVehicle) {
-  const auto all = Boundaries("", "default");
+  const auto all = Boundaries("", kDefaultMapId);
   ASSERT_TRUE(all.ok()) << all.status().ToString();
   ASSERT_GT(all->boundaries_size(), 0);
   for (const auto& b : all->boundaries()) {
@@ -153,7 +153,7 @@ TEST_F(BoundariesE2eTest, TheMapHasFusedLinesSeenByTheVehicle) {
   }
   // A region far from the road holds none; one around the first line's first vertex holds it.
   v1::GetRoadBoundariesRequest far;
-  far.set_map_id("default");
+  far.set_map_id(kDefaultMapId);
   far.mutable_region()->set_min_x_m(1e5);
   far.mutable_region()->set_min_y_m(1e5);
   far.mutable_region()->set_max_x_m(1e5 + 10);
@@ -198,10 +198,10 @@ TEST_F(BoundariesE2eTest, CliPrintsATableJsonAndGeoJsonNearTheMapOrigin) {
   EXPECT_NE(table.out.find("left"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("lateral_m"), std::string::npos) << table.out;
 
-  const auto json = RunCli({"--server", server_->address(), "boundaries", "--map", "default", "--format", "json"});
+  const auto json = RunCli({"--server", server_->address(), "boundaries", "--map", kDefaultMapId, "--format", "json"});
   ASSERT_EQ(json.exit_code, 0) << json.out;
   const auto j = nlohmann::json::parse(json.out);
-  EXPECT_EQ(j["map_id"], "default");
+  EXPECT_EQ(j["map_id"], kDefaultMapId);
   EXPECT_GT(j["boundaries"].size(), 0u);
 
   const std::string file = *dir_ + "/b.geojson";

@@ -229,7 +229,7 @@ TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {
   v1::GetMapRequest map;
   map.set_map_id("nowhere");
   EXPECT_EQ(client_->GetMap(map).status().code(), StatusCode::kNotFound);
-  map.set_map_id("default");
+  map.set_map_id(kDefaultMapId);
   map.mutable_region()->set_min_x_m(10.0);
   map.mutable_region()->set_max_x_m(0.0);
   map.mutable_region()->set_max_y_m(5.0);

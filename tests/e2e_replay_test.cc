@@ -141,8 +141,8 @@ TEST_F(ReplayE2eTest, MapMatchesTheSamePipelineRunOffline) {
   for (const auto& v : (*reader)->header().vehicles()) {
     ASSERT_TRUE(engine.FinishTrajectory(v.vehicle_id(), std::chrono::seconds(60)).ok());
   }
-  ASSERT_TRUE(engine.RunFinalOptimization("default", std::chrono::seconds(60)).ok());
-  const auto offline = engine.GetMap("default", std::nullopt, 0.0);
+  ASSERT_TRUE(engine.RunFinalOptimization(kDefaultMapId, std::chrono::seconds(60)).ok());
+  const auto offline = engine.GetMap(kDefaultMapId, std::nullopt, 0.0);
   ASSERT_TRUE(offline.ok());
   ASSERT_EQ(served["width"].get<uint32_t>(), offline->width);
   ASSERT_EQ(served["height"].get<uint32_t>(), offline->height);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "client/fleet_client.h"
+#include "core/sensor/rig.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -63,7 +64,7 @@ TEST(StateE2eTest, SavedMapLoadsIntoANewServerAndALocalizingDriveLeavesItUnchang
   ASSERT_TRUE(server.ready());
   const auto load = RunCli({"--server", server.address(), "load-state", "city/demo.fsstate", "--json"});
   ASSERT_EQ(load.exit_code, 0) << load.out;
-  EXPECT_EQ(nlohmann::json::parse(load.out)["map_ids"], nlohmann::json::array({"default"}));
+  EXPECT_EQ(nlohmann::json::parse(load.out)["map_ids"], nlohmann::json::array({kDefaultMapId}));
   ASSERT_EQ(RunCli({"--server", server.address(), "map", "--format", "png", "-o", dir + "/loaded.png"}).exit_code, 0);
   EXPECT_EQ(ReadFile(dir + "/loaded.png"), ReadFile(dir + "/saved.png")) << "the loaded map differs";
   ASSERT_EQ(RunCli({"--server", server.address(), "trajectory", "demo-car", "-o", dir + "/loaded.tum"}).exit_code, 0);

@@ -447,7 +447,7 @@ int Finish(const Global& g, const std::string& vehicle_id) {
 }
 
 int ExportOctoMap(const Global& g, const std::string& map_id_in, const std::string& out) {
-  const std::string map_id = map_id_in.empty() ? "default" : map_id_in;
+  const std::string map_id = MapIdOrDefault(map_id_in);
   auto client = ConnectOrReport(g);
   if (!client) return 1;
   const auto r = client->ExportOctoMap(map_id);
@@ -460,7 +460,7 @@ int ExportOctoMap(const Global& g, const std::string& map_id_in, const std::stri
 }
 
 int Export(const Global& g, const std::string& map_id_in, const std::string& out_dir) {
-  const std::string map_id = map_id_in.empty() ? "default" : map_id_in;
+  const std::string map_id = MapIdOrDefault(map_id_in);
   auto client = ConnectOrReport(g);
   if (!client) return 1;
   v1::GetMapRequest request;

@@ -154,7 +154,7 @@ int Run(const Global& g, const RunOptions& o) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   engine.RemoveListener(&boundary_frames);
 
-  std::string map_id = "default";
+  std::string map_id = kDefaultMapId;
   for (const auto& v : engine.ListVehicles("")) {
     if (!vehicle_ids.empty() && v.vehicle_id == vehicle_ids.front()) map_id = v.map_id;
   }

@@ -64,7 +64,7 @@ StatusOr<VehicleDescription> ParseVehicleYaml(const std::string& yaml_text, cons
   const YAML::Node radars = top.Raw("radars");
   const YAML::Node antenna = top.Raw("gnss_antenna_vehicle_m");
   FLEETSLAM_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
-  if (v.fleet_id.empty()) v.fleet_id = "default";
+  if (v.fleet_id.empty()) v.fleet_id = kDefaultFleetId;
   if (antenna.IsDefined()) {
     if (!antenna.IsSequence() || antenna.size() != 3) {
       return InvalidArgument(file + ":" + std::to_string(antenna.Mark().line + 1) +

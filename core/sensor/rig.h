@@ -49,10 +49,16 @@ struct SensorRig {
 
 enum class SessionMode { kMapping, kLocalization };
 
+// The fleet and the map of a vehicle whose registration names none; a request with an empty map id (GetMap,
+// RunFinalOptimization, ExportOctoMap, ExportPoseGraph, ...) means the default map.
+inline constexpr const char* kDefaultFleetId = "default";
+inline constexpr const char* kDefaultMapId = "default";
+inline std::string MapIdOrDefault(const std::string& map_id) { return map_id.empty() ? kDefaultMapId : map_id; }
+
 struct VehicleDescription {
   std::string vehicle_id;
-  std::string fleet_id = "default";
-  std::string map_id = "default";
+  std::string fleet_id = kDefaultFleetId;
+  std::string map_id = kDefaultMapId;
   SensorRig rig;
   SessionMode mode = SessionMode::kMapping;
 };
