@@ -61,6 +61,10 @@ v1::RadarModel ModelToProto(RadarModel m) {
   return v1::RADAR_MODEL_UNSPECIFIED;
 }
 
+v1::SessionMode ModeToProto(SessionMode mode) {
+  return mode == SessionMode::kLocalization ? v1::SESSION_MODE_LOCALIZATION : v1::SESSION_MODE_MAPPING;
+}
+
 Ars408Cluster ArsFromProto(const v1::Ars408Cluster& a) {
   Ars408Cluster c;
   c.cluster_id = a.cluster_id();
@@ -170,7 +174,7 @@ v1::Vehicle ToProto(const VehicleDescription& v) {
   p.set_vehicle_id(v.vehicle_id);
   p.set_fleet_id(v.fleet_id);
   p.set_map_id(v.map_id);
-  p.set_mode(v.mode == SessionMode::kLocalization ? v1::SESSION_MODE_LOCALIZATION : v1::SESSION_MODE_MAPPING);
+  p.set_mode(ModeToProto(v.mode));
   for (const auto& m : v.rig.radars) {
     auto* r = p.mutable_rig()->add_radars();
     r->set_sensor_id(m.sensor_id);
@@ -391,8 +395,60 @@ v1::DynamicObject ToProto(const WorldObject& object) {
   return o;
 }
 
+// The status counters are plain uint64 / double fields, so their size counts them: a counter added in core stops
+// the build here until it has a field in service.proto and a line in its ToProto below.
+static_assert(sizeof(SessionCounters) == 5 * 8, "SessionCounters changed: update VehicleStatus and ToProto");
+static_assert(sizeof(TrajectoryBuilderCounters) == 16 * 8,
+              "TrajectoryBuilderCounters changed: update RadarFrontendCounters and ToProto");
+static_assert(sizeof(TrajectoryGraphCounters) == 14 * 8,
+              "TrajectoryGraphCounters changed: update PoseGraphCounters and ToProto");
+static_assert(sizeof(RoadBoundaryCounters) == 5 * 8, "RoadBoundaryCounters changed: update its message and ToProto");
+static_assert(sizeof(PointCloudMapCounters) == 4 * 8, "PointCloudMapCounters changed: update its message and ToProto");
+
+v1::VehicleStatus ToProto(const VehicleStatusInfo& info) {
+  v1::VehicleStatus v;
+  v.set_vehicle_id(info.vehicle.vehicle_id);
+  v.set_map_id(info.vehicle.map_id);
+  v.set_mode(ModeToProto(info.vehicle.mode));
+  v.set_finished(info.finished);
+  v.set_streaming(info.streaming);
+  v.set_restored(info.restored);
+  v.set_optimized(info.optimized);
+  v.set_world_alignment(info.world_alignment);
+  v.set_messages_accepted(info.counters.messages_accepted);
+  v.set_messages_rejected(info.counters.messages_rejected);
+  v.set_messages_processed(info.counters.messages_processed);
+  v.set_last_accepted_seq(info.counters.last_accepted_seq);
+  v.set_last_processed_seq(info.counters.last_processed_seq);
+  v.set_scans_processed(info.scans_processed);
+  v.set_detections_inserted(info.detections_inserted);
+  v.set_queue_depth(static_cast<uint32_t>(info.queue_depth));
+  v.set_distance_travelled_m(info.distance_travelled_m);
+  *v.mutable_frontend() = ToProto(info.builder);
+  *v.mutable_boundaries() = ToProto(info.boundaries);
+  *v.mutable_point_clouds() = ToProto(info.point_cloud_map);
+  if (info.pose_graph) *v.mutable_pose_graph() = ToProto(*info.pose_graph);
+  return v;
+}
+
+v1::MapStatus ToProto(const MapStatusInfo& info) {
+  v1::MapStatus m;
+  m.set_map_id(info.map_id);
+  *m.mutable_geodetic_origin() = ToProto(info.origin);
+  m.set_resolution_m(info.resolution_m);
+  m.set_tiles(info.tiles);
+  m.set_memory_bytes(info.memory_bytes);
+  if (info.extent) *m.mutable_extent() = ToProto(*info.extent);
+  m.set_rebuilds(info.rebuilds);
+  m.set_last_rebuild_wall_s(info.last_rebuild_wall_s);
+  m.set_octomap_nodes(info.octomap_nodes);
+  m.set_octomap_memory_bytes(info.octomap_memory_bytes);
+  return m;
+}
+
 v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& c) {
   v1::RadarFrontendCounters o;
+  o.set_scans(c.scans);
   o.set_radar_cycles(c.cycles);
   o.set_cycles_with_ego_velocity(c.cycles_with_ego_velocity);
   o.set_detections_in(c.detections_in);
@@ -400,9 +456,42 @@ v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& c) {
   o.set_detections_static(c.detections_static);
   o.set_detections_dynamic(c.detections_dynamic);
   o.set_detections_unclassified(c.detections_unclassified);
-  o.set_ekf_gated(c.ekf_gated);
+  o.set_detections_inserted(c.detections_inserted);
+  o.set_wheel_speeds(c.wheel_speeds);
+  o.set_imus(c.imus);
+  o.set_gnss_fixes(c.gnss_fixes);
+  o.set_point_clouds(c.point_clouds);
   o.set_ekf_refused(c.ekf_refused);
+  o.set_ekf_gated(c.ekf_gated);
   o.set_detections_held_back(c.detections_held_back);
+  return o;
+}
+
+v1::PoseGraphCounters ToProto(const TrajectoryGraphCounters& c) {
+  v1::PoseGraphCounters o;
+  o.set_nodes(c.nodes);
+  o.set_submaps(c.submaps);
+  o.set_optimizations(c.optimizations);
+  o.set_loop_searches(c.loop_searches);
+  o.set_loop_candidates_matched(c.loop_candidates_matched);
+  o.set_loop_closures_added(c.loop_closures_added);
+  o.set_map_searches(c.map_searches);
+  o.set_map_matches_added(c.map_matches_added);
+  o.set_matchers_built(c.matchers_built);
+  o.set_gnss_priors(c.gnss_priors);
+  o.set_odometry_fallbacks(c.odometry_fallbacks);
+  o.set_nodes_rejected(c.nodes_rejected);
+  o.set_last_optimization_wall_s(c.last_optimization_wall_s);
+  o.set_last_loop_search_wall_s(c.last_loop_search_wall_s);
+  return o;
+}
+
+v1::PointCloudMapCounters ToProto(const PointCloudMapCounters& c) {
+  v1::PointCloudMapCounters o;
+  o.set_clouds_inserted(c.clouds_inserted);
+  o.set_clouds_waiting_for_alignment(c.clouds_waiting_for_alignment);
+  o.set_points_inserted(c.points_inserted);
+  o.set_points_out_of_bounds(c.points_out_of_bounds);
   return o;
 }
 

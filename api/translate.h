@@ -10,6 +10,7 @@
 
 #include "core/common/status.h"
 #include "core/engine/engine_options.h"
+#include "core/engine/fleet_engine.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/grid_raster.h"
@@ -47,7 +48,14 @@ v1::OccupancyGrid ToProto(const GridRaster& raster, bool with_cells);
 GridRaster FromProto(const v1::OccupancyGrid& grid);
 
 v1::DynamicObject ToProto(const WorldObject& object);
+
+// Status: every field of the engine's status structs, translated here and nowhere else (service.proto's
+// VehicleStatus and MapStatus document them; `fleetslam status --json` prints these messages).
+v1::VehicleStatus ToProto(const VehicleStatusInfo& info);
+v1::MapStatus ToProto(const MapStatusInfo& info);
 v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& counters);
+v1::PoseGraphCounters ToProto(const TrajectoryGraphCounters& counters);
+v1::PointCloudMapCounters ToProto(const PointCloudMapCounters& counters);
 
 // Road boundaries (map.proto RoadBoundary documents the fields). A vehicle's boundary keeps its side,
 // lateral distance and per-segment confidence; a fused map line gets side UNSPECIFIED, per-vertex
@@ -55,6 +63,6 @@ v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& counters);
 // (weight / observations).
 v1::RoadBoundary ToProto(const BoundaryEstimate& boundary);
 v1::RoadBoundary ToProto(const FusedBoundary& boundary);
-v1::RoadBoundaryCounters ToProto(const RoadBoundaryCounters& counters);
+v1::RoadBoundaryCounters ToProto(const RoadBoundaryCounters& counters);  // status, as above
 
 }  // namespace fleetslam

@@ -3,11 +3,117 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "core/sensor/test_rigs.h"
 
 namespace fleetslam {
 namespace {
+
+using google::protobuf::FieldDescriptor;
+using google::protobuf::Message;
+
+// Every field of `message`, recursively, differs from its default: a proto field that ToProto forgets to set
+// fails here. Numeric leaves go into `values` (value -> field), where a value seen twice fails too: with
+// distinct inputs, one counter translated into two fields (or two into one) shows.
+void ExpectEveryFieldSetOnce(const Message& message, const std::string& path, std::map<double, std::string>* values) {
+  const auto* descriptor = message.GetDescriptor();
+  const auto* reflection = message.GetReflection();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const FieldDescriptor* field = descriptor->field(i);
+    const std::string name = path + field->name();
+    ASSERT_FALSE(field->is_repeated()) << name << ": a repeated status field needs its own check";
+    EXPECT_TRUE(reflection->HasField(message, field)) << name << " is not set";
+    double value = 0.0;
+    switch (field->cpp_type()) {
+      case FieldDescriptor::CPPTYPE_MESSAGE:
+        ExpectEveryFieldSetOnce(reflection->GetMessage(message, field), name + ".", values);
+        continue;
+      case FieldDescriptor::CPPTYPE_UINT64: value = static_cast<double>(reflection->GetUInt64(message, field)); break;
+      case FieldDescriptor::CPPTYPE_UINT32: value = reflection->GetUInt32(message, field); break;
+      case FieldDescriptor::CPPTYPE_DOUBLE: value = reflection->GetDouble(message, field); break;
+      default: continue;  // bool, enum, string: set is all there is to check
+    }
+    const auto [seen, inserted] = values->emplace(value, name);
+    EXPECT_TRUE(inserted) << name << " has the value of " << seen->second;
+  }
+}
+
+// A status whose every field is set, each number distinct (1, 2, 3, ...).
+VehicleStatusInfo FullVehicleStatus() {
+  double next = 1.0;
+  const auto n = [&next] { return static_cast<uint64_t>(next++); };
+  VehicleStatusInfo info;
+  info.vehicle = testing::TestVehicle("car-7");
+  info.vehicle.map_id = "city";
+  info.vehicle.mode = SessionMode::kLocalization;
+  info.finished = info.streaming = info.optimized = info.restored = true;
+  info.world_alignment = "gnss";
+  info.counters = {n(), n(), n(), n(), n()};
+  info.scans_processed = n();
+  info.detections_inserted = n();
+  info.queue_depth = n();
+  info.distance_travelled_m = next++ + 0.5;
+  TrajectoryBuilderCounters& b = info.builder;
+  b.scans = n(); b.cycles = n(); b.cycles_with_ego_velocity = n(); b.detections_in = n();
+  b.detections_rejected = n(); b.detections_static = n(); b.detections_dynamic = n();
+  b.detections_unclassified = n(); b.detections_inserted = n(); b.wheel_speeds = n(); b.imus = n();
+  b.gnss_fixes = n(); b.point_clouds = n(); b.ekf_refused = n(); b.ekf_gated = n(); b.detections_held_back = n();
+  info.boundaries = {n(), n(), n(), n(), n()};
+  TrajectoryGraphCounters g;
+  g.nodes = n(); g.submaps = n(); g.optimizations = n(); g.loop_searches = n(); g.loop_candidates_matched = n();
+  g.loop_closures_added = n(); g.map_searches = n(); g.map_matches_added = n(); g.matchers_built = n();
+  g.gnss_priors = n(); g.odometry_fallbacks = n(); g.nodes_rejected = n();
+  g.last_optimization_wall_s = next++ + 0.25;
+  g.last_loop_search_wall_s = next++ + 0.25;
+  info.pose_graph = g;
+  info.point_cloud_map = {n(), n(), n(), n()};
+  return info;
+}
+
+TEST(TranslateTest, VehicleStatusCarriesEveryCounterOnce) {
+  const VehicleStatusInfo info = FullVehicleStatus();
+  const v1::VehicleStatus v = ToProto(info);
+  std::map<double, std::string> values;
+  ExpectEveryFieldSetOnce(v, "", &values);
+  EXPECT_EQ(values.size(), 48u);  // numbers: 5 session + 4 vehicle + 16 front end + 5 boundary + 14 graph + 4 clouds
+  EXPECT_EQ(v.mode(), v1::SESSION_MODE_LOCALIZATION);
+  EXPECT_EQ(v.world_alignment(), "gnss");
+  EXPECT_EQ(v.frontend().radar_cycles(), info.builder.cycles);
+  EXPECT_EQ(v.frontend().scans(), info.builder.scans);
+  EXPECT_EQ(v.scans_processed(), info.scans_processed);
+  EXPECT_EQ(v.pose_graph().nodes_rejected(), info.pose_graph->nodes_rejected);
+  EXPECT_EQ(v.pose_graph().odometry_fallbacks(), info.pose_graph->odometry_fallbacks);
+  EXPECT_DOUBLE_EQ(v.pose_graph().last_loop_search_wall_s(), info.pose_graph->last_loop_search_wall_s);
+  EXPECT_EQ(v.point_clouds().points_out_of_bounds(), info.point_cloud_map.points_out_of_bounds);
+  EXPECT_EQ(v.boundaries().tracks_dropped(), info.boundaries.tracks_dropped);
+
+  VehicleStatusInfo without_graph = info;
+  without_graph.pose_graph.reset();
+  EXPECT_FALSE(ToProto(without_graph).has_pose_graph());  // the pose graph disabled
+}
+
+TEST(TranslateTest, MapStatusCarriesEveryField) {
+  MapStatusInfo info;
+  info.map_id = "city";
+  info.origin = {48.1, 11.5, 520.0};
+  info.resolution_m = 0.2;
+  info.tiles = 7;
+  info.memory_bytes = 8;
+  info.extent = WorldRegion{-1.5, -2.5, 3.5, 4.5};
+  info.rebuilds = 9;
+  info.last_rebuild_wall_s = 0.75;
+  info.octomap_nodes = 10;
+  info.octomap_memory_bytes = 11;
+  const v1::MapStatus m = ToProto(info);
+  std::map<double, std::string> values;
+  ExpectEveryFieldSetOnce(m, "", &values);
+  EXPECT_EQ(m.memory_bytes(), 8u);
+  EXPECT_EQ(m.rebuilds(), 9u);
+  EXPECT_DOUBLE_EQ(m.last_rebuild_wall_s(), 0.75);
+  info.extent.reset();
+  EXPECT_FALSE(ToProto(info).has_extent());  // nothing mapped yet
+}
 
 TEST(TranslateTest, VehicleRoundTripsThroughProto) {
   auto v = testing::TestVehicle("truck-9");

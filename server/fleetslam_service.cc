@@ -177,53 +177,8 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
   response->set_version(FLEETSLAM_VERSION);
   response->set_uptime_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count());
   response->set_worker_threads(static_cast<uint32_t>(engine_->worker_threads()));
-  for (const auto& info : engine_->GetVehicleStatus()) {
-    auto* v = response->add_vehicles();
-    v->set_vehicle_id(info.vehicle.vehicle_id);
-    v->set_map_id(info.vehicle.map_id);
-    v->set_finished(info.finished);
-    v->set_streaming(info.streaming);
-    v->set_messages_accepted(info.counters.messages_accepted);
-    v->set_messages_rejected(info.counters.messages_rejected);
-    v->set_messages_processed(info.counters.messages_processed);
-    v->set_scans_processed(info.scans_processed);
-    v->set_detections_inserted(info.detections_inserted);
-    v->set_last_accepted_seq(info.counters.last_accepted_seq);
-    v->set_last_processed_seq(info.counters.last_processed_seq);
-    v->set_queue_depth(static_cast<uint32_t>(info.queue_depth));
-    v->set_distance_travelled_m(info.distance_travelled_m);
-    *v->mutable_frontend() = ToProto(info.builder);
-    v->set_world_alignment(info.world_alignment);
-    *v->mutable_boundaries() = ToProto(info.boundaries);
-    auto* clouds = v->mutable_point_clouds();
-    clouds->set_clouds_inserted(info.point_cloud_map.clouds_inserted);
-    clouds->set_clouds_waiting_for_alignment(info.point_cloud_map.clouds_waiting_for_alignment);
-    clouds->set_points_inserted(info.point_cloud_map.points_inserted);
-    clouds->set_points_out_of_bounds(info.point_cloud_map.points_out_of_bounds);
-    v->set_restored(info.restored);
-    v->set_mode(info.vehicle.mode == SessionMode::kLocalization ? v1::SESSION_MODE_LOCALIZATION : v1::SESSION_MODE_MAPPING);
-    if (info.pose_graph) {
-      auto* g = v->mutable_pose_graph();
-      g->set_nodes(info.pose_graph->nodes);
-      g->set_submaps(info.pose_graph->submaps);
-      g->set_optimizations(info.pose_graph->optimizations);
-      g->set_loop_searches(info.pose_graph->loop_searches);
-      g->set_loop_closures_added(info.pose_graph->loop_closures_added);
-      g->set_gnss_priors(info.pose_graph->gnss_priors);
-      g->set_map_searches(info.pose_graph->map_searches);
-      g->set_map_matches_added(info.pose_graph->map_matches_added);
-    }
-  }
-  for (const auto& info : engine_->GetMapStatus()) {
-    auto* m = response->add_maps();
-    m->set_map_id(info.map_id);
-    *m->mutable_geodetic_origin() = ToProto(info.origin);
-    m->set_resolution_m(info.resolution_m);
-    m->set_tiles(info.tiles);
-    if (info.extent) *m->mutable_extent() = ToProto(*info.extent);
-    m->set_octomap_nodes(info.octomap_nodes);
-    m->set_octomap_memory_bytes(info.octomap_memory_bytes);
-  }
+  for (const auto& info : engine_->GetVehicleStatus()) *response->add_vehicles() = ToProto(info);
+  for (const auto& info : engine_->GetMapStatus()) *response->add_maps() = ToProto(info);
   return grpc::Status::OK;
 }
 
