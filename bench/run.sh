@@ -121,7 +121,7 @@ status = json.load(open(f"{work}/status.json"))
 sims = [json.load(open(f"{work}/sim{k}.json")) for k in range(1, n + 1)]
 replays = [json.load(open(f"{work}/replay{k}.json")) for k in range(1, n + 1)]
 km = sum(sum(s["distance_m"].values()) for s in sims) / 1000.0
-scans = sum(v["scans_processed"] for v in status["vehicles"])
+scans = sum(int(v["scans_processed"]) for v in status["vehicles"])  # protobuf JSON: 64-bit integers are strings
 messages = sum(r["sent"] for r in replays)
 
 def percentile(q):
@@ -144,7 +144,7 @@ out = {
     "scenario": scenario, "seed": int(seed), "vehicles": n, "duration_s": duration, "cores": int(cores),
     "rate": float(rate), "max_in_flight": int(in_flight),
     "messages": messages, "scans": scans,
-    "detections_inserted": sum(v["detections_inserted"] for v in status["vehicles"]),
+    "detections_inserted": sum(int(v["detections_inserted"]) for v in status["vehicles"]),
     "wall_s": round(wall, 3), "scans_per_s": round(scans / wall, 1), "messages_per_s": round(messages / wall, 1),
     "realtime_factor": round(duration / wall, 2), "vehicle_seconds_per_s": round(n * duration / wall, 2),
     "ack_p50_ms": round(percentile(0.50), 3), "ack_p99_ms": round(percentile(0.99), 3),

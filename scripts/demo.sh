@@ -45,7 +45,7 @@ echo "== final pose-graph optimisation (loop closures, GNSS priors; the map reas
 echo "== querying results"
 "$cli" --server "$addr" status
 "$cli" --server "$addr" export --out "$out"
-for v in $("$cli" --server "$addr" vehicles --json | python3 -c 'import json,sys; print(" ".join(v["vehicle_id"] for v in json.load(sys.stdin)))'); do
+for v in $("$cli" --server "$addr" vehicles --json | python3 -c 'import json,sys; print(" ".join(v["vehicle_id"] for v in json.load(sys.stdin)["vehicles"]))'); do
   "$cli" --server "$addr" pose "$v"
   "$cli" --server "$addr" boundaries "$v"
 done

@@ -18,7 +18,7 @@ add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)
 # when the data are absent.
 fleetslam_test(fleetslam_e2e_nuscenes_test
   SOURCES e2e_nuscenes_test.cc
-  DEPS fleetslam_test_support fleetslam_dataset nlohmann_json::nlohmann_json
+  DEPS fleetslam_test_support fleetslam_dataset fleetslam_proto nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(fleetslam_e2e_nuscenes_test fleetslam-server fleetslam)
 

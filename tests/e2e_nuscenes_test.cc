@@ -16,6 +16,8 @@
 #include "core/dataset/doppler_eval.h"
 #include "core/dataset/nuscenes_reader.h"
 #include "core/io/tum_trajectory.h"
+#include "fleetslam/v1/service.pb.h"
+#include "tests/message_json.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -132,11 +134,12 @@ TEST_F(NuScenesE2eTest, TheServerAcceptsAndProcessesEveryMessage) {
   EXPECT_EQ(replay["messages"], 200);
   EXPECT_EQ(replay["sent"], 200);
   EXPECT_EQ(replay["rejected"], 0);
-  const nlohmann::json status = CliJson({"--server", server.address(), "status", "--json"});
-  ASSERT_EQ(status["vehicles"].size(), 1u);
-  EXPECT_EQ(status["vehicles"][0]["messages_accepted"], 200);
-  EXPECT_EQ(status["vehicles"][0]["messages_processed"], 200);
-  EXPECT_EQ(status["vehicles"][0]["messages_rejected"], 0);
+  const auto status =
+      testing::ParseMessageJson<v1::GetStatusResponse>(CliJson({"--server", server.address(), "status", "--json"}));
+  ASSERT_EQ(status.vehicles_size(), 1);
+  EXPECT_EQ(status.vehicles(0).messages_accepted(), 200u);
+  EXPECT_EQ(status.vehicles(0).messages_processed(), 200u);
+  EXPECT_EQ(status.vehicles(0).messages_rejected(), 0u);
 }
 
 TEST_F(NuScenesE2eTest, RunProcessesEveryMessage) {

@@ -13,6 +13,7 @@
 #include "client/fleet_client.h"
 #include "client/log_file.h"
 #include "core/common/time.h"
+#include "tests/message_json.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -160,23 +161,24 @@ TEST_F(OctoMapE2eTest, ExportedFileHoldsTheWallAndTheFreeSpaceInFrontOfIt) {
 TEST_F(OctoMapE2eTest, StatusCountsTheCloudsAndTheOctree) {
   const auto r = RunCli({"--server", server_->address(), "status", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto status = testing::ParseMessageJson<v1::GetStatusResponse>(nlohmann::json::parse(r.out));
   bool seen_vehicle = false, seen_map = false;
-  for (const auto& v : j["vehicles"]) {
-    if (v["vehicle_id"] != kCar) continue;
+  for (const auto& v : status.vehicles()) {
+    if (v.vehicle_id() != kCar) continue;
     seen_vehicle = true;
-    EXPECT_EQ(v["point_clouds"]["clouds_waiting_for_alignment"], 1);
-    EXPECT_EQ(v["point_clouds"]["clouds_inserted"], 4);
-    EXPECT_EQ(v["point_clouds"]["points_inserted"], 4 * 101 * 31);
-    EXPECT_EQ(v["point_clouds"]["points_out_of_bounds"], 0);
+    EXPECT_EQ(v.point_clouds().clouds_waiting_for_alignment(), 1u);
+    EXPECT_EQ(v.point_clouds().clouds_inserted(), 4u);
+    EXPECT_EQ(v.point_clouds().points_inserted(), 4u * 101 * 31);
+    EXPECT_EQ(v.point_clouds().points_out_of_bounds(), 0u);
+    EXPECT_EQ(v.frontend().point_clouds(), 5u);  // the one held back counts as accepted
   }
-  for (const auto& m : j["maps"]) {
-    if (m["map_id"] == kMap) {
+  for (const auto& m : status.maps()) {
+    if (m.map_id() == kMap) {
       seen_map = true;
-      EXPECT_GT(m["octomap_nodes"].get<uint64_t>(), 3131u);
-      EXPECT_GT(m["octomap_memory_bytes"].get<uint64_t>(), 0u);
-    } else if (m["map_id"] == "no-3d-map") {
-      EXPECT_EQ(m["octomap_nodes"], 0);
+      EXPECT_GT(m.octomap_nodes(), 3131u);
+      EXPECT_GT(m.octomap_memory_bytes(), 0u);
+    } else if (m.map_id() == "no-3d-map") {
+      EXPECT_EQ(m.octomap_nodes(), 0u);
     }
   }
   EXPECT_TRUE(seen_vehicle);

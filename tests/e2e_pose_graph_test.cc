@@ -11,6 +11,8 @@
 
 #include "client/fleet_client.h"
 #include "core/io/tum_trajectory.h"
+#include "core/sensor/rig.h"
+#include "tests/message_json.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -31,8 +33,12 @@ TEST(PoseGraphE2eTest, RunAndServerGiveTheSameOptimisedResult) {
   const auto summary = nlohmann::json::parse(run.out);
   EXPECT_EQ(summary["pose_source"], "OPTIMIZED");
   ASSERT_TRUE(summary.contains("pose_graph"));
-  EXPECT_GT(summary["pose_graph"]["demo-car"]["nodes"].get<int>(), 50);
-  EXPECT_GT(summary["pose_graph"]["demo-car"]["gnss_priors"].get<int>(), 10);
+  const auto graph = testing::ParseMessageJson<v1::PoseGraphCounters>(summary["pose_graph"]["demo-car"]);
+  EXPECT_GT(graph.nodes(), 50u);
+  EXPECT_GT(graph.gnss_priors(), 10u);
+  EXPECT_EQ(graph.nodes_rejected(), 0u);
+  const auto map_status = testing::ParseMessageJson<v1::MapStatus>(summary["maps"][kDefaultMapId]);
+  EXPECT_GT(map_status.rebuilds(), 0u);
 
   // Through the server (config/server.yaml: 2 worker threads).
   testing::ServerProcess server;

@@ -11,11 +11,13 @@
 #include "client/log_file.h"
 #include "core/engine/fleet_engine.h"
 #include "core/engine/trajectory_builder.h"
+#include "tests/message_json.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
 namespace {
 
+using testing::ParseMessageJson;
 using testing::RunCli;
 
 class ReplayE2eTest : public ::testing::Test {
@@ -82,16 +84,23 @@ nlohmann::json* ReplayE2eTest::replay_summary_ = nullptr;
 TEST_F(ReplayE2eTest, EveryMessageWasSentAcceptedAndProcessed) {
   EXPECT_EQ((*replay_summary_)["sent"], (*replay_summary_)["messages"]);
   EXPECT_EQ((*replay_summary_)["rejected"], 0);
-  const auto status = CliJson({"status", "--json"});
-  EXPECT_EQ(status["serving"], true);
-  ASSERT_EQ(status["vehicles"].size(), 2u);
+  const auto json = CliJson({"status", "--json"});
+  const auto status = ParseMessageJson<v1::GetStatusResponse>(json);
+  EXPECT_TRUE(status.serving());
+  ASSERT_EQ(status.vehicles_size(), 2);
   uint64_t accepted = 0;
-  for (const auto& v : status["vehicles"]) {
-    accepted += v["messages_accepted"].get<uint64_t>();
-    EXPECT_EQ(v["messages_processed"], v["messages_accepted"]);
-    EXPECT_EQ(v["queue_depth"], 0);
+  for (const auto& v : status.vehicles()) {
+    accepted += v.messages_accepted();
+    EXPECT_EQ(v.messages_processed(), v.messages_accepted());
+    EXPECT_EQ(v.queue_depth(), 0u);
+    EXPECT_EQ(v.frontend().scans(), v.scans_processed());
+    EXPECT_GT(v.frontend().wheel_speeds(), 0u);
   }
   EXPECT_EQ(accepted, (*replay_summary_)["messages"].get<uint64_t>());
+  // protobuf's JSON printer: the proto's field names, zeros printed, 64-bit integers as strings.
+  EXPECT_EQ(json["vehicles"][0]["pose_graph"]["nodes_rejected"], "0");
+  EXPECT_EQ(json["vehicles"][0]["queue_depth"], 0);
+  EXPECT_EQ(json["vehicles"][0]["mode"], "SESSION_MODE_MAPPING");
 }
 
 // Declared before the tests that finish the trajectories (FinishAll): gtest runs a suite in declaration
@@ -107,10 +116,12 @@ TEST_F(ReplayE2eTest, ReplayingAgainResumesWithoutDuplicates) {
 
 TEST_F(ReplayE2eTest, PoseAndTrajectoryAreWhatTheSentOdometryGives) {
   for (const auto& [id, expected] : Expected()) {
-    const auto pose = CliJson({"pose", id, "--json"});
-    EXPECT_NEAR(pose["T_world_vehicle"]["x_m"].get<double>(), expected.CurrentPose().T_world_vehicle.x_m(), 1e-9);
-    EXPECT_NEAR(pose["T_world_vehicle"]["y_m"].get<double>(), expected.CurrentPose().T_world_vehicle.y_m(), 1e-9);
-    EXPECT_EQ(pose["stamp_ns"].get<int64_t>(), expected.CurrentPose().stamp_ns);
+    const auto pose_json = CliJson({"pose", id, "--json"});
+    EXPECT_EQ(pose_json["vehicle_id"], id);
+    const auto pose = ParseMessageJson<v1::GetPoseResponse>(pose_json, {"vehicle_id"});
+    EXPECT_NEAR(pose.t_world_vehicle().x_m(), expected.CurrentPose().T_world_vehicle.x_m(), 1e-9);
+    EXPECT_NEAR(pose.t_world_vehicle().y_m(), expected.CurrentPose().T_world_vehicle.y_m(), 1e-9);
+    EXPECT_EQ(pose.stamp_ns(), expected.CurrentPose().stamp_ns);
     const auto trajectory = CliJson({"trajectory", id, "--format", "json"});
     ASSERT_EQ(trajectory["nodes"].size(), expected.trajectory().size()) << id;
     for (std::size_t i = 0; i < expected.trajectory().size(); i += 97) {

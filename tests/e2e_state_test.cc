@@ -11,6 +11,7 @@
 
 #include "client/fleet_client.h"
 #include "core/sensor/rig.h"
+#include "tests/message_json.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -49,10 +50,10 @@ TEST(StateE2eTest, SavedMapLoadsIntoANewServerAndALocalizingDriveLeavesItUnchang
     ASSERT_EQ(RunCli({"--server", server.address(), "optimize"}).exit_code, 0);
     const auto save = RunCli({"--server", server.address(), "save-state", "city/demo.fsstate", "--json"});
     ASSERT_EQ(save.exit_code, 0) << save.out;
-    const auto s = nlohmann::json::parse(save.out);
-    EXPECT_EQ(s["path"], dir + "/state/city/demo.fsstate");
-    EXPECT_GT(s["bytes"].get<int64_t>(), 100000);
-    EXPECT_EQ(s["vehicle_ids"].size(), 2u);
+    const auto s = testing::ParseMessageJson<v1::SaveStateResponse>(nlohmann::json::parse(save.out), {"wall_s"});
+    EXPECT_EQ(s.path(), dir + "/state/city/demo.fsstate");
+    EXPECT_GT(s.bytes(), 100000u);
+    EXPECT_EQ(s.vehicle_ids_size(), 2);
     ASSERT_EQ(RunCli({"--server", server.address(), "map", "--format", "png", "-o", dir + "/saved.png"}).exit_code, 0);
     ASSERT_EQ(RunCli({"--server", server.address(), "trajectory", "demo-car", "-o", dir + "/saved.tum"}).exit_code, 0);
     ASSERT_EQ(RunCli({"--server", server.address(), "export-pose-graph", "-o", dir + "/saved.g2o"}).exit_code, 0);

@@ -36,14 +36,6 @@ StatusOr<v1::Region2D> ParseRegion(const std::string& text) {
   return ToProto(WorldRegion{v[0], v[1], v[2], v[3]});
 }
 
-nlohmann::json FrontendJson(const v1::RadarFrontendCounters& f) {
-  return {{"radar_cycles", f.radar_cycles()}, {"cycles_with_ego_velocity", f.cycles_with_ego_velocity()},
-          {"detections_in", f.detections_in()}, {"detections_rejected", f.detections_rejected()},
-          {"detections_static", f.detections_static()}, {"detections_dynamic", f.detections_dynamic()},
-          {"detections_unclassified", f.detections_unclassified()}, {"ekf_gated", f.ekf_gated()},
-          {"ekf_refused", f.ekf_refused()}, {"detections_held_back", f.detections_held_back()}};
-}
-
 nlohmann::json BoundaryJson(const v1::RoadBoundary& b, bool by_vehicle) {
   nlohmann::json points = nlohmann::json::array();
   for (const auto& p : b.points()) points.push_back(PoseJson(p));
@@ -132,51 +124,7 @@ int ShowStatus(const Global& g) {
   const auto s = client->GetStatus();
   if (!s.ok()) return Fail("status", s.status());
   if (g.json) {
-    nlohmann::json j = {{"serving", s->serving()}, {"version", s->version()}, {"uptime_s", s->uptime_s()},
-                        {"worker_threads", s->worker_threads()}, {"vehicles", nlohmann::json::array()},
-                        {"maps", nlohmann::json::array()}};
-    for (const auto& v : s->vehicles()) {
-      j["vehicles"].push_back({{"vehicle_id", v.vehicle_id()}, {"map_id", v.map_id()}, {"finished", v.finished()},
-                               {"streaming", v.streaming()}, {"messages_accepted", v.messages_accepted()},
-                               {"messages_rejected", v.messages_rejected()},
-                               {"messages_processed", v.messages_processed()}, {"scans_processed", v.scans_processed()},
-                               {"detections_inserted", v.detections_inserted()},
-                               {"last_accepted_seq", v.last_accepted_seq()},
-                               {"last_processed_seq", v.last_processed_seq()}, {"queue_depth", v.queue_depth()},
-                               {"distance_travelled_m", v.distance_travelled_m()},
-                               {"world_alignment", v.world_alignment()}, {"frontend", FrontendJson(v.frontend())},
-                               {"boundaries", {{"frames", v.boundaries().frames()},
-                                               {"segments_accepted", v.boundaries().segments_accepted()},
-                                               {"segments_predicted", v.boundaries().segments_predicted()},
-                                               {"tracks_started", v.boundaries().tracks_started()},
-                                               {"tracks_dropped", v.boundaries().tracks_dropped()}}},
-                               {"point_clouds", {{"clouds_inserted", v.point_clouds().clouds_inserted()},
-                                                 {"clouds_waiting_for_alignment", v.point_clouds().clouds_waiting_for_alignment()},
-                                                 {"points_inserted", v.point_clouds().points_inserted()},
-                                                 {"points_out_of_bounds", v.point_clouds().points_out_of_bounds()}}}});
-      nlohmann::json& added = j["vehicles"].back();
-      added["restored"] = v.restored();
-      added["mode"] = v.mode() == v1::SESSION_MODE_LOCALIZATION ? "localization" : "mapping";
-      if (v.has_pose_graph()) {
-        const auto& p = v.pose_graph();
-        added["pose_graph"] = {{"nodes", p.nodes()}, {"submaps", p.submaps()}, {"optimizations", p.optimizations()},
-                               {"loop_searches", p.loop_searches()}, {"loop_closures_added", p.loop_closures_added()},
-                               {"gnss_priors", p.gnss_priors()}, {"map_searches", p.map_searches()},
-                               {"map_matches_added", p.map_matches_added()}};
-      }
-    }
-    for (const auto& m : s->maps()) {
-      nlohmann::json mj = {{"map_id", m.map_id()}, {"resolution_m", m.resolution_m()}, {"tiles", m.tiles()},
-                           {"octomap_nodes", m.octomap_nodes()}, {"octomap_memory_bytes", m.octomap_memory_bytes()},
-                           {"geodetic_origin", {{"latitude_deg", m.geodetic_origin().latitude_deg()},
-                                                {"longitude_deg", m.geodetic_origin().longitude_deg()},
-                                                {"altitude_m", m.geodetic_origin().altitude_m()}}}};
-      if (m.has_extent()) {
-        mj["extent"] = {m.extent().min_x_m(), m.extent().min_y_m(), m.extent().max_x_m(), m.extent().max_y_m()};
-      }
-      j["maps"].push_back(mj);
-    }
-    PrintJson(j);
+    PrintMessageJson(*s);
     return 0;
   }
   std::printf("fleetslam-server %s at %s: %s, up %.1f s, %u worker threads\n", s->version().c_str(), g.server.c_str(),
@@ -213,17 +161,14 @@ int Vehicles(const Global& g, const std::string& map_id) {
   if (!client) return 1;
   const auto r = client->ListVehicles(map_id);
   if (!r.ok()) return Fail("vehicles", r.status());
-  nlohmann::json j = nlohmann::json::array();
-  for (const auto& v : r->vehicles()) {
-    if (g.json) {
-      j.push_back({{"vehicle_id", v.vehicle_id()}, {"map_id", v.map_id()}, {"fleet_id", v.fleet_id()},
-                   {"radars", v.rig().radars_size()}});
-    } else {
-      std::printf("%s  map %s  fleet %s  %d radars\n", v.vehicle_id().c_str(), v.map_id().c_str(),
-                  v.fleet_id().c_str(), v.rig().radars_size());
-    }
+  if (g.json) {
+    PrintMessageJson(*r);
+    return 0;
   }
-  if (g.json) PrintJson(j);
+  for (const auto& v : r->vehicles()) {
+    std::printf("%s  map %s  fleet %s  %d radars\n", v.vehicle_id().c_str(), v.map_id().c_str(), v.fleet_id().c_str(),
+                v.rig().radars_size());
+  }
   return 0;
 }
 
@@ -233,8 +178,7 @@ int Pose(const Global& g, const std::string& vehicle_id) {
   const auto p = client->GetPose(vehicle_id);
   if (!p.ok()) return Fail("pose " + vehicle_id, p.status());
   if (g.json) {
-    PrintJson({{"vehicle_id", vehicle_id}, {"stamp_ns", p->stamp_ns()}, {"T_world_vehicle", PoseJson(p->t_world_vehicle())},
-               {"source", v1::PoseSource_Name(p->source())}, {"last_processed_seq", p->last_processed_seq()}});
+    PrintMessageJson(*p, {{"vehicle_id", vehicle_id}});
   } else {
     std::printf("%s at %.3f s: x %.3f m, y %.3f m, yaw %.4f rad (%s)\n", vehicle_id.c_str(), static_cast<double>(p->stamp_ns()) * 1e-9,
                 p->t_world_vehicle().x_m(), p->t_world_vehicle().y_m(), p->t_world_vehicle().yaw_rad(),
@@ -249,14 +193,7 @@ int Objects(const Global& g, const std::string& vehicle_id) {
   const auto r = client->GetDynamicObjects(vehicle_id);
   if (!r.ok()) return Fail("objects " + vehicle_id, r.status());
   if (g.json) {
-    nlohmann::json j = {{"vehicle_id", vehicle_id}, {"objects", nlohmann::json::array()}};
-    for (const auto& o : r->objects()) {
-      j["objects"].push_back({{"object_id", o.object_id()}, {"stamp_ns", o.stamp_ns()},
-                              {"T_world_object", PoseJson(o.t_world_object())}, {"length_m", o.length_m()},
-                              {"width_m", o.width_m()}, {"velocity_x_mps", o.velocity_x_mps()},
-                              {"velocity_y_mps", o.velocity_y_mps()}, {"detections", o.detections()}});
-    }
-    PrintJson(j);
+    PrintMessageJson(*r, {{"vehicle_id", vehicle_id}});
     return 0;
   }
   std::printf("%s: %d moving objects\n", vehicle_id.c_str(), r->objects_size());
@@ -441,7 +378,7 @@ int Finish(const Global& g, const std::string& vehicle_id) {
   if (!client) return 1;
   const auto r = client->FinishTrajectory(vehicle_id);
   if (!r.ok()) return Fail("finish " + vehicle_id, r.status());
-  if (g.json) PrintJson({{"vehicle_id", vehicle_id}, {"last_processed_seq", r->last_processed_seq()}});
+  if (g.json) PrintMessageJson(*r, {{"vehicle_id", vehicle_id}});
   else std::printf("%s finished (last processed seq %llu)\n", vehicle_id.c_str(), static_cast<unsigned long long>(r->last_processed_seq()));
   return 0;
 }

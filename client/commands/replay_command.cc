@@ -120,7 +120,7 @@ int Register(const Global& g, const std::string& vehicle_file, const std::string
   *request.mutable_vehicle() = ToProto(*vehicle);
   const auto r = client->RegisterVehicle(request);
   if (!r.ok()) return Fail("register " + vehicle->vehicle_id, r.status());
-  if (g.json) PrintJson({{"vehicle_id", vehicle->vehicle_id}, {"created", r->created()}, {"last_accepted_seq", r->last_accepted_seq()}});
+  if (g.json) PrintMessageJson(*r, {{"vehicle_id", vehicle->vehicle_id}});
   else std::printf("%s %s\n", r->created() ? "registered" : "already registered", vehicle->vehicle_id.c_str());
   return 0;
 }

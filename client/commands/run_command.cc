@@ -199,21 +199,11 @@ int Run(const Global& g, const RunOptions& o) {
                                   {"worker_threads", config.engine.worker_threads}, {"pose_source", all_optimized ? "OPTIMIZED" : "EKF"},
                                   {"boundary_frames", boundary_frames.size()}, {"map_resolution_m", map_resolution_m}};
   nlohmann::json with_graph = summary;
+  // The engine's counters as GetStatus answers them (the API's messages, printed as `status --json` does).
   for (const auto& v : engine.GetVehicleStatus()) {
-    if (!v.pose_graph) continue;
-    const TrajectoryGraphCounters& c = *v.pose_graph;
-    with_graph["pose_graph"][v.vehicle.vehicle_id] = {
-        {"nodes", c.nodes}, {"submaps", c.submaps}, {"optimizations", c.optimizations},
-        {"loop_searches", c.loop_searches}, {"loop_candidates_matched", c.loop_candidates_matched},
-        {"loop_closures_added", c.loop_closures_added}, {"gnss_priors", c.gnss_priors}, {"odometry_fallbacks", c.odometry_fallbacks},
-        {"map_searches", c.map_searches}, {"map_matches_added", c.map_matches_added},
-        {"matchers_built", c.matchers_built},
-        {"nodes_rejected", c.nodes_rejected},
-        {"last_optimization_wall_s", c.last_optimization_wall_s}, {"last_loop_search_wall_s", c.last_loop_search_wall_s}};
+    if (v.pose_graph) with_graph["pose_graph"][v.vehicle.vehicle_id] = MessageJson(ToProto(*v.pose_graph));
   }
-  for (const auto& m : engine.GetMapStatus()) {
-    with_graph["map_rebuilds"][m.map_id] = {{"rebuilds", m.rebuilds}, {"last_rebuild_wall_s", m.last_rebuild_wall_s}};
-  }
+  for (const auto& m : engine.GetMapStatus()) with_graph["maps"][m.map_id] = MessageJson(ToProto(m));
   if (!o.save_state.empty()) {
     const auto bytes = WriteStateFile(o.save_state, engine.CaptureState(), FLEETSLAM_VERSION);
     if (!bytes.ok()) return Fail("run: --save-state", bytes.status());
