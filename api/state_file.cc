@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 
 #include "api/translate.h"
@@ -358,6 +359,23 @@ StatusOr<EngineState> ReadStateFile(const std::string& path) {
   auto state = FromProto(file);
   if (!state.ok()) return state.status().WithContext(path);
   return state;
+}
+
+StatusOr<v1::SaveStateResponse> SaveEngineState(const FleetEngine& engine, const std::string& path,
+                                               const std::string& server_version) {
+  const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!directory.empty()) std::filesystem::create_directories(directory, error);
+  if (error) return Internal("cannot create the directory of " + path + ": " + error.message());
+  const EngineState state = engine.CaptureState();  // under the engine's locks; the writing is outside them
+  const auto bytes = WriteStateFile(path, state, server_version);
+  FLEETSLAM_RETURN_IF_ERROR(bytes.status());
+  v1::SaveStateResponse saved;
+  saved.set_path(path);
+  saved.set_bytes(*bytes);
+  for (const SavedMap& m : state.maps) saved.add_map_ids(m.map_id);
+  for (const SavedVehicle& v : state.vehicles) saved.add_vehicle_ids(v.vehicle.vehicle_id);
+  return saved;
 }
 
 StatusOr<std::string> ResolveStatePath(const std::string& state_dir, const std::string& relative) {

@@ -168,6 +168,35 @@ TEST(StateFileTest, WritesAtomicallyAndReadsBack) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(StateFileTest, SaveEngineStateCreatesTheDirectoriesAndAnswersWhatItWrote) {
+  FleetEngine engine{EngineOptions{}};
+  VehicleDescription vehicle = testing::TestVehicle("car-1");
+  vehicle.map_id = "city";
+  ASSERT_TRUE(engine.RegisterVehicle(vehicle, std::nullopt).ok());
+  const std::string dir = std::filesystem::temp_directory_path() / ("fleetslam_save_" + std::to_string(getpid()));
+  const std::string path = dir + "/2026/12/city.fsstate";  // neither directory exists yet
+  const auto saved = SaveEngineState(engine, path, "1.0");
+  ASSERT_TRUE(saved.ok()) << saved.status().ToString();
+  EXPECT_EQ(saved->path(), path);
+  EXPECT_EQ(saved->bytes(), std::filesystem::file_size(path));
+  ASSERT_EQ(saved->map_ids_size(), 1);
+  EXPECT_EQ(saved->map_ids(0), "city");
+  ASSERT_EQ(saved->vehicle_ids_size(), 1);
+  EXPECT_EQ(saved->vehicle_ids(0), "car-1");
+
+  auto state = ReadStateFile(path);
+  ASSERT_TRUE(state.ok()) << state.status().ToString();
+  FleetEngine restored{EngineOptions{}};
+  ASSERT_TRUE(restored.RestoreState(std::move(*state)).ok());
+  ASSERT_EQ(restored.ListVehicles("city").size(), 1u);
+
+  std::ofstream(dir + "/file") << "a file where a directory should be";
+  const auto blocked = SaveEngineState(engine, dir + "/file/x.fsstate", "1.0");
+  EXPECT_EQ(blocked.status().code(), StatusCode::kInternal);
+  EXPECT_NE(blocked.status().message().find(dir + "/file/x.fsstate"), std::string::npos) << blocked.status().message();
+  std::filesystem::remove_all(dir);
+}
+
 TEST(StateFileTest, PathsStayInsideTheStateDirectory) {
   EXPECT_EQ(*ResolveStatePath("/var/lib/fleetslam/state", "city.fsstate"), "/var/lib/fleetslam/state/city.fsstate");
   EXPECT_EQ(*ResolveStatePath("state", "2026/12/city.fsstate"), "state/2026/12/city.fsstate");

@@ -1,7 +1,6 @@
 #include "server/fleetslam_service.h"
 
 #include <cmath>
-#include <filesystem>
 
 #include "api/state_file.h"
 #include "api/translate.h"
@@ -222,16 +221,9 @@ grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveSta
                                          v1::SaveStateResponse* response) {
   const auto path = ResolveStatePath(options_.state_dir, request->path());
   if (!path.ok()) return ToGrpcStatus(path.status());
-  std::error_code error;
-  std::filesystem::create_directories(std::filesystem::path(*path).parent_path(), error);
-  if (error) return ToGrpcStatus(Internal("cannot create the directory of " + *path + ": " + error.message()));
-  const EngineState state = engine_->CaptureState();
-  const auto bytes = WriteStateFile(*path, state, FLEETSLAM_VERSION);
-  if (!bytes.ok()) return ToGrpcStatus(bytes.status());
-  response->set_path(*path);
-  response->set_bytes(*bytes);
-  for (const SavedMap& m : state.maps) response->add_map_ids(m.map_id);
-  for (const SavedVehicle& v : state.vehicles) response->add_vehicle_ids(v.vehicle.vehicle_id);
+  auto saved = SaveEngineState(*engine_, *path, FLEETSLAM_VERSION);
+  if (!saved.ok()) return ToGrpcStatus(saved.status());
+  *response = std::move(*saved);
   return grpc::Status::OK;
 }
 

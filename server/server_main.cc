@@ -11,7 +11,6 @@
 
 #include <CLI/CLI.hpp>
 #include <csignal>
-#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -131,14 +130,12 @@ int main(int argc, char** argv) {
       const auto waited = engine.WaitProcessed(v.vehicle_id, std::chrono::seconds(config->server.shutdown_grace_s));
       if (!waited.ok()) spdlog::warn("saving state: {}", waited.status().ToString());
     }
-    std::error_code error;
-    std::filesystem::create_directories(std::filesystem::path(shutdown_state).parent_path(), error);
-    const auto bytes = fleetslam::WriteStateFile(shutdown_state, engine.CaptureState(), FLEETSLAM_VERSION);
-    if (!bytes.ok()) {
-      spdlog::error("saving state to {}: {}", shutdown_state, bytes.status().ToString());
+    const auto saved = fleetslam::SaveEngineState(engine, shutdown_state, FLEETSLAM_VERSION);
+    if (!saved.ok()) {
+      spdlog::error("saving state to {}: {}", shutdown_state, saved.status().ToString());
       return 1;
     }
-    spdlog::info("state saved to {} ({} bytes)", shutdown_state, *bytes);
+    spdlog::info("state saved to {} ({} bytes)", shutdown_state, saved->bytes());
   }
   spdlog::info("stopped");
   return 0;  // the engine's destructor processes what is still queued

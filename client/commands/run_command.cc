@@ -205,9 +205,9 @@ int Run(const Global& g, const RunOptions& o) {
   }
   for (const auto& m : engine.GetMapStatus()) with_graph["maps"][m.map_id] = MessageJson(ToProto(m));
   if (!o.save_state.empty()) {
-    const auto bytes = WriteStateFile(o.save_state, engine.CaptureState(), FLEETSLAM_VERSION);
-    if (!bytes.ok()) return Fail("run: --save-state", bytes.status());
-    with_graph["state_file"] = {{"path", o.save_state}, {"bytes", *bytes}};
+    const auto saved = SaveEngineState(engine, o.save_state, FLEETSLAM_VERSION);
+    if (!saved.ok()) return Fail("run: --save-state", saved.status());
+    with_graph["state_file"] = MessageJson(*saved);  // as `save-state --json` prints it
   }
   if (o.vehicles.localize) with_graph["mode"] = "localization";
   if (auto s = WriteJson(o.out + "/summary.json", with_graph); !s.ok()) return Fail("run", s);
