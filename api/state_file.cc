@@ -361,13 +361,12 @@ StatusOr<EngineState> ReadStateFile(const std::string& path) {
   return state;
 }
 
-StatusOr<v1::SaveStateResponse> SaveEngineState(const FleetEngine& engine, const std::string& path,
+StatusOr<v1::SaveStateResponse> SaveEngineState(const EngineState& state, const std::string& path,
                                                const std::string& server_version) {
   const std::filesystem::path directory = std::filesystem::path(path).parent_path();
   std::error_code error;
   if (!directory.empty()) std::filesystem::create_directories(directory, error);
   if (error) return Internal("cannot create the directory of " + path + ": " + error.message());
-  const EngineState state = engine.CaptureState();  // under the engine's locks; the writing is outside them
   const auto bytes = WriteStateFile(path, state, server_version);
   FLEETSLAM_RETURN_IF_ERROR(bytes.status());
   v1::SaveStateResponse saved;

@@ -7,7 +7,6 @@
 
 #include "core/common/status.h"
 #include "core/engine/engine_state.h"
-#include "core/engine/fleet_engine.h"
 #include "fleetslam/v1/service.pb.h"
 #include "fleetslam/v1/state.pb.h"
 
@@ -26,11 +25,11 @@ StatusOr<uint64_t> WriteStateFile(const std::string& path, const EngineState& st
 // NOT_FOUND for a missing file, INVALID_ARGUMENT for one that is not a state file.
 StatusOr<EngineState> ReadStateFile(const std::string& path);
 
-// Saving an engine: its state (FleetEngine::CaptureState) written with WriteStateFile, the missing directories
-// of `path` created first. The one way the server's SaveState, its save on shutdown and `fleetslam run
+// Saving an engine: its captured state (CaptureState) written with WriteStateFile, the missing directories of
+// `path` created first. The one way the server's SaveState, its save on shutdown and `fleetslam run
 // --save-state` save. Answers what SaveState answers (path, bytes, map and vehicle ids); INTERNAL naming the
 // path on an I/O error.
-StatusOr<v1::SaveStateResponse> SaveEngineState(const FleetEngine& engine, const std::string& path,
+StatusOr<v1::SaveStateResponse> SaveEngineState(const EngineState& state, const std::string& path,
                                                const std::string& server_version);
 
 // `relative` (a SaveState / LoadState path) inside `state_dir`: INVALID_ARGUMENT for an empty or absolute

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/engine/fleet_engine.h"
 #include "core/sensor/test_rigs.h"
 
 namespace fleetslam {
@@ -175,7 +176,7 @@ TEST(StateFileTest, SaveEngineStateCreatesTheDirectoriesAndAnswersWhatItWrote) {
   ASSERT_TRUE(engine.RegisterVehicle(vehicle, std::nullopt).ok());
   const std::string dir = std::filesystem::temp_directory_path() / ("fleetslam_save_" + std::to_string(getpid()));
   const std::string path = dir + "/2026/12/city.fsstate";  // neither directory exists yet
-  const auto saved = SaveEngineState(engine, path, "1.0");
+  const auto saved = SaveEngineState(engine.CaptureState(), path, "1.0");
   ASSERT_TRUE(saved.ok()) << saved.status().ToString();
   EXPECT_EQ(saved->path(), path);
   EXPECT_EQ(saved->bytes(), std::filesystem::file_size(path));
@@ -191,7 +192,7 @@ TEST(StateFileTest, SaveEngineStateCreatesTheDirectoriesAndAnswersWhatItWrote) {
   ASSERT_EQ(restored.ListVehicles("city").size(), 1u);
 
   std::ofstream(dir + "/file") << "a file where a directory should be";
-  const auto blocked = SaveEngineState(engine, dir + "/file/x.fsstate", "1.0");
+  const auto blocked = SaveEngineState(engine.CaptureState(), dir + "/file/x.fsstate", "1.0");
   EXPECT_EQ(blocked.status().code(), StatusCode::kInternal);
   EXPECT_NE(blocked.status().message().find(dir + "/file/x.fsstate"), std::string::npos) << blocked.status().message();
   std::filesystem::remove_all(dir);

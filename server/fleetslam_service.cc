@@ -221,7 +221,7 @@ grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveSta
                                          v1::SaveStateResponse* response) {
   const auto path = ResolveStatePath(options_.state_dir, request->path());
   if (!path.ok()) return ToGrpcStatus(path.status());
-  auto saved = SaveEngineState(*engine_, *path, FLEETSLAM_VERSION);
+  auto saved = SaveEngineState(engine_->CaptureState(), *path, FLEETSLAM_VERSION);
   if (!saved.ok()) return ToGrpcStatus(saved.status());
   *response = std::move(*saved);
   return grpc::Status::OK;

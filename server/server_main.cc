@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
       const auto waited = engine.WaitProcessed(v.vehicle_id, std::chrono::seconds(config->server.shutdown_grace_s));
       if (!waited.ok()) spdlog::warn("saving state: {}", waited.status().ToString());
     }
-    const auto saved = fleetslam::SaveEngineState(engine, shutdown_state, FLEETSLAM_VERSION);
+    const auto saved = fleetslam::SaveEngineState(engine.CaptureState(), shutdown_state, FLEETSLAM_VERSION);
     if (!saved.ok()) {
       spdlog::error("saving state to {}: {}", shutdown_state, saved.status().ToString());
       return 1;

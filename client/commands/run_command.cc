@@ -205,7 +205,7 @@ int Run(const Global& g, const RunOptions& o) {
   }
   for (const auto& m : engine.GetMapStatus()) with_graph["maps"][m.map_id] = MessageJson(ToProto(m));
   if (!o.save_state.empty()) {
-    const auto saved = SaveEngineState(engine, o.save_state, FLEETSLAM_VERSION);
+    const auto saved = SaveEngineState(engine.CaptureState(), o.save_state, FLEETSLAM_VERSION);
     if (!saved.ok()) return Fail("run: --save-state", saved.status());
     with_graph["state_file"] = MessageJson(*saved);  // as `save-state --json` prints it
   }
