@@ -5,9 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "api/translate.h"
 #include "core/sensor/test_rigs.h"
 #include "server/testing/mock_engine.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

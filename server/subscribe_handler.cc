@@ -2,9 +2,9 @@
 #include <deque>
 #include <set>
 
+#include "api/translate.h"
 #include "core/common/mutex.h"
 #include "server/fleetslam_service.h"
-#include "server/translate.h"
 
 namespace fleetslam {
 namespace {

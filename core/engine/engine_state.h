@@ -1,6 +1,6 @@
 // What FleetEngine::CaptureState returns and RestoreState takes: the engine's state as a saved file holds it
 // (issue "SLAM core": the state can be saved and loaded; the file format is proto/fleetslam/v1/state.proto,
-// written and read by server/state_file.h).
+// written and read by api/state_file.h).
 //
 // Kept: every map (geodetic origin, each vehicle's share of its grid as finished submaps and not-yet-submapped
 // nodes at their solved world poses, its fused road boundaries, its OctoMap) and every vehicle (description,

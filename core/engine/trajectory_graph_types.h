@@ -93,10 +93,10 @@ struct TrajectoryGraphCounters {
   uint64_t map_matches_added = 0;        // localisation: consistent matches to the map's submaps, in the graph
   uint64_t matchers_built = 0;           // branch-and-bound grids precomputed (cache misses of max_cached_matchers)
   uint64_t gnss_priors = 0;
-  uint64_t odometry_fallbacks = 0;
+  uint64_t odometry_fallbacks = 0;   // node pairs without an EKF relative motion (local poses, loosely)
   // Nodes whose pose or some factor the graph refused (non-finite values, which local SLAM and the EKF should
   // never produce): reported rather than hidden; expected to stay 0.
-  uint64_t nodes_rejected = 0;       // node pairs without an EKF relative motion (local poses, loosely)
+  uint64_t nodes_rejected = 0;
   double last_optimization_wall_s = 0.0;
   double last_loop_search_wall_s = 0.0;
 };

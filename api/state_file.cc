@@ -1,4 +1,4 @@
-#include "server/state_file.h"
+#include "api/state_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -10,9 +10,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 
-#include "server/translate.h"
+#include "api/translate.h"
+#include "core/common/identifier.h"
 
 namespace fleetslam {
 namespace {
@@ -359,13 +361,27 @@ StatusOr<EngineState> ReadStateFile(const std::string& path) {
   return state;
 }
 
+StatusOr<v1::SaveStateResponse> SaveEngineState(const EngineState& state, const std::string& path,
+                                               const std::string& server_version) {
+  const std::filesystem::path directory = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!directory.empty()) std::filesystem::create_directories(directory, error);
+  if (error) return Internal("cannot create the directory of " + path + ": " + error.message());
+  const auto bytes = WriteStateFile(path, state, server_version);
+  FLEETSLAM_RETURN_IF_ERROR(bytes.status());
+  v1::SaveStateResponse saved;
+  saved.set_path(path);
+  saved.set_bytes(*bytes);
+  for (const SavedMap& m : state.maps) saved.add_map_ids(m.map_id);
+  for (const SavedVehicle& v : state.vehicles) saved.add_vehicle_ids(v.vehicle.vehicle_id);
+  return saved;
+}
+
 StatusOr<std::string> ResolveStatePath(const std::string& state_dir, const std::string& relative) {
   if (relative.empty()) return InvalidArgument("path: empty (a file name inside server.state_dir)");
   if (relative.front() == '/') return InvalidArgument("path: \"" + relative + "\" is absolute; give it relative to server.state_dir");
   for (const char c : relative) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
-                    c == '-' || c == '/';
-    if (!ok) return InvalidArgument("path: \"" + relative + "\" has a character outside [A-Za-z0-9._/-]");
+    if (!IsIdentifierCharacter(c) && c != '/') return InvalidArgument("path: \"" + relative + "\" has a character outside [A-Za-z0-9._/-]");
   }
   std::size_t begin = 0;
   while (begin <= relative.size()) {
