@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -123,8 +124,22 @@ class RoadBoundaryTracker {
     double covered_m() const { return std::max(0.0, evidence_to_m - evidence_from_m); }
     int64_t first_evidence_ns = 0, last_evidence_ns = 0;  // challengers
   };
-  void Cover(const std::vector<Eigen::Vector2d>& points_sd, Track* track) const;
+  struct Frame;  // one frame's segments, line candidates and decisions (road_boundary_tracker.cc)
+
+  // One frame: the steps of the comment above, each a function below.
   BoundaryFrameResult RunFrame(const StampedPose2d& node, const LiveGrid& grid);
+  void PredictTracks(double driven_m);
+  void FindCandidates(const std::array<std::vector<Eigen::Vector2d>, 2>& side_points_su, Frame* f) const;
+  void WeighCandidates(Frame* f);
+  void LearnRoadWidth(const Frame& f);
+  void UpdateTracks(const Frame& f);
+  void FollowChallengers(const Frame& f, double driven_m, int64_t stamp_ns, double lone_hit_s);
+  std::optional<BoundaryEstimate> Estimate(const Frame& f, int side);
+  // Parts of those steps.
+  BoundaryMass Weigh(const Frame& f, int side, std::size_t k, const LineCandidate& line, bool* inner) const;
+  std::vector<Eigen::Vector2d> GatedEvidence(const Frame& f, int side) const;
+  Track StartTrack(const Frame& f, int side, std::vector<Eigen::Vector2d>* points_su);
+  void Cover(const std::vector<Eigen::Vector2d>& points_sd, Track* track) const;
 
   RoadBoundaryOptions options_;
   std::deque<Eigen::Vector3d> poses_;  // x, y, yaw; newest last; about behind_m of path
