@@ -3,6 +3,7 @@ fleetslam_library(fleetslam_core
   SOURCES
     common/status.cc
     common/identifier.cc
+    common/option_checks.cc
     transform/rigid_alignment.cc
     sensor/sensor_data.cc
     sensor/rig.cc
@@ -36,6 +37,7 @@ if(FLEETSLAM_BUILD_TESTS)
     SOURCES
       common/status_test.cc
       common/identifier_test.cc
+      common/option_checks_test.cc
       transform/rigid2_test.cc
       transform/rigid_alignment_test.cc
       sensor/rig_test.cc
