@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
 namespace {
 
@@ -42,6 +44,18 @@ class BandTemplate {
 };
 
 }  // namespace
+
+bool BandRansacOptions::IsValid(std::string* error) const {
+  return OptionChecks(error)
+      .Positive("cell_m", cell_m)
+      .Positive("band_width_m", band_width_m)
+      .Positive("max_slope", max_slope)
+      .AtLeast("max_pairs", max_pairs, 0)
+      .AtLeast("max_candidates", max_candidates, 1)
+      .NonNegative("min_score", min_score)
+      .Positive("coverage_bin_m", coverage_bin_m)
+      .ok();
+}
 
 std::vector<LineCandidate> FindLineCandidates(const std::vector<Eigen::Vector2d>& pts, double s0, double s1, double d0,
                                               double d1, double expected_slope, const BandRansacOptions& o) {

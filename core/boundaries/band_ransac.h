@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace fleetslam {
@@ -27,6 +28,8 @@ struct BandRansacOptions {
   double min_score = 2.0;      // Thre2, in edge points
   double coverage_bin_m = 1.0; // coverage: fraction of these bins along the segment with an inlier
   uint32_t seed = 1;
+
+  bool IsValid(std::string* error) const;
 };
 
 struct LineCandidate {

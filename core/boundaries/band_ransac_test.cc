@@ -4,8 +4,22 @@
 
 #include <random>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
+
+TEST(BandRansacTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<BandRansacOptions>({
+      FLEETSLAM_SPOIL(cell_m, 0.0),
+      FLEETSLAM_SPOIL(band_width_m, -0.6),
+      FLEETSLAM_SPOIL(max_slope, 0.0),
+      FLEETSLAM_SPOIL(max_pairs, -1),
+      FLEETSLAM_SPOIL(max_candidates, 0),
+      FLEETSLAM_SPOIL(min_score, -1.0),
+      FLEETSLAM_SPOIL(coverage_bin_m, 0.0),
+  });
+}
 
 TEST(BandRansacTest, FindsARailAmongClutterAndKeepsTheSecondLine) {
   std::vector<Eigen::Vector2d> pts;

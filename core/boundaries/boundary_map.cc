@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include "core/common/math.h"
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
 namespace {
 
@@ -27,6 +30,17 @@ void Blend(Eigen::Vector2d* v, double* w, const Eigen::Vector2d& p, double wp) {
 }
 
 }  // namespace
+
+// Directions agree within fuse_angle_rad either way along a line (Agreement is |cos|): at most pi/2.
+bool BoundaryMapOptions::IsValid(std::string* error) const {
+  return OptionChecks(error)
+      .Positive("fuse_radius_m", fuse_radius_m)
+      .InClosed("fuse_angle_rad", fuse_angle_rad, 0.0, 0.5 * kPi)
+      .Positive("vertex_spacing_m", vertex_spacing_m)
+      .NonNegative("max_gap_m", max_gap_m)
+      .InClosed("min_confidence", min_confidence, 0.0, 1.0)
+      .ok();
+}
 
 void BoundaryMap::Add(const std::string& vehicle_id, const BoundaryFrameResult& frame) {
   const Eigen::Vector2d vehicle = frame.T_world_vehicle.translation();

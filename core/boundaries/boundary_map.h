@@ -30,6 +30,8 @@ struct BoundaryMapOptions {
   double vertex_spacing_m = 2.0;
   double max_gap_m = 15.0;
   double min_confidence = 0.5;  // m(C1) of the frame's evidence
+
+  bool IsValid(std::string* error) const;
 };
 
 struct FusedBoundary {

@@ -2,8 +2,21 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
+
+TEST(BoundaryMapTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<BoundaryMapOptions>({
+      FLEETSLAM_SPOIL(fuse_radius_m, 0.0),
+      FLEETSLAM_SPOIL(fuse_angle_rad, -0.1),
+      FLEETSLAM_SPOIL(fuse_angle_rad, 2.0),
+      FLEETSLAM_SPOIL(vertex_spacing_m, 0.0),
+      FLEETSLAM_SPOIL(max_gap_m, -1.0),
+      FLEETSLAM_SPOIL(min_confidence, 1.5),
+  });
+}
 
 // A frame of a vehicle at (x, 0) heading +x (or -x) with a measured boundary at y = offset.
 BoundaryFrameResult FrameAt(double x, double offset, bool backwards = false) {

@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/option_checks.h"
 #include "core/mapping/probability_grid.h"
 
 namespace fleetslam {
+
+// Above 0.5 (log-odds 0, a cell never seen): an unknown cell is not occupied.
+bool EdgeMapOptions::IsValid(std::string* error) const {
+  return OptionChecks(error).InOpen("occupied_probability", occupied_probability, 0.5, 1.0).ok();
+}
 
 std::vector<Eigen::Vector2d> EdgePoints(const LiveGrid& grid, const Eigen::Vector2d& centre, double radius_m,
                                         const EdgeMapOptions& o) {

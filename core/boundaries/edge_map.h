@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "core/mapping/live_grid.h"
@@ -18,6 +19,8 @@ struct EdgeMapOptions {
   // (half-life 4 s) a lone hit, such as a clutter detection, is an edge for 1.8 s (4.3 s at 0.6), a structure
   // seen again for as long as it is seen. At 0.7 a structure seen at long range, a few hits per cell, fades.
   double occupied_probability = 0.65;
+
+  bool IsValid(std::string* error) const;
 };
 
 // How long one lone radar hit stays an edge: eq. 6 forgetting (grid.half_life_s) from the hit's peak

@@ -2,8 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
+
+TEST(EdgeMapTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<EdgeMapOptions>({
+      FLEETSLAM_SPOIL(occupied_probability, 0.5),  // every unknown cell would be occupied
+      FLEETSLAM_SPOIL(occupied_probability, 1.0),
+  });
+}
 
 constexpr int64_t kMs = 1'000'000;
 

@@ -3,7 +3,19 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
+
+bool LineKalmanOptions::IsValid(std::string* error) const {
+  return OptionChecks(error)
+      .Positive("initial_sigma_a", initial_sigma_a)
+      .Positive("initial_sigma_b", initial_sigma_b)
+      .NonNegative("walk_sigma_a_per_sqrt_m", walk_sigma_a_per_sqrt_m)
+      .NonNegative("walk_sigma_b_per_sqrt_m", walk_sigma_b_per_sqrt_m)
+      .NonNegative("slope_reversion_m", slope_reversion_m)
+      .ok();
+}
 
 LineKalman::LineKalman(const LineKalmanOptions& options, double a, double b) : options_(options), x_(a, b) {
   P_.setZero();

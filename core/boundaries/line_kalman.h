@@ -11,6 +11,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 namespace fleetslam {
@@ -20,6 +21,8 @@ struct LineKalmanOptions {
   // Random-walk noise per metre driven.
   double walk_sigma_a_per_sqrt_m = 0.002, walk_sigma_b_per_sqrt_m = 0.015;
   double slope_reversion_m = 50.0;  // 0: random walk (seed 002)
+
+  bool IsValid(std::string* error) const;
 };
 
 class LineKalman {

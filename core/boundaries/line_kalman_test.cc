@@ -2,10 +2,23 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+
+#include "core/common/testing/invalid_options.h"
 
 namespace fleetslam {
 namespace {
+
+TEST(LineKalmanTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<LineKalmanOptions>({
+      FLEETSLAM_SPOIL(initial_sigma_a, 0.0),
+      FLEETSLAM_SPOIL(initial_sigma_b, -0.5),
+      FLEETSLAM_SPOIL(walk_sigma_a_per_sqrt_m, -0.002),
+      FLEETSLAM_SPOIL(walk_sigma_b_per_sqrt_m, std::nan("")),
+      FLEETSLAM_SPOIL(slope_reversion_m, -1.0),
+  });
+}
 
 TEST(LineKalmanTest, ConvergesToTheLineThroughNoisyPoints) {
   LineKalman kf(LineKalmanOptions{}, 0.0, 3.0);

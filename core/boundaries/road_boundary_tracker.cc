@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "core/boundaries/path_frame.h"
+#include "core/common/option_checks.h"
 
 namespace fleetslam {
 namespace {
@@ -174,23 +175,39 @@ struct RoadBoundaryTracker::Frame {
 };
 
 bool RoadBoundaryOptions::IsValid(std::string* error) const {
-  const auto fail = [&](const char* what) {
-    *error = std::string("road boundaries: ") + what;
-    return false;
-  };
-  if (!(frame_interval_s >= 0.0)) return fail("frame_interval_s must be >= 0");
-  if (!(behind_m >= 0.0) || !(ahead_m >= 0.0) || !(behind_m + ahead_m > 0.0)) return fail("behind_m and ahead_m must be >= 0, not both 0");
-  if (!(path_step_m > 0.0) || !(segment_length_m >= path_step_m)) return fail("path_step_m must be > 0 and <= segment_length_m");
-  if ((behind_m + ahead_m) / segment_length_m > 200.0) return fail("(behind_m + ahead_m) / segment_length_m must be <= 200 segments");
-  if (!(roi_inner_m >= 0.0) || !(roi_outer_m > roi_inner_m)) return fail("roi_outer_m must be > roi_inner_m >= 0");
-  if (!(ransac.band_width_m > 0.0) || !(ransac.cell_m > 0.0) || !(ransac.max_slope > 0.0) || ransac.max_candidates < 1) {
-    return fail("ransac: band_width_m, cell_m, max_slope must be > 0 and max_candidates >= 1");
-  }
-  if (!(full_support_coverage > 0.0 && full_support_coverage <= 1.0)) return fail("full_support_coverage must be in (0, 1]");
-  if (!(road_width_m >= 0.0)) return fail("road_width_m must be >= 0 (0: learned)");
-  if (!(point_sigma_m > 0.0) || !(points_per_segment > 0.0)) return fail("point_sigma_m and points_per_segment must be > 0");
-  if (!(drop_after_m > 0.0)) return fail("drop_after_m must be > 0");
-  return true;
+  return OptionChecks(error)
+      .NonNegative("frame_interval_s", frame_interval_s)
+      .NonNegative("behind_m", behind_m)
+      .NonNegative("ahead_m", ahead_m)
+      .Require(behind_m + ahead_m > 0.0, "ahead_m", "must be > 0 when behind_m is 0")
+      .Positive("path_step_m", path_step_m)
+      .NonNegative("curvature_window_m", curvature_window_m)
+      .AtLeast("segment_length_m", segment_length_m, "path_step_m", path_step_m)
+      .AtLeast("segment_length_m", segment_length_m, "(behind_m + ahead_m) / 200",
+               (behind_m + ahead_m) / 200.0)
+      .NonNegative("roi_inner_m", roi_inner_m)
+      .Above("roi_outer_m", roi_outer_m, "roi_inner_m", roi_inner_m)
+      .Member("edges", edges)
+      .Member("ransac", ransac)
+      .InLeftOpen("full_support_coverage", full_support_coverage, 0.0, 1.0)
+      .InLeftOpen("source_reliability", source_reliability, 0.0, 1.0)
+      .NonNegative("direction_tolerance_rad", direction_tolerance_rad)
+      .AtLeast("direction_threshold_rad", direction_threshold_rad, "direction_tolerance_rad", direction_tolerance_rad)
+      .NonNegative("road_width_m", road_width_m)
+      .NonNegative("width_tolerance_m", width_tolerance_m)
+      .AtLeast("width_threshold_m", width_threshold_m, "width_tolerance_m", width_tolerance_m)
+      .NonNegative("delta_direction_tolerance_rad", delta_direction_tolerance_rad)
+      .AtLeast("delta_direction_threshold_rad", delta_direction_threshold_rad, "delta_direction_tolerance_rad",
+               delta_direction_tolerance_rad)
+      .Positive("delta_distance_tolerance_m", delta_distance_tolerance_m)
+      .AtLeast("delta_distance_threshold_m", delta_distance_threshold_m, "delta_distance_tolerance_m",
+               delta_distance_tolerance_m)
+      .Member("kalman", kalman)
+      .Positive("point_sigma_m", point_sigma_m)
+      .Positive("points_per_segment", points_per_segment)
+      .Positive("drop_after_m", drop_after_m)
+      .Positive("challenge_after_m", challenge_after_m)
+      .ok();
 }
 
 RoadBoundaryTracker::RoadBoundaryTracker(const RoadBoundaryOptions& options) : options_(options) {

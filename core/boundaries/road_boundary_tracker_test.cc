@@ -5,6 +5,8 @@
 #include <cmath>
 #include <functional>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
 
@@ -69,17 +71,49 @@ double WorstError(const Drive& drive, const BoundaryEstimate& b, double s_vehicl
 }
 
 TEST(RoadBoundaryTrackerTest, OptionsAreValidated) {
-  std::string error;
-  EXPECT_TRUE(RoadBoundaryOptions{}.IsValid(&error));
+  testing::ExpectErrorsNameTheirKeys<RoadBoundaryOptions>({
+      FLEETSLAM_SPOIL(frame_interval_s, -0.2),
+      FLEETSLAM_SPOIL(behind_m, -1.0),
+      FLEETSLAM_SPOIL(ahead_m, -1.0),
+      {"ahead_m", [](RoadBoundaryOptions* o) { o->behind_m = o->ahead_m = 0.0; }},
+      FLEETSLAM_SPOIL(path_step_m, 0.0),
+      FLEETSLAM_SPOIL(curvature_window_m, -1.0),
+      FLEETSLAM_SPOIL(segment_length_m, 1.0),  // shorter than path_step_m
+      {"segment_length_m",  // 300 segments
+       [](RoadBoundaryOptions* o) {
+         o->segment_length_m = 0.2;
+         o->path_step_m = 0.1;
+       }},
+      FLEETSLAM_SPOIL(roi_inner_m, -0.1),
+      FLEETSLAM_SPOIL(roi_outer_m, 0.5),  // inside roi_inner_m
+      FLEETSLAM_SPOIL(edges.occupied_probability, 0.4),
+      FLEETSLAM_SPOIL(ransac.band_width_m, 0.0),
+      FLEETSLAM_SPOIL(ransac.max_candidates, 0),
+      FLEETSLAM_SPOIL(full_support_coverage, 0.0),
+      FLEETSLAM_SPOIL(full_support_coverage, 1.5),
+      FLEETSLAM_SPOIL(source_reliability, 0.0),
+      FLEETSLAM_SPOIL(source_reliability, 1.1),
+      FLEETSLAM_SPOIL(direction_tolerance_rad, -0.1),
+      FLEETSLAM_SPOIL(direction_threshold_rad, 0.01),  // below its tolerance
+      FLEETSLAM_SPOIL(road_width_m, -1.0),
+      FLEETSLAM_SPOIL(width_tolerance_m, -0.5),
+      FLEETSLAM_SPOIL(width_threshold_m, 0.1),
+      FLEETSLAM_SPOIL(delta_direction_tolerance_rad, -0.1),
+      FLEETSLAM_SPOIL(delta_direction_threshold_rad, 0.01),
+      FLEETSLAM_SPOIL(delta_distance_tolerance_m, 0.0),  // divides the predicted segments' confidence
+      FLEETSLAM_SPOIL(delta_distance_threshold_m, 0.1),
+      FLEETSLAM_SPOIL(kalman.initial_sigma_b, 0.0),
+      FLEETSLAM_SPOIL(point_sigma_m, 0.0),
+      FLEETSLAM_SPOIL(points_per_segment, -5.0),
+      FLEETSLAM_SPOIL(drop_after_m, 0.0),
+      FLEETSLAM_SPOIL(challenge_after_m, -1.0),
+      FLEETSLAM_SPOIL(challenge_after_m, std::nan("")),
+  });
   RoadBoundaryOptions o;
-  o.roi_outer_m = 0.5;
+  o.challenge_after_m = -1.0;
+  std::string error;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("roi_outer_m"), std::string::npos);
-  o = RoadBoundaryOptions{};
-  o.segment_length_m = 0.2;
-  o.path_step_m = 0.1;
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("200 segments"), std::string::npos);
+  EXPECT_EQ(error, "challenge_after_m: must be > 0, got -1");
 }
 
 TEST(RoadBoundaryTrackerTest, GuardrailsOnAStraightRoad) {

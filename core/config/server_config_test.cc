@@ -243,12 +243,13 @@ TEST(ServerConfigTest, LiveGridAndRoadBoundarySectionsAreReadAndChecked) {
   c = ParseServerConfig("engine:\n  road_boundaries: {roi_inner_m: 5.0, roi_outer_m: 3.0}\n", "v.yaml");
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.status().message().find("engine.road_boundaries"), std::string::npos) << c.status().message();
-  EXPECT_NE(c.status().message().find("roi_outer_m must be > roi_inner_m"), std::string::npos) << c.status().message();
+  EXPECT_NE(c.status().message().find("roi_outer_m: must be > roi_inner_m (5), got 3"), std::string::npos)
+      << c.status().message();
   c = ParseServerConfig("engine:\n  live_grid: {resolution_m: 1.0, size_m: 2.0}\n", "v.yaml");
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.status().message().find("engine.live_grid"), std::string::npos) << c.status().message();
   c = ParseServerConfig("engine:\n  road_boundaries: {segment_length_m: 1.0}\n", "v.yaml");
-  EXPECT_NE(c.status().message().find("path_step_m must be > 0 and <= segment_length_m"), std::string::npos)
+  EXPECT_NE(c.status().message().find("segment_length_m: must be >= path_step_m (2), got 1"), std::string::npos)
       << c.status().message();
 }
 
