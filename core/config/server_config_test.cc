@@ -209,7 +209,7 @@ TEST(ServerConfigTest, OctoMapSectionIsReadAndChecked) {
   c = ParseServerConfig("engine:\n  octomap: {p_hit: 0.5}\n", "v.yaml");
   ASSERT_FALSE(c.ok());
   EXPECT_NE(c.status().message().find("engine.octomap"), std::string::npos) << c.status().message();
-  EXPECT_NE(c.status().message().find("p_hit must be in (0.5, 1)"), std::string::npos) << c.status().message();
+  EXPECT_NE(c.status().message().find("p_hit: must be in (0.5, 1), got 0.5"), std::string::npos) << c.status().message();
   c = ParseServerConfig("engine:\n  octomap: {max_range_m: 0.0}\n", "v.yaml");
   EXPECT_NE(c.status().message().find("max_range_m"), std::string::npos) << c.status().message();
 }

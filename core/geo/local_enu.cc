@@ -3,7 +3,17 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
+
+bool GeodeticPoint::IsValid(std::string* error) const {
+  return OptionChecks(error)
+      .InClosed("latitude_deg", latitude_deg, -90.0, 90.0)
+      .InClosed("longitude_deg", longitude_deg, -180.0, 180.0)
+      .Finite("altitude_m", altitude_m)
+      .ok();
+}
 
 struct LocalEnuConverter::Impl {
   GeographicLib::LocalCartesian local;

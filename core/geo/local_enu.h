@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 
 #include "core/common/status.h"
 
@@ -13,6 +14,9 @@ struct GeodeticPoint {
   double latitude_deg = 0.0;
   double longitude_deg = 0.0;
   double altitude_m = 0.0;
+
+  // Latitude in [-90, 90], longitude in [-180, 180] deg, altitude finite.
+  bool IsValid(std::string* error) const;
 };
 
 class LocalEnuConverter {

@@ -2,8 +2,20 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
+
+TEST(LocalEnuTest, GeodeticPointsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<GeodeticPoint>({
+      FLEETSLAM_SPOIL(latitude_deg, 90.5),
+      FLEETSLAM_SPOIL(longitude_deg, -180.5),
+      FLEETSLAM_SPOIL(altitude_m, std::nan("")),
+  });
+}
 
 TEST(LocalEnuTest, ForwardAndReverseAroundBoston) {
   const StatusOr<LocalEnuConverter> enu = LocalEnuConverter::Create({42.336849, -71.057853, 10.0});

@@ -3,7 +3,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
+
+bool RasterLimits::IsValid(std::string* error) const {
+  return OptionChecks(error).AtLeast("max_cells", max_cells, 1).ok();
+}
 
 StatusOr<GridRaster> Rasterize(const ProbabilityGrid& grid, const std::optional<WorldRegion>& region,
                                double resolution_m, const RasterLimits& limits) {

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/common/status.h"
@@ -32,6 +33,8 @@ struct GridRaster {
 
 struct RasterLimits {
   std::size_t max_cells = std::size_t{64} * 1024 * 1024;
+
+  bool IsValid(std::string* error) const;
 };
 
 // Rasterises `region` (or everything known when nullopt) at `resolution_m` (0 = native). A coarser resolution

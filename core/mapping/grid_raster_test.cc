@@ -2,8 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
+
+TEST(GridRasterTest, LimitsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<RasterLimits>({FLEETSLAM_SPOIL(max_cells, 0)});
+}
 
 ProbabilityGrid MakeGrid() {
   ProbabilityGridOptions o;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
 namespace {
 
@@ -13,20 +15,17 @@ int64_t Mod(int64_t a, int64_t n) {
 
 }  // namespace
 
+// Between 4 and 8192 cells a side (a 256 MiB window).
 bool LiveGridOptions::IsValid(std::string* error) const {
-  if (!(resolution_m > 0.0) || !(size_m >= 4.0 * resolution_m) || size_m / resolution_m > 8192.0) {
-    *error = "live grid: resolution_m must be > 0 and size_m between 4 and 8192 cells";
-    return false;
-  }
-  if (!(half_life_s > 0.0)) {
-    *error = "live grid: half_life_s must be > 0";
-    return false;
-  }
-  if (!(min_log_odds < 0.0f) || !(max_log_odds > 0.0f)) {
-    *error = "live grid: min_log_odds must be < 0 < max_log_odds";
-    return false;
-  }
-  return true;
+  return OptionChecks(error)
+      .Positive("resolution_m", resolution_m)
+      .AtLeast("size_m", size_m, "4 * resolution_m", 4.0 * resolution_m)
+      .AtMost("size_m", size_m, "8192 * resolution_m", 8192.0 * resolution_m)
+      .Positive("half_life_s", half_life_s)
+      .Below("min_log_odds", min_log_odds, 0.0)
+      .Above("max_log_odds", max_log_odds, 0.0)
+      .Member("sensor", sensor)
+      .ok();
 }
 
 LiveGrid::LiveGrid(const LiveGridOptions& options)

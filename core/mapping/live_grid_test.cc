@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
 
@@ -12,15 +14,15 @@ constexpr int64_t kSecond = 1'000'000'000;
 Ray RayTo(const Eigen::Vector2d& hit) { return {{0.0, 0.0}, hit, 0.1}; }
 
 TEST(LiveGridTest, OptionsAreValidated) {
-  std::string error;
-  EXPECT_TRUE(LiveGridOptions{}.IsValid(&error));
-  LiveGridOptions o;
-  o.half_life_s = 0.0;
-  EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_NE(error.find("half_life_s"), std::string::npos);
-  o = LiveGridOptions{};
-  o.size_m = 0.1;
-  EXPECT_FALSE(o.IsValid(&error));
+  testing::ExpectErrorsNameTheirKeys<LiveGridOptions>({
+      FLEETSLAM_SPOIL(resolution_m, 0.0),
+      FLEETSLAM_SPOIL(size_m, 0.1),    // under 4 cells
+      FLEETSLAM_SPOIL(size_m, 2000.0), // over 8192 cells
+      FLEETSLAM_SPOIL(half_life_s, 0.0),
+      FLEETSLAM_SPOIL(min_log_odds, 0.0f),
+      FLEETSLAM_SPOIL(max_log_odds, 0.0f),
+      FLEETSLAM_SPOIL(sensor.p_hit, 0.4),
+  });
 }
 
 TEST(LiveGridTest, RayMarksFreeThenOccupied) {

@@ -4,6 +4,8 @@
 
 #include <sstream>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
 namespace {
 
@@ -13,33 +15,16 @@ octomap::point3d ToOcto(const Eigen::Vector3d& p) {
 
 }  // namespace
 
+// Below 1 mm OctoMap's float coordinates no longer resolve voxels; above 10 m a voxel is larger than a car.
 bool OctoMap3dOptions::IsValid(std::string* error) const {
-  // Below 1 mm OctoMap's float coordinates no longer resolve voxels; above 10 m a voxel is larger than a car.
-  if (!(resolution_m >= 0.001 && resolution_m <= 10.0)) {
-    *error = "octomap: resolution_m must be in [0.001, 10] m, got " + std::to_string(resolution_m);
-    return false;
-  }
-  if (!(max_range_m > 0.0 && max_range_m <= 1000.0)) {
-    *error = "octomap: max_range_m must be in (0, 1000] m, got " + std::to_string(max_range_m);
-    return false;
-  }
-  if (!(p_hit > 0.5 && p_hit < 1.0)) {
-    *error = "octomap: p_hit must be in (0.5, 1), got " + std::to_string(p_hit);
-    return false;
-  }
-  if (!(p_miss > 0.0 && p_miss < 0.5)) {
-    *error = "octomap: p_miss must be in (0, 0.5), got " + std::to_string(p_miss);
-    return false;
-  }
-  if (!(clamp_min_probability > 0.0 && clamp_min_probability < 0.5)) {
-    *error = "octomap: clamp_min_probability must be in (0, 0.5), got " + std::to_string(clamp_min_probability);
-    return false;
-  }
-  if (!(clamp_max_probability > 0.5 && clamp_max_probability < 1.0)) {
-    *error = "octomap: clamp_max_probability must be in (0.5, 1), got " + std::to_string(clamp_max_probability);
-    return false;
-  }
-  return true;
+  return OptionChecks(error)
+      .InClosed("resolution_m", resolution_m, 0.001, 10.0)
+      .InLeftOpen("max_range_m", max_range_m, 0.0, 1000.0)
+      .InOpen("p_hit", p_hit, 0.5, 1.0)
+      .InOpen("p_miss", p_miss, 0.0, 0.5)
+      .InOpen("clamp_min_probability", clamp_min_probability, 0.0, 0.5)
+      .InOpen("clamp_max_probability", clamp_max_probability, 0.5, 1.0)
+      .ok();
 }
 
 OctoMap3d::OctoMap3d(const OctoMap3dOptions& options)

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
 
@@ -108,28 +110,15 @@ TEST(OctoMap3dTest, BinaryRoundTripGivesTheSameOccupancy) {
 }
 
 TEST(OctoMap3dTest, InvalidOptionsAreRejectedNamingTheField) {
-  struct Case {
-    const char* field;
-    void (*spoil)(OctoMap3dOptions*);
-  };
-  const Case cases[] = {
-      {"resolution_m", [](OctoMap3dOptions* o) { o->resolution_m = 0.0; }},
-      {"resolution_m", [](OctoMap3dOptions* o) { o->resolution_m = std::nan(""); }},
-      {"max_range_m", [](OctoMap3dOptions* o) { o->max_range_m = -1.0; }},
-      {"p_hit", [](OctoMap3dOptions* o) { o->p_hit = 0.5; }},
-      {"p_miss", [](OctoMap3dOptions* o) { o->p_miss = 0.6; }},
-      {"clamp_min_probability", [](OctoMap3dOptions* o) { o->clamp_min_probability = 0.5; }},
-      {"clamp_max_probability", [](OctoMap3dOptions* o) { o->clamp_max_probability = 1.0; }},
-  };
-  std::string error;
-  EXPECT_TRUE(OctoMap3dOptions{}.IsValid(&error)) << error;
-  for (const Case& c : cases) {
-    OctoMap3dOptions o;
-    c.spoil(&o);
-    error.clear();
-    EXPECT_FALSE(o.IsValid(&error)) << c.field;
-    EXPECT_NE(error.find(c.field), std::string::npos) << error;
-  }
+  testing::ExpectErrorsNameTheirKeys<OctoMap3dOptions>({
+      FLEETSLAM_SPOIL(resolution_m, 0.0),
+      FLEETSLAM_SPOIL(resolution_m, std::nan("")),
+      FLEETSLAM_SPOIL(max_range_m, -1.0),
+      FLEETSLAM_SPOIL(p_hit, 0.5),
+      FLEETSLAM_SPOIL(p_miss, 0.6),
+      FLEETSLAM_SPOIL(clamp_min_probability, 0.5),
+      FLEETSLAM_SPOIL(clamp_max_probability, 1.0),
+  });
 }
 
 TEST(OctoMap3dTest, TreeDataRestoresEveryVoxelsLogOdds) {

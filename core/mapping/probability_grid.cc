@@ -4,7 +4,20 @@
 #include <cmath>
 #include <limits>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
+
+// A tile holds tile_size_cells^2 floats: 4096 is 64 MiB. The clamps must leave room for both free (< 0) and
+// occupied (> 0) cells.
+bool ProbabilityGridOptions::IsValid(std::string* error) const {
+  return OptionChecks(error)
+      .Positive("resolution_m", resolution_m)
+      .InClosed("tile_size_cells", tile_size_cells, 1, 4096)
+      .Below("min_log_odds", min_log_odds, 0.0)
+      .Above("max_log_odds", max_log_odds, 0.0)
+      .ok();
+}
 
 float ProbabilityToLogOdds(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 

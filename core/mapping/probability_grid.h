@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -33,6 +34,8 @@ struct ProbabilityGridOptions {
   // Clamping keeps cells able to change their mind (seed 003 section 4.2.1: values must not saturate).
   float min_log_odds = -4.0f;
   float max_log_odds = 4.0f;
+
+  bool IsValid(std::string* error) const;
 };
 
 class ProbabilityGrid {

@@ -4,8 +4,20 @@
 
 #include <cmath>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
+
+TEST(ProbabilityGridTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<ProbabilityGridOptions>({
+      FLEETSLAM_SPOIL(resolution_m, 0.0),
+      FLEETSLAM_SPOIL(tile_size_cells, 0),
+      FLEETSLAM_SPOIL(tile_size_cells, 8192),
+      FLEETSLAM_SPOIL(min_log_odds, 0.0f),  // no cell could be free
+      FLEETSLAM_SPOIL(max_log_odds, -1.0f),
+  });
+}
 
 TEST(ProbabilityGridTest, UnknownUntilUpdated) {
   ProbabilityGrid grid(ProbabilityGridOptions{});

@@ -3,7 +3,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/option_checks.h"
+
 namespace fleetslam {
+
+// A hit more likely occupied than not, a pass more likely free: log-odds of opposite signs.
+bool RayInsertionOptions::IsValid(std::string* error) const {
+  return OptionChecks(error)
+      .InOpen("p_hit", p_hit, 0.5, 1.0)
+      .InOpen("p_free", p_free, 0.0, 0.5)
+      .NonNegative("min_range_sigma_m", min_range_sigma_m)
+      .NonNegative("max_free_ray_m", max_free_ray_m)
+      .ok();
+}
 namespace {
 
 void Extend(const CellIndex& c, std::optional<CellBounds>* b) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/mapping/probability_grid.h"
@@ -19,6 +20,8 @@ struct RayInsertionOptions {
   double p_free = 0.45;           // probability for cells the ray passed through
   double min_range_sigma_m = 0.2; // floor on sigma_r (sensor rms below the cell size is not resolvable)
   double max_free_ray_m = 80.0;   // free space is traced at most this far back from the detection
+
+  bool IsValid(std::string* error) const;
 };
 
 // One detection to insert: where the ray starts and where it ended, in the world frame.

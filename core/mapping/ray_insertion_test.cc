@@ -2,8 +2,21 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/testing/invalid_options.h"
+
 namespace fleetslam {
 namespace {
+
+TEST(RayInsertionTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<RayInsertionOptions>({
+      FLEETSLAM_SPOIL(p_hit, 0.5),  // a hit would say nothing
+      FLEETSLAM_SPOIL(p_hit, 1.0),  // infinite log-odds
+      FLEETSLAM_SPOIL(p_free, 0.5),
+      FLEETSLAM_SPOIL(p_free, 0.0),
+      FLEETSLAM_SPOIL(min_range_sigma_m, -0.1),
+      FLEETSLAM_SPOIL(max_free_ray_m, -1.0),
+  });
+}
 
 TEST(RayInsertionTest, FreeAlongTheRayOccupiedAtTheHit) {
   ProbabilityGridOptions o;

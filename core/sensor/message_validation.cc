@@ -4,8 +4,18 @@
 #include <sstream>
 
 #include "core/common/math.h"
+#include "core/common/option_checks.h"
 
 namespace fleetslam {
+
+bool MessageLimits::IsValid(std::string* error) const {
+  return OptionChecks(error)
+      .AtLeast("max_detections_per_scan", max_detections_per_scan, 1)
+      .AtLeast("max_points_per_cloud", max_points_per_cloud, 1)
+      .InClosed("fov_tolerance_rad", fov_tolerance_rad, 0.0, kPi)
+      .NonNegative("range_tolerance_m", range_tolerance_m)
+      .ok();
+}
 namespace {
 
 std::string Num(double v) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <string>
 
 #include "core/common/status.h"
 #include "core/sensor/rig.h"
@@ -16,6 +17,8 @@ struct MessageLimits {
   // Tolerance on the field-of-view and range checks, for detections reported right at the edge.
   double fov_tolerance_rad = 0.02;
   double range_tolerance_m = 0.5;
+
+  bool IsValid(std::string* error) const;
 };
 
 Status ValidateSensorMessage(const SensorRig& rig, const SensorMessage& message, const MessageLimits& limits);

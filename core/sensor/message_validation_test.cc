@@ -4,10 +4,22 @@
 
 #include <limits>
 
+#include "core/common/testing/invalid_options.h"
+
 #include "core/sensor/test_rigs.h"
 
 namespace fleetslam {
 namespace {
+
+TEST(MessageLimitsTest, LimitsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<MessageLimits>({
+      FLEETSLAM_SPOIL(max_detections_per_scan, 0),
+      FLEETSLAM_SPOIL(max_points_per_cloud, 0),
+      FLEETSLAM_SPOIL(fov_tolerance_rad, -0.01),
+      FLEETSLAM_SPOIL(fov_tolerance_rad, 4.0),
+      FLEETSLAM_SPOIL(range_tolerance_m, -0.5),
+  });
+}
 
 SensorMessage Scan(std::vector<RadarDetection> detections, const std::string& sensor = "front") {
   SensorMessage m;
