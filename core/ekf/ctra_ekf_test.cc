@@ -8,10 +8,40 @@
 #include <random>
 
 #include "core/common/math.h"
+#include "core/common/testing/invalid_options.h"
 #include "core/common/time.h"
 
 namespace fleetslam {
 namespace {
+
+TEST(CtraEkfTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<CtraEkfOptions>({
+      FLEETSLAM_SPOIL(process_noise.jerk_x_mps3, -2.0),
+      FLEETSLAM_SPOIL(process_noise.yaw_rate_gain_per_sqrt_s, std::nan("")),
+      FLEETSLAM_SPOIL(process_noise.velocity_mps_per_sqrt_s, -0.05),
+      FLEETSLAM_SPOIL(wheel_speed_stddev_mps, 0.0),
+      FLEETSLAM_SPOIL(zero_lateral_speed_stddev_mps, -0.1),
+      FLEETSLAM_SPOIL(imu_accel_stddev_mps2, 0.0),
+      FLEETSLAM_SPOIL(imu_gyro_stddev_radps, 0.0),
+      FLEETSLAM_SPOIL(gnss_default_stddev_m, 0.0),
+      FLEETSLAM_SPOIL(radar_covariance_scale, 0.0),
+      FLEETSLAM_SPOIL(gate_chi2[1], 0.0),
+      FLEETSLAM_SPOIL(max_consecutive_gated, -1),
+      FLEETSLAM_SPOIL(replay_window_s, -1.0),
+      FLEETSLAM_SPOIL(history_s, 0.5),  // shorter than the replay window
+      FLEETSLAM_SPOIL(max_predict_step_s, 0.0),
+      FLEETSLAM_SPOIL(max_extrapolation_s, -0.5),
+      FLEETSLAM_SPOIL(initial_position_stddev_m, 0.0),
+      FLEETSLAM_SPOIL(initial_heading_stddev_rad, 0.0),
+      FLEETSLAM_SPOIL(initial_speed_stddev_mps, 0.0),
+      FLEETSLAM_SPOIL(initial_accel_stddev_mps2, 0.0),
+      FLEETSLAM_SPOIL(initial_yaw_rate_stddev_radps, 0.0),
+      FLEETSLAM_SPOIL(initial_accel_bias_stddev_mps2, 0.0),
+      FLEETSLAM_SPOIL(initial_yaw_rate_bias_stddev_radps, 0.0),
+      FLEETSLAM_SPOIL(initial_yaw_rate_gain_stddev, 0.0),
+      {"geodetic_origin.latitude_deg", [](CtraEkfOptions* o) { o->geodetic_origin = GeodeticPoint{91.0, 0.0, 0.0}; }},
+  });
+}
 
 // Ground truth of a CTRA drive without side slip: accelerate, turn left, brake while turning right.
 struct Truth {

@@ -2,10 +2,23 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/testing/invalid_options.h"
 #include "core/optimization/test_graphs_test_util.h"
 
 namespace fleetslam {
 namespace {
+
+TEST(PoseGraphSolverOptionsTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<PoseGraphSolverOptions>({
+      FLEETSLAM_SPOIL(incremental_max_iterations, 0),
+      FLEETSLAM_SPOIL(incremental_window_nodes, -1),
+      FLEETSLAM_SPOIL(full_max_iterations, 0),
+      FLEETSLAM_SPOIL(function_tolerance, -1.0),
+      FLEETSLAM_SPOIL(gradient_tolerance, -1.0),
+      FLEETSLAM_SPOIL(parameter_tolerance, -1.0),
+      FLEETSLAM_SPOIL(num_threads, 0),
+  });
+}
 
 std::unique_ptr<PoseGraph2d> MakeGraph(PoseGraphSolverOptions options = {}) {
   StatusOr<std::unique_ptr<PoseGraph2d>> graph = PoseGraph2d::Create(options);

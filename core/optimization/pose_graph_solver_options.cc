@@ -7,13 +7,13 @@ bool PoseGraphSolverOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = message;
     return false;
   };
-  if (incremental_max_iterations < 1) return fail("incremental_max_iterations must be >= 1");
-  if (full_max_iterations < 1) return fail("full_max_iterations must be >= 1");
-  if (incremental_window_nodes < 0) return fail("incremental_window_nodes must be >= 0 (0: no window)");
-  if (!(function_tolerance >= 0.0) || !(gradient_tolerance >= 0.0) || !(parameter_tolerance >= 0.0)) {
-    return fail("tolerances must be >= 0");
-  }
-  if (num_threads < 1) return fail("num_threads must be >= 1");
+  if (incremental_max_iterations < 1) return fail("incremental_max_iterations: must be >= 1");
+  if (full_max_iterations < 1) return fail("full_max_iterations: must be >= 1");
+  if (incremental_window_nodes < 0) return fail("incremental_window_nodes: must be >= 0 (0: no window)");
+  if (!(function_tolerance >= 0.0)) return fail("function_tolerance: must be >= 0");
+  if (!(gradient_tolerance >= 0.0)) return fail("gradient_tolerance: must be >= 0");
+  if (!(parameter_tolerance >= 0.0)) return fail("parameter_tolerance: must be >= 0");
+  if (num_threads < 1) return fail("num_threads: must be >= 1");
   return true;
 }
 

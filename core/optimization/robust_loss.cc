@@ -7,7 +7,7 @@ namespace fleetslam {
 bool RobustLossOptions::IsValid(std::string* error) const {
   if (kind != Kind::kNone && !(std::isfinite(scale_sigma) && scale_sigma > 0.0)) {
     if (error != nullptr) {
-      *error = "robust loss scale_sigma must be a positive finite number, got " + std::to_string(scale_sigma);
+      *error = "scale_sigma: must be a positive finite number, got " + std::to_string(scale_sigma);
     }
     return false;
   }

@@ -20,7 +20,7 @@ TEST(RobustLossTest, HuberIsQuadraticInsideAndLinearOutside) {
 TEST(RobustLossTest, RejectsNonPositiveScales) {
   std::string error;
   EXPECT_FALSE(RobustLossOptions::Cauchy(0.0).IsValid(&error));
-  EXPECT_NE(error.find("scale_sigma"), std::string::npos);
+  EXPECT_EQ(error.rfind("scale_sigma: ", 0), 0u) << error;
   EXPECT_FALSE(RobustLossOptions::Huber(-1.0).IsValid(nullptr));
   EXPECT_TRUE(RobustLossOptions::None().IsValid(nullptr));
 }

@@ -228,11 +228,11 @@ bool EgoVelocityOptions::IsValid(std::string* error) const {
   if (refinement_passes < 0) return fail("refinement_passes: must be >= 0");
   if (!(max_velocity_stddev_mps > 0.0)) return fail("max_velocity_stddev_mps: must be > 0");
   if (!(max_yaw_rate_stddev_radps > 0.0)) return fail("max_yaw_rate_stddev_radps: must be > 0");
-  if (!(systematic_velocity_stddev_mps >= 0.0) || !(systematic_yaw_rate_stddev_radps >= 0.0)) {
-    return fail("systematic_*_stddev: must be >= 0");
-  }
+  if (!(systematic_velocity_stddev_mps >= 0.0)) return fail("systematic_velocity_stddev_mps: must be >= 0");
+  if (!(systematic_yaw_rate_stddev_radps >= 0.0)) return fail("systematic_yaw_rate_stddev_radps: must be >= 0");
   if (!(static_threshold_sigmas >= 0.0)) return fail("static_threshold_sigmas: must be >= 0");
   if (!(max_static_threshold_mps > 0.0)) return fail("max_static_threshold_mps: must be > 0");
+  if (!std::isfinite(known_yaw_rate_radps)) return fail("known_yaw_rate_radps: must be finite");
   return true;
 }
 

@@ -3,12 +3,32 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <cmath>
 #include <random>
 
+#include "core/common/testing/invalid_options.h"
 #include "core/radar/testing/simulated_radar.h"
 
 namespace fleetslam {
 namespace {
+
+TEST(EgoVelocityTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<EgoVelocityOptions>({
+      FLEETSLAM_SPOIL(inlier_threshold_mps, 0.0),
+      FLEETSLAM_SPOIL(max_iterations, 0),
+      FLEETSLAM_SPOIL(confidence, 1.0),
+      FLEETSLAM_SPOIL(min_inliers, 0),
+      FLEETSLAM_SPOIL(min_inlier_fraction, 1.5),
+      FLEETSLAM_SPOIL(refinement_passes, -1),
+      FLEETSLAM_SPOIL(max_velocity_stddev_mps, 0.0),
+      FLEETSLAM_SPOIL(max_yaw_rate_stddev_radps, 0.0),
+      FLEETSLAM_SPOIL(systematic_velocity_stddev_mps, -0.05),
+      FLEETSLAM_SPOIL(systematic_yaw_rate_stddev_radps, -0.01),
+      FLEETSLAM_SPOIL(static_threshold_sigmas, -3.0),
+      FLEETSLAM_SPOIL(max_static_threshold_mps, 0.0),
+      FLEETSLAM_SPOIL(known_yaw_rate_radps, std::nan("")),
+  });
+}
 
 std::vector<DopplerObservation> ToObservations(const SensorRig& rig, const std::vector<RadarScan>& scans) {
   std::vector<DopplerObservation> obs;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/common/option_checks.h"
 #include "core/common/time.h"
 
 namespace fleetslam {
@@ -27,15 +28,19 @@ int64_t CycleStamp(const std::vector<StampedRadarScan>& scans, const std::vector
 }  // namespace
 
 bool RadarFrontendOptions::IsValid(std::string* error) const {
-  std::string e;
-  auto fail = [&](const std::string& m) { if (error) *error = m; return false; };
-  if (!filter.IsValid(&e)) return fail("filter." + e);
-  if (!ego_velocity.IsValid(&e)) return fail("ego_velocity." + e);
-  if (!dbscan.IsValid(&e)) return fail("dbscan." + e);
-  if (!tracker.IsValid(&e)) return fail("tracker." + e);
-  if (!(default_range_rate_stddev_mps > 0.0)) return fail("default_range_rate_stddev_mps: must be > 0");
-  if (!(odometry_dynamic_threshold_mps > 0.0)) return fail("odometry_dynamic_threshold_mps: must be > 0");
-  return true;
+  return OptionChecks(error)
+      .Member("filter", filter)
+      .Member("ego_velocity", ego_velocity)
+      .Member("dbscan", dbscan)
+      .Member("tracker", tracker)
+      .Positive("default_range_rate_stddev_mps", default_range_rate_stddev_mps)
+      .Positive("odometry_dynamic_threshold_mps", odometry_dynamic_threshold_mps)
+      .Positive("max_prior_velocity_error_mps", max_prior_velocity_error_mps)
+      .Positive("max_prior_yaw_rate_error_radps", max_prior_yaw_rate_error_radps)
+      .NonNegative("track_min_speed_mps", track_min_speed_mps)
+      .NonNegative("track_margin_along_m", track_margin_along_m)
+      .NonNegative("track_margin_across_m", track_margin_across_m)
+      .ok();
 }
 
 StatusOr<RadarFrontend> RadarFrontend::Create(const SensorRig& rig, const RadarFrontendOptions& options) {

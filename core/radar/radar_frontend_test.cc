@@ -2,13 +2,31 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
+#include "core/common/testing/invalid_options.h"
 #include "core/common/time.h"
 #include "core/radar/testing/simulated_radar.h"
 
 namespace fleetslam {
 namespace {
+
+TEST(RadarFrontendTest, OptionsAreValidated) {
+  testing::ExpectErrorsNameTheirKeys<RadarFrontendOptions>({
+      FLEETSLAM_SPOIL(filter.max_ego_speed_mps, 0.0),
+      FLEETSLAM_SPOIL(ego_velocity.confidence, 1.0),
+      FLEETSLAM_SPOIL(dbscan.epsilon_m, 0.0),
+      FLEETSLAM_SPOIL(tracker.gate_chi2, 0.0),
+      FLEETSLAM_SPOIL(default_range_rate_stddev_mps, 0.0),
+      FLEETSLAM_SPOIL(odometry_dynamic_threshold_mps, -0.5),
+      FLEETSLAM_SPOIL(max_prior_velocity_error_mps, 0.0),
+      FLEETSLAM_SPOIL(max_prior_yaw_rate_error_radps, -0.15),
+      FLEETSLAM_SPOIL(track_min_speed_mps, -1.0),
+      FLEETSLAM_SPOIL(track_margin_along_m, -1.0),
+      FLEETSLAM_SPOIL(track_margin_across_m, std::nan("")),
+  });
+}
 
 // A world of static points and one car (five reflections), seen by the rig driving with `ego` from the origin.
 struct World {

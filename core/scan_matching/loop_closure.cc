@@ -23,7 +23,7 @@ bool LoopClosureOptions::IsValid(std::string* error) const {
   if (!(NonNegative(min_refined_mean_probability) && min_refined_mean_probability <= 1.0)) {
     return fail("min_refined_mean_probability: must be in [0, 1]");
   }
-  if (!loss.IsValid(&e)) return fail("loss: " + e);
+  if (!loss.IsValid(&e)) return fail("loss." + e);
   return true;
 }
 

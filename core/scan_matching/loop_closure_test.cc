@@ -80,7 +80,7 @@ TEST(LoopClosureOptionsTest, InvalidOptionsNameTheNestedField) {
             std::string::npos);
   o = LoopClosureOptions{};
   o.loss = RobustLossOptions::Huber(0.0);
-  EXPECT_NE(LoopClosureMatcher::Create(grid, grid, o).status().message().find("loss"), std::string::npos);
+  EXPECT_NE(LoopClosureMatcher::Create(grid, grid, o).status().message().find("loss.scale_sigma: "), std::string::npos);
 }
 
 // Closures of scans along a drive to one grid: each implies the grid's pose in the world.
