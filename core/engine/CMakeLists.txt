@@ -1,6 +1,7 @@
 # The fleet engine: per-vehicle sessions and queues, the trajectory builder (radar front end + CTRA EKF), maps.
 fleetslam_library(fleetslam_engine
   SOURCES
+    engine_options.cc
     gnss_alignment.cc
     local_slam.cc
     trajectory_graph.cc
@@ -13,6 +14,7 @@ fleetslam_library(fleetslam_engine
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_engine_test
     SOURCES
+      engine_options_test.cc
       gnss_alignment_test.cc
       local_slam_test.cc
       trajectory_graph_test.cc

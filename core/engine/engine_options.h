@@ -39,6 +39,11 @@ struct EngineOptions {
   TrajectoryGraphOptions pose_graph;              // each vehicle's pose graph (section `engine.pose_graph`)
   bool octomap_enabled = true;                    // section `engine.octomap`: point clouds into each map's OctoMap
   OctoMap3dOptions octomap;
+
+  // Every option in its valid range. The error names the option by its key in config/server.yaml below
+  // `engine` ("road_boundaries.challenge_after_m: must be > 0, got -1"); options the file does not hold, by
+  // their path in these structs below the section's name.
+  bool IsValid(std::string* error) const;
 };
 
 }  // namespace fleetslam
