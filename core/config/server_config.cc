@@ -29,7 +29,7 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
 }
 
 // `engine.live_grid` and `engine.road_boundaries`: the keys a user tunes; the rest keep the code defaults
-// (core/mapping/live_grid.h, core/boundaries/road_boundary_tracker.h). Checked by the options' IsValid.
+// (core/mapping/live_grid.h, core/boundaries/road_boundary_tracker.h). Checked by EngineOptions::IsValid.
 Status ReadLiveGrid(YamlSection s, LiveGridOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("resolution_m", &o->resolution_m, 0.01, 10.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("size_m", &o->size_m, 1.0, 10000.0));
@@ -86,7 +86,7 @@ Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
 }
 
 // `engine.octomap`: the 3D occupancy of each map from point clouds (core/mapping/octo_map_3d.h). Ranges here
-// are the keys' own; OctoMap3dOptions::IsValid states the exact bounds.
+// are the keys' own; OctoMap3dOptions::IsValid (through EngineOptions::IsValid) states the exact bounds.
 Status ReadOctoMap(YamlSection s, EngineOptions* e) {
   OctoMap3dOptions* o = &e->octomap;
   FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &e->octomap_enabled));
@@ -155,16 +155,18 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   auto octomap = s.Child("octomap");
   FLEETSLAM_RETURN_IF_ERROR(octomap.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadOctoMap(*octomap, o));
-  std::string error;
-  if (!o->octomap.IsValid(&error)) return InvalidArgument(s.Where("octomap") + ": " + error);
   auto pose_graph = s.Child("pose_graph");
   FLEETSLAM_RETURN_IF_ERROR(pose_graph.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadPoseGraph(*pose_graph, &o->pose_graph));
-  if (!o->pose_graph.IsValid(&error)) return InvalidArgument(s.Where("pose_graph") + ": " + error);
-  if (!o->live_grid.IsValid(&error)) return InvalidArgument(s.Where("live_grid") + ": " + error);
-  if (!o->road_boundaries.IsValid(&error)) return InvalidArgument(s.Where("road_boundaries") + ": " + error);
   FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));
-  return s.CheckNoUnknownKeys();
+  FLEETSLAM_RETURN_IF_ERROR(s.CheckNoUnknownKeys());
+  // Every option, including those the file does not hold, in its valid range; the error names the key.
+  std::string error;
+  if (!o->IsValid(&error)) {
+    const std::string key = error.substr(0, error.find(": "));
+    return InvalidArgument(s.WherePath(key) + error.substr(key.size()));
+  }
+  return Status::Ok();
 }
 
 }  // namespace
@@ -186,7 +188,6 @@ StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std
   FLEETSLAM_RETURN_IF_ERROR(engine.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadEngine(*engine, &config.engine));
   FLEETSLAM_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
-  if (config.engine.insertion.p_free >= 0.5) return InvalidArgument(file + ": engine.insertion.p_free must be < 0.5");
   return config;
 }
 

@@ -208,8 +208,8 @@ TEST(ServerConfigTest, OctoMapSectionIsReadAndChecked) {
   // IsValid: the open ends of the ranges.
   c = ParseServerConfig("engine:\n  octomap: {p_hit: 0.5}\n", "v.yaml");
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.status().message().find("engine.octomap"), std::string::npos) << c.status().message();
-  EXPECT_NE(c.status().message().find("p_hit: must be in (0.5, 1), got 0.5"), std::string::npos) << c.status().message();
+  EXPECT_NE(c.status().message().find("v.yaml:2: engine.octomap.p_hit: must be in (0.5, 1), got 0.5"), std::string::npos)
+      << c.status().message();
   c = ParseServerConfig("engine:\n  octomap: {max_range_m: 0.0}\n", "v.yaml");
   EXPECT_NE(c.status().message().find("max_range_m"), std::string::npos) << c.status().message();
 }
@@ -242,15 +242,51 @@ TEST(ServerConfigTest, LiveGridAndRoadBoundarySectionsAreReadAndChecked) {
   // IsValid: consistency between keys.
   c = ParseServerConfig("engine:\n  road_boundaries: {roi_inner_m: 5.0, roi_outer_m: 3.0}\n", "v.yaml");
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.status().message().find("engine.road_boundaries"), std::string::npos) << c.status().message();
-  EXPECT_NE(c.status().message().find("roi_outer_m: must be > roi_inner_m (5), got 3"), std::string::npos)
+  EXPECT_NE(c.status().message().find("v.yaml:2: engine.road_boundaries.roi_outer_m: must be > roi_inner_m (5), got 3"),
+            std::string::npos)
       << c.status().message();
   c = ParseServerConfig("engine:\n  live_grid: {resolution_m: 1.0, size_m: 2.0}\n", "v.yaml");
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.status().message().find("engine.live_grid"), std::string::npos) << c.status().message();
-  c = ParseServerConfig("engine:\n  road_boundaries: {segment_length_m: 1.0}\n", "v.yaml");
-  EXPECT_NE(c.status().message().find("segment_length_m: must be >= path_step_m (2), got 1"), std::string::npos)
+  EXPECT_NE(c.status().message().find("engine.live_grid.size_m: must be >= 4 * resolution_m (4), got 2"),
+            std::string::npos)
       << c.status().message();
+  c = ParseServerConfig("engine:\n  road_boundaries: {segment_length_m: 1.0}\n", "v.yaml");
+  EXPECT_NE(c.status().message().find("engine.road_boundaries.segment_length_m: must be >= path_step_m (2), got 1"),
+            std::string::npos)
+      << c.status().message();
+}
+
+// Values inside a key's range that the options' IsValid refuses (open ends, bounds between keys): the error
+// names the key, with the line of its value when the file has it.
+TEST(ServerConfigTest, EveryOptionIsCheckedAndTheErrorNamesItsKey) {
+  const struct {
+    const char* yaml;
+    const char* error;
+  } cases[] = {
+      {"engine:\n  insertion:\n    p_hit: 0.5\n", "c.yaml:3: engine.insertion.p_hit: must be in (0.5, 1), got 0.5"},
+      {"engine:\n  grid:\n    min_log_odds: 0\n", "c.yaml:3: engine.grid.min_log_odds: must be < 0, got 0"},
+      {"engine:\n  frontend:\n    filter:\n      double_bounce_range_tolerance_m: 0\n",
+       "c.yaml:4: engine.frontend.filter.double_bounce_range_tolerance_m: must be > 0"},
+      {"engine:\n  frontend:\n    tracker:\n      max_coast_s: 0\n", "c.yaml:4: engine.frontend.tracker.max_coast_s: must be > 0"},
+      {"engine:\n  ekf:\n    history_s: 0.5\n", "c.yaml:3: engine.ekf.history_s: must be >= replay_window_s (1), got 0.5"},
+      {"engine:\n  world_alignment:\n    max_first_fix_wait_s: 100\n",
+       "c.yaml:3: engine.world_alignment.max_first_fix_wait_s: must be in [0, max_wait_s]"},
+      {"engine:\n  local_slam:\n    scans_per_submap: 3\n", "c.yaml:3: engine.local_slam.scans_per_submap: must be even"},
+      // A key the file does not give, made invalid by one it does: no line.
+      {"engine:\n  ekf:\n    replay_window_s: 0.05\n", "c.yaml: engine.frontend.max_cycle_span_s: must not exceed"},
+      {"engine:\n  road_boundaries:\n    occupied_probability: 0.5\n",
+       "c.yaml:3: engine.road_boundaries.occupied_probability: must be in (0.5, 1), got 0.5"},
+      {"engine:\n  pose_graph:\n    loop_angular_search_window_rad: 3.2\n",
+       "c.yaml:3: engine.pose_graph.loop_angular_search_window_rad: must be in [0, pi]"},
+      {"engine:\n  octomap: {clamp_min_probability: 0}\n",
+       "c.yaml:2: engine.octomap.clamp_min_probability: must be in (0, 0.5), got 0"},
+  };
+  for (const auto& c : cases) {
+    const auto config = ParseServerConfig(c.yaml, "c.yaml");
+    ASSERT_FALSE(config.ok()) << c.yaml;
+    EXPECT_EQ(config.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_EQ(config.status().message().rfind(c.error, 0), 0u) << config.status().message();
+  }
 }
 
 }  // namespace

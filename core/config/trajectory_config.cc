@@ -169,8 +169,6 @@ Status ReadTrajectoryOptions(YamlSection& engine, TrajectoryBuilderOptions* opti
   auto local_slam = engine.Child("local_slam");
   FLEETSLAM_RETURN_IF_ERROR(local_slam.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadLocalSlam(*local_slam, &options->local_slam));
-  std::string error;
-  if (!options->IsValid(&error)) return InvalidArgument(engine.Where("frontend") + ": " + error);
   return Status::Ok();
 }
 

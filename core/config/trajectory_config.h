@@ -9,8 +9,8 @@
 
 namespace fleetslam {
 
-// `engine`: the engine section. Unknown keys in the two sections are errors; ranges are checked here and by
-// TrajectoryBuilderOptions::IsValid().
+// `engine`: the engine section. Unknown keys in the sections are errors; ranges are checked here, and the
+// options' own bounds by EngineOptions::IsValid once the whole section is read (server_config.cc).
 Status ReadTrajectoryOptions(YamlSection& engine, TrajectoryBuilderOptions* options);
 
 }  // namespace fleetslam

@@ -1,5 +1,6 @@
 #include "core/config/yaml_section.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,6 +19,21 @@ std::string YamlSection::Where(const YAML::Node& n, const std::string& key) cons
 
 std::string YamlSection::Where(const std::string& key) const {
   return Where(node_.IsMap() ? node_[key] : YAML::Node(), key);
+}
+
+std::string YamlSection::WherePath(const std::string& key_path) const {
+  YAML::Node deepest;
+  YAML::Node node = node_;
+  for (std::size_t begin = 0; begin <= key_path.size();) {
+    const std::size_t end = std::min(key_path.find('.', begin), key_path.size());
+    if (!node.IsMap()) break;
+    const YAML::Node child = static_cast<const YAML::Node&>(node)[key_path.substr(begin, end - begin)];
+    if (!child.IsDefined()) break;
+    deepest.reset(child);
+    node.reset(child);
+    begin = end + 1;
+  }
+  return Where(deepest, key_path);
 }
 
 Status YamlSection::CheckIsMap() const {

@@ -32,6 +32,9 @@ class YamlSection {
   Status CheckIsMap() const;
   // "file:line: path.key" for error messages about `key` (the line of the key's value when present).
   std::string Where(const std::string& key) const;
+  // The same for a key below this section's children, by its dotted path ("tracker.gate_chi2"), with the line
+  // of the deepest part present.
+  std::string WherePath(const std::string& key_path) const;
 
  private:
   std::string Where(const YAML::Node& n, const std::string& key) const;
