@@ -36,8 +36,8 @@ if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_core_test
     SOURCES
       common/status_test.cc
-      common/identifier_test.cc
       common/option_checks_test.cc
+      common/identifier_test.cc
       transform/rigid2_test.cc
       transform/rigid_alignment_test.cc
       sensor/rig_test.cc
