@@ -225,13 +225,13 @@ engine:
     # after the previous one). Final results do not depend on it: RunFinalOptimization always reassembles.
     map_rebuild_max_busy_fraction: 0.1
     # Floors added to the variances of the EKF's relative motion and of scan matches (m, rad).
-    min_odometry_sigma_m: 0.01
-    min_odometry_sigma_rad: 0.002
-    min_scan_match_sigma_m: 0.02
-    min_scan_match_sigma_rad: 0.002
+    odometry_added_sigma_m: 0.01
+    odometry_added_sigma_rad: 0.002
+    scan_match_added_sigma_m: 0.02
+    scan_match_added_sigma_rad: 0.002
     # Localization sessions: floors on matches to the map's submaps, which carry the map's own placement error.
-    min_map_match_sigma_m: 0.1
-    min_map_match_sigma_rad: 0.01
+    map_match_added_sigma_m: 0.1
+    map_match_added_sigma_rad: 0.01
     # A scan that was not matched still ties its submaps to its node, this loosely (m, rad).
     unmatched_insertion_sigma_m: 1.0
     unmatched_insertion_sigma_rad: 0.1

@@ -65,12 +65,18 @@ Status ReadPoseGraph(YamlSection s, TrajectoryGraphOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("full_max_iterations", &o->solver.full_max_iterations, 1, 100000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("map_rebuild_interval_s", &o->map_rebuild_interval_s, 0.0, 86400.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("map_rebuild_max_busy_fraction", &o->map_rebuild_max_busy_fraction, 0.001, 1.0));
-  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_m", &o->min_odometry_sigma_m, 1e-6, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_odometry_sigma_rad", &o->min_odometry_sigma_rad, 1e-7, 3.2));
-  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_m", &o->min_scan_match_sigma_m, 1e-6, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_scan_match_sigma_rad", &o->min_scan_match_sigma_rad, 1e-7, 3.2));
-  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_map_match_sigma_m", &o->min_map_match_sigma_m, 1e-6, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_map_match_sigma_rad", &o->min_map_match_sigma_rad, 1e-7, 3.2));
+  // Named min_*_sigma_* until 0.1: they were never floors but standard deviations whose variances are added.
+  for (const char* kind : {"odometry", "scan_match", "map_match"}) {
+    for (const char* unit : {"m", "rad"}) {
+      s.Renamed(std::string("min_") + kind + "_sigma_" + unit, std::string(kind) + "_added_sigma_" + unit);
+    }
+  }
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("odometry_added_sigma_m", &o->odometry_added_sigma_m, 1e-6, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("odometry_added_sigma_rad", &o->odometry_added_sigma_rad, 1e-7, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("scan_match_added_sigma_m", &o->scan_match_added_sigma_m, 1e-6, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("scan_match_added_sigma_rad", &o->scan_match_added_sigma_rad, 1e-7, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("map_match_added_sigma_m", &o->map_match_added_sigma_m, 1e-6, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("map_match_added_sigma_rad", &o->map_match_added_sigma_rad, 1e-7, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("unmatched_insertion_sigma_m", &o->unmatched_insertion_sigma_m, 1e-6, 1000.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("unmatched_insertion_sigma_rad", &o->unmatched_insertion_sigma_rad, 1e-7, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("gnss_priors", &o->gnss_priors));

@@ -47,6 +47,18 @@ TEST(ServerConfigTest, UnknownKeysAreErrorsWithFileKeyAndLine) {
       << config.status().message();
 }
 
+TEST(ServerConfigTest, ARenamedKeyNamesItsNewName) {
+  const auto config = ParseServerConfig("engine:\n  pose_graph:\n    min_scan_match_sigma_m: 0.05\n", "old.yaml");
+  ASSERT_FALSE(config.ok());
+  EXPECT_NE(config.status().message().find(
+                "old.yaml:3: engine.pose_graph.min_scan_match_sigma_m: renamed to scan_match_added_sigma_m"),
+            std::string::npos)
+      << config.status().message();
+  const auto renamed = ParseServerConfig("engine:\n  pose_graph:\n    scan_match_added_sigma_m: 0.05\n", "new.yaml");
+  ASSERT_TRUE(renamed.ok()) << renamed.status().ToString();
+  EXPECT_EQ(renamed->engine.pose_graph.scan_match_added_sigma_m, 0.05);
+}
+
 TEST(ServerConfigTest, TypeAndRangeErrorsNameTheKey) {
   auto c = ParseServerConfig("engine:\n  worker_threads: many\n", "t.yaml");
   EXPECT_NE(c.status().message().find("t.yaml:2: engine.worker_threads"), std::string::npos) << c.status().message();
@@ -135,12 +147,12 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
     EXPECT_EQ(p.map_rebuild_max_busy_fraction, q.map_rebuild_max_busy_fraction);
     EXPECT_EQ(p.solver.incremental_max_iterations, q.solver.incremental_max_iterations);
     EXPECT_EQ(p.solver.full_max_iterations, q.solver.full_max_iterations);
-    EXPECT_EQ(p.min_odometry_sigma_m, q.min_odometry_sigma_m);
-    EXPECT_EQ(p.min_odometry_sigma_rad, q.min_odometry_sigma_rad);
-    EXPECT_EQ(p.min_scan_match_sigma_m, q.min_scan_match_sigma_m);
-    EXPECT_EQ(p.min_scan_match_sigma_rad, q.min_scan_match_sigma_rad);
-    EXPECT_EQ(p.min_map_match_sigma_m, q.min_map_match_sigma_m);
-    EXPECT_EQ(p.min_map_match_sigma_rad, q.min_map_match_sigma_rad);
+    EXPECT_EQ(p.odometry_added_sigma_m, q.odometry_added_sigma_m);
+    EXPECT_EQ(p.odometry_added_sigma_rad, q.odometry_added_sigma_rad);
+    EXPECT_EQ(p.scan_match_added_sigma_m, q.scan_match_added_sigma_m);
+    EXPECT_EQ(p.scan_match_added_sigma_rad, q.scan_match_added_sigma_rad);
+    EXPECT_EQ(p.map_match_added_sigma_m, q.map_match_added_sigma_m);
+    EXPECT_EQ(p.map_match_added_sigma_rad, q.map_match_added_sigma_rad);
     EXPECT_EQ(p.unmatched_insertion_sigma_m, q.unmatched_insertion_sigma_m);
     EXPECT_EQ(p.unmatched_insertion_sigma_rad, q.unmatched_insertion_sigma_rad);
     EXPECT_EQ(p.gnss_priors, q.gnss_priors);

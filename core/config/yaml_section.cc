@@ -114,6 +114,9 @@ Status YamlSection::CheckNoUnknownKeys() const {
   if (!node_.IsMap()) return Status::Ok();
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
+    if (const auto renamed = renamed_.find(key); renamed != renamed_.end() && known_.count(key) == 0) {
+      return InvalidArgument(Where(kv.first, key) + ": renamed to " + renamed->second);
+    }
     if (known_.count(key) == 0) {
       std::string allowed;
       for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <map>
 #include <set>
 #include <string>
 
@@ -28,6 +29,9 @@ class YamlSection {
   YAML::Node Raw(const std::string& key);
   // INVALID_ARGUMENT for the first key that no Get / Child asked for.
   Status CheckNoUnknownKeys() const;
+  // A key this section had in an earlier release: CheckNoUnknownKeys names its new name instead of refusing
+  // it as unknown.
+  void Renamed(const std::string& old_key, const std::string& new_key) { renamed_[old_key] = new_key; }
   // OK if the node itself is a map (or absent).
   Status CheckIsMap() const;
   // "file:line: path.key" for error messages about `key` (the line of the key's value when present).
@@ -45,6 +49,7 @@ class YamlSection {
   std::string file_;
   std::string path_;
   std::set<std::string> known_;
+  std::map<std::string, std::string> renamed_;  // old key -> new key
 };
 
 }  // namespace fleetslam

@@ -21,15 +21,15 @@ Eigen::Matrix3d DiagonalInformation(double sigma_m, double sigma_rad) {
 }
 
 // The covariance made positive semi-definite (the EKF's relative-motion covariance is a difference of
-// products and can come out slightly indefinite), then the floors' variances added to its diagonal.
-Eigen::Matrix3d Floored(const Eigen::Matrix3d& raw, double min_sigma_m, double min_sigma_rad) {
+// products and can come out slightly indefinite), then the added sigmas' variances added to its diagonal.
+Eigen::Matrix3d WithAddedVariance(const Eigen::Matrix3d& raw, double added_sigma_m, double added_sigma_rad) {
   Eigen::Matrix3d covariance = 0.5 * (raw + raw.transpose());
   if (!covariance.allFinite()) covariance.setZero();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
   covariance = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
-  covariance(0, 0) += min_sigma_m * min_sigma_m;
-  covariance(1, 1) += min_sigma_m * min_sigma_m;
-  covariance(2, 2) += min_sigma_rad * min_sigma_rad;
+  covariance(0, 0) += added_sigma_m * added_sigma_m;
+  covariance(1, 1) += added_sigma_m * added_sigma_m;
+  covariance(2, 2) += added_sigma_rad * added_sigma_rad;
   return covariance;
 }
 
@@ -53,14 +53,14 @@ bool TrajectoryGraphOptions::IsValid(std::string* error) const {
   }
   std::string e;
   if (!solver.IsValid(&e)) return fail("solver." + e);
-  for (const auto& [name, v] : {std::pair<const char*, double>{"min_odometry_sigma_m", min_odometry_sigma_m},
-                                {"min_odometry_sigma_rad", min_odometry_sigma_rad},
+  for (const auto& [name, v] : {std::pair<const char*, double>{"odometry_added_sigma_m", odometry_added_sigma_m},
+                                {"odometry_added_sigma_rad", odometry_added_sigma_rad},
                                 {"fallback_odometry_sigma_m", fallback_odometry_sigma_m},
                                 {"fallback_odometry_sigma_rad", fallback_odometry_sigma_rad},
-                                {"min_scan_match_sigma_m", min_scan_match_sigma_m},
-                                {"min_scan_match_sigma_rad", min_scan_match_sigma_rad},
-                                {"min_map_match_sigma_m", min_map_match_sigma_m},
-                                {"min_map_match_sigma_rad", min_map_match_sigma_rad},
+                                {"scan_match_added_sigma_m", scan_match_added_sigma_m},
+                                {"scan_match_added_sigma_rad", scan_match_added_sigma_rad},
+                                {"map_match_added_sigma_m", map_match_added_sigma_m},
+                                {"map_match_added_sigma_rad", map_match_added_sigma_rad},
                                 {"unmatched_insertion_sigma_m", unmatched_insertion_sigma_m},
                                 {"unmatched_insertion_sigma_rad", unmatched_insertion_sigma_rad},
                                 {"loop_search_radius_m", loop_search_radius_m},
@@ -148,8 +148,8 @@ Status TrajectoryGraph::AddToGraph(const TrajectoryGraphNodeInput& input) {
   if (node.index > 0) {
     const Rigid2d T_local_previous = nodes_[static_cast<std::size_t>(node.index - 1)].node.T_local_node;
     const auto information =
-        input.odometry ? InformationFromCovariance<3>(Floored(input.odometry->covariance, options_.min_odometry_sigma_m,
-                                                              options_.min_odometry_sigma_rad),
+        input.odometry ? InformationFromCovariance<3>(WithAddedVariance(input.odometry->covariance, options_.odometry_added_sigma_m,
+                                                              options_.odometry_added_sigma_rad),
                                                       "EKF relative motion")
                        : StatusOr<Eigen::Matrix3d>(NotFound("no EKF relative motion"));
     if (information.ok()) {
@@ -167,7 +167,7 @@ Status TrajectoryGraph::AddToGraph(const TrajectoryGraphNodeInput& input) {
         DiagonalInformation(options_.unmatched_insertion_sigma_m, options_.unmatched_insertion_sigma_rad);
     if (insertion.covariance) {
       auto from_match = InformationFromCovariance<3>(
-          Floored(*insertion.covariance, options_.min_scan_match_sigma_m, options_.min_scan_match_sigma_rad),
+          WithAddedVariance(*insertion.covariance, options_.scan_match_added_sigma_m, options_.scan_match_added_sigma_rad),
           "scan match");
       if (from_match.ok()) information = *from_match;
     }
@@ -308,8 +308,8 @@ Status TrajectoryGraph::SearchLoopClosures() {
       const PendingClosure& p = pending[k];
       auto information = InformationFromCovariance<3>(
           IsPriorSubmap(id)
-              ? Floored(p.closure.covariance, options_.min_map_match_sigma_m, options_.min_map_match_sigma_rad)
-              : Floored(p.closure.covariance, options_.min_scan_match_sigma_m, options_.min_scan_match_sigma_rad),
+              ? WithAddedVariance(p.closure.covariance, options_.map_match_added_sigma_m, options_.map_match_added_sigma_rad)
+              : WithAddedVariance(p.closure.covariance, options_.scan_match_added_sigma_m, options_.scan_match_added_sigma_rad),
           "loop closure");
       if (!information.ok()) continue;
       FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kLoopClosure, id, p.node_index,

@@ -29,20 +29,22 @@ struct TrajectoryGraphOptions {
   // RunFinalOptimization always runs, so results do not depend on it.
   double map_rebuild_max_busy_fraction = 0.1;
   PoseGraphSolverOptions solver;
-  // Floors on the EKF relative-motion standard deviations (the filter can be over-confident over 0.3 s).
-  double min_odometry_sigma_m = 0.01;
-  double min_odometry_sigma_rad = 0.002;
+  // Standard deviations whose variances are added to a factor's covariance (not floors: a covariance of
+  // sigma^2 becomes sigma^2 + added^2): the EKF relative motion's (the filter can be over-confident over 0.3 s),
+  double odometry_added_sigma_m = 0.01;
+  double odometry_added_sigma_rad = 0.002;
   // When the EKF cannot answer (a gap beyond its history): the local poses' difference with these sigmas.
   double fallback_odometry_sigma_m = 1.0;
   double fallback_odometry_sigma_rad = 0.1;
-  double min_scan_match_sigma_m = 0.02;
-  double min_scan_match_sigma_rad = 0.002;
-  // Localisation: floors on a match to the map's submaps. The map's submaps carry their own placement error
+  // ... a scan match's and a loop closure's,
+  double scan_match_added_sigma_m = 0.02;
+  double scan_match_added_sigma_rad = 0.002;
+  // ... and, in localisation, a match to the map's submaps. The map's submaps carry their own placement error
   // (their trajectory's), so a match to the map is trusted less than one within the trajectory; measured on
   // demo-loop (docs/localization.md), 0.02 m / 0.002 rad raised RPE from 0.061 to 0.085 m, 0.1 m / 0.01 rad
   // did not.
-  double min_map_match_sigma_m = 0.1;
-  double min_map_match_sigma_rad = 0.01;
+  double map_match_added_sigma_m = 0.1;
+  double map_match_added_sigma_rad = 0.01;
   double unmatched_insertion_sigma_m = 1.0;
   double unmatched_insertion_sigma_rad = 0.1;
   bool gnss_priors = true;
