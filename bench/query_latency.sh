@@ -4,7 +4,7 @@
 # loop from the CLI, each as its own process (what a person or a script pays: process start, connection, call).
 # Then `fleetslam optimize` (RunFinalOptimization) runs and `status` is called during it. Prints JSON.
 #
-#   bench/query_latency.sh [--vehicles N] [--duration S] [--calls K] [--keep DIR]
+#   bench/query_latency.sh [--vehicles N] [--duration S] [--calls K] [--config FILE] [--keep DIR]
 #
 # Keys: pose_ms, status_ms, map_ms (p50, p90, max over the calls made while streaming), status_during_final_ms
 # (the calls made while the final optimisation runs), final_optimization_s. A benchmark, not a test: it fails
@@ -12,12 +12,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-vehicles=2 duration=480 calls=40 keep=""
+vehicles=2 duration=480 calls=40 keep="" config=config/server.yaml
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --vehicles) vehicles="$2"; shift 2 ;;
     --duration) duration="$2"; shift 2 ;;
     --calls) calls="$2"; shift 2 ;;
+    --config) config="$2"; shift 2 ;;
     --keep) keep="$2"; shift 2 ;;
     -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench/query_latency.sh: unknown argument $1" >&2; exit 2 ;;
@@ -39,7 +40,7 @@ for k in $(seq 1 "$vehicles"); do
     -o "$work/v$k.log" --json > /dev/null
 done
 rm -f "$work/addr"
-"$server" --config config/server.yaml --listen 127.0.0.1:0 --ready-file "$work/addr" > "$work/server.log" 2>&1 &
+"$server" --config "$config" --listen 127.0.0.1:0 --ready-file "$work/addr" > "$work/server.log" 2>&1 &
 server_pid=$!
 for _ in $(seq 1 300); do [[ -s "$work/addr" ]] && break; sleep 0.1; done
 addr=$(cat "$work/addr")
@@ -57,11 +58,12 @@ for _ in $(seq 1 600); do
   [[ -n "$vehicle" ]] && "$cli" --server "$addr" pose "$vehicle" > /dev/null 2>&1 && break
   sleep 0.1
 done
-timed() {  # timed FILE CMD...: appends the call's wall milliseconds to FILE
-  local t0 t1; t0=$(date +%s%N); "$@" > /dev/null 2>&1 || true; t1=$(date +%s%N)
-  echo $(( (t1 - t0) / 1000 )) >> "$1.us"
+timed() {  # timed NAME CMD...: appends the call's wall microseconds to NAME.us; a failed call is counted apart
+  local name=$1 t0 t1; shift
+  t0=$(date +%s%N)
+  if "$@" > /dev/null 2>&1; then t1=$(date +%s%N); echo $(( (t1 - t0) / 1000 )) >> "$name.us"; else echo x >> "$name.failed"; fi
 }
-: > "$work/pose.us"; : > "$work/status.us"; : > "$work/map.us"
+: > "$work/pose.us"; : > "$work/status.us"; : > "$work/map.us"; rm -f "$work"/*.failed
 for _ in $(seq 1 "$calls"); do
   timed "$work/pose" "$cli" --server "$addr" pose "$vehicle"
   timed "$work/status" "$cli" --server "$addr" status --json
@@ -83,9 +85,13 @@ work, n, duration, final_ms = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]),
 def stats(name):
     v = sorted(int(x) / 1000.0 for x in open(f"{work}/{name}.us") if x.strip())
     if not v:
-        return None
+        return {"calls": 0}
     q = lambda p: v[min(len(v) - 1, int(p * len(v)))]
-    return {"calls": len(v), "p50": round(q(0.5), 1), "p90": round(q(0.9), 1), "max": round(v[-1], 1)}
+    try:
+        failed = sum(1 for _ in open(f"{work}/{name}.failed"))
+    except FileNotFoundError:
+        failed = 0
+    return {"calls": len(v), "failed": failed, "p50": round(q(0.5), 1), "p90": round(q(0.9), 1), "max": round(v[-1], 1)}
 print(json.dumps({"vehicles": n, "duration_s": duration, "pose_ms": stats("pose"), "status_ms": stats("status"),
                   "map_ms": stats("map"), "status_during_final_ms": stats("final_status"),
                   "final_optimization_s": final_ms / 1000.0}))
