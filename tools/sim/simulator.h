@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/common/status.h"
-#include "core/engine/engine_options.h"
+#include "core/geo/local_enu.h"
 #include "core/io/tum_trajectory.h"
 #include "core/sensor/rig.h"
 #include "core/sensor/sensor_data.h"
@@ -87,7 +87,7 @@ struct Scenario {
   std::vector<Mover> movers;
   std::vector<SimVehicle> vehicles;
   double duration_s = 40.0;
-  GeodeticOrigin origin;
+  GeodeticPoint origin;                 // WGS84 point at the world frame's origin (local ENU)
   bool gnss = true;                     // false: no GNSS messages at all
   std::vector<std::pair<double, double>> gnss_dropouts_s;  // [from, to) windows without fixes
 };

@@ -49,7 +49,7 @@ StatusOr<Scenario> Convoy(ScenarioParams*) {
   s.name = "convoy";
   s.description = "three cars in convoy on a single-lane campus road; the front car stops suddenly";
   s.duration_s = 150.0;
-  s.origin = GeodeticOrigin{1.2966, 103.7764, 20.0};  // NUS, Singapore
+  s.origin = GeodeticPoint{1.2966, 103.7764, 20.0};  // NUS, Singapore
   const Path loop = CampusLoop();
   s.roads.push_back({loop, 6.5, true, "campus loop"});
   // Two side roads to faculty car parks (T-junctions: they start at the loop's edge).

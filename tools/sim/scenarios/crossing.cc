@@ -29,7 +29,7 @@ StatusOr<Scenario> Crossing(ScenarioParams*) {
   s.name = "crossing";
   s.description = "two cars without GNSS meet from opposite directions";
   s.duration_s = 80.0;
-  s.origin = GeodeticOrigin{52.5200, 13.4050, 35.0};
+  s.origin = GeodeticPoint{52.5200, 13.4050, 35.0};
   s.gnss = false;
   const Path street = Street();
   s.roads.push_back({street, 7.0, false, "high street"});

@@ -11,7 +11,7 @@ StatusOr<Scenario> DemoLoop(ScenarioParams*) {
   s.name = "demo-loop";
   s.description = "a town block (buildings, light poles, parked cars) driven round by two cars for 50 s";
   s.duration_s = 50.0;
-  s.origin = GeodeticOrigin{57.7089, 11.9746, 0.0};
+  s.origin = GeodeticPoint{57.7089, 11.9746, 0.0};
   // Road centreline: a 120 m x 60 m rectangle with 15 m corner radii, counter-clockwise from (0, 0), the
   // middle of its south side: the cars start on a straight, which the corner transitions leave in place.
   Path loop(Rigid2d({0.0, 0.0}, 0.0));

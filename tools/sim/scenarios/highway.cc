@@ -39,7 +39,7 @@ StatusOr<Scenario> Highway(ScenarioParams*) {
   s.name = "highway";
   s.description = "a dual carriageway with guardrails, an overpass and traffic both ways";
   s.duration_s = 150.0;
-  s.origin = GeodeticOrigin{48.3538, 11.7861, 450.0};
+  s.origin = GeodeticPoint{48.3538, 11.7861, 450.0};
   const Path h = Axis(), back = h.Reversed();
   const double centre = kMedianHalfM + 0.5 * kCarriagewayM;
   // Each carriageway runs `centre` to the right of its own direction of the axis, so its left edge is on the

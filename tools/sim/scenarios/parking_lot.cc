@@ -99,7 +99,7 @@ StatusOr<Scenario> ParkingLot(ScenarioParams*) {
   s.name = "parking-lot";
   s.description = "seed 003's parking lot: rows of trucks, light posts, fences, revisits; then a sparse area";
   s.duration_s = 320.0;
-  s.origin = GeodeticOrigin{59.1767, 17.6453, 20.0};  // Sodertalje
+  s.origin = GeodeticPoint{59.1767, 17.6453, 20.0};  // Sodertalje
   s.roads.push_back(StraightRoad({-15.0, 0.0}, {135.0, 0.0}, kAisleWidthM, "south aisle"));
   s.roads.push_back(StraightRoad({-15.0, 40.0}, {135.0, 40.0}, kAisleWidthM, "north aisle"));
   s.roads.push_back(StraightRoad({-8.0, -7.0}, {-8.0, 47.0}, kAisleWidthM, "west cross aisle"));

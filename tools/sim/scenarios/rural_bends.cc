@@ -35,7 +35,7 @@ StatusOr<Scenario> RuralBends(ScenarioParams*) {
   s.name = "rural-bends";
   s.description = "a rural road with bends of 50-300 m radius and sparse roadside evidence";
   s.duration_s = 140.0;
-  s.origin = GeodeticOrigin{30.5928, 114.3055, 30.0};
+  s.origin = GeodeticPoint{30.5928, 114.3055, 30.0};
   const Path road = Centreline();
   Road county{road, kRoadWidthM, false, "county road"};
   county.boundary_setback_left_m = county.boundary_setback_right_m = kDelineatorM;

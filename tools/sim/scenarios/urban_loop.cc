@@ -190,7 +190,7 @@ StatusOr<Scenario> UrbanLoop(ScenarioParams* params) {
   s.name = "urban-loop";
   s.description = "a town grid with a roundabout and a park, a 2.1 km route driven twice";
   s.duration_s = 480.0;
-  s.origin = GeodeticOrigin{48.1374, 11.5755, 520.0};
+  s.origin = GeodeticPoint{48.1374, 11.5755, 520.0};
   s.gnss_dropouts_s = {{120.0, 135.0}, {300.0, 312.0}};  // urban canyons
   AddRoads(&s);
   AddTown(&s);
