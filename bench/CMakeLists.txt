@@ -8,7 +8,7 @@ function(fleetslam_benchmark name)
   fleetslam_warnings(${name})
 endfunction()
 
-fleetslam_benchmark(mapping_bench SOURCES mapping_bench.cc DEPS fleetslam_core)
+fleetslam_benchmark(mapping_bench SOURCES mapping_bench.cc DEPS fleetslam_mapping)
 fleetslam_benchmark(engine_bench SOURCES engine_bench.cc DEPS fleetslam_engine fleetslam_sim)
 fleetslam_benchmark(frontend_bench SOURCES frontend_bench.cc DEPS fleetslam_dataset fleetslam_ekf fleetslam_radar)
 fleetslam_benchmark(doppler_eval_bench SOURCES doppler_eval_bench.cc DEPS fleetslam_dataset)

@@ -1,7 +1,8 @@
 # client: the log format, the client library, and the `fleetslam` CLI (CLI11 only in cli_main.cc).
-fleetslam_library(fleetslam_log SOURCES log_file.cc DEPS fleetslam_core fleetslam_proto)
-fleetslam_library(fleetslam_client SOURCES fleet_client.cc DEPS fleetslam_grpc fleetslam_health_grpc fleetslam_core)
-fleetslam_library(fleetslam_products SOURCES products.cc boundary_geojson.cc DEPS fleetslam_core nlohmann_json::nlohmann_json)
+fleetslam_library(fleetslam_log SOURCES log_file.cc DEPS fleetslam_common fleetslam_proto)
+fleetslam_library(fleetslam_client SOURCES fleet_client.cc DEPS fleetslam_grpc fleetslam_health_grpc fleetslam_common)
+fleetslam_library(fleetslam_products SOURCES products.cc boundary_geojson.cc DEPS fleetslam_common fleetslam_mapping fleetslam_io fleetslam_geo
+                  nlohmann_json::nlohmann_json)
 # Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
 fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc
                   DEPS fleetslam_log fleetslam_translate fleetslam_dataset)

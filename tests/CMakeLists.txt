@@ -10,7 +10,7 @@ fleetslam_test(fleetslam_e2e_test
   SOURCES e2e_replay_test.cc e2e_malformed_test.cc e2e_subscribe_test.cc e2e_boundaries_test.cc e2e_octomap_test.cc
           e2e_pose_graph_test.cc e2e_state_test.cc e2e_boundary_eval_test.cc
   DEPS fleetslam_test_support fleetslam_client fleetslam_log fleetslam_translate fleetslam_config fleetslam_sim
-       nlohmann_json::nlohmann_json PNG::PNG
+       nlohmann_json::nlohmann_json PNG::PNG octomap
   LABELS e2e)
 add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)
 
@@ -18,7 +18,7 @@ add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)
 # when the data are absent, fails under CI=true (core/common/testing/shared_data.h).
 fleetslam_test(fleetslam_e2e_nuscenes_test
   SOURCES e2e_nuscenes_test.cc
-  DEPS fleetslam_test_support fleetslam_dataset nlohmann_json::nlohmann_json
+  DEPS fleetslam_test_support fleetslam_dataset fleetslam_io nlohmann_json::nlohmann_json
   LABELS e2e)
 add_dependencies(fleetslam_e2e_nuscenes_test fleetslam-server fleetslam)
 
@@ -26,6 +26,6 @@ add_dependencies(fleetslam_e2e_nuscenes_test fleetslam-server fleetslam)
 # when the data are absent, fails under CI=true.
 fleetslam_test(fleetslam_e2e_carmen_test
   SOURCES e2e_carmen_test.cc
-  DEPS fleetslam_test_support nlohmann_json::nlohmann_json
+  DEPS fleetslam_test_support fleetslam_common nlohmann_json::nlohmann_json
   LABELS slow)
 add_dependencies(fleetslam_e2e_carmen_test fleetslam)

@@ -9,7 +9,7 @@ fleetslam_library(fleetslam_boundaries
     edge_map.cc
     road_boundary_tracker.cc
     boundary_map.cc
-  DEPS fleetslam_core)
+  DEPS fleetslam_mapping fleetslam_io Eigen3::Eigen)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_boundaries_test

@@ -1,6 +1,6 @@
 // Real-data check of the CTRA EKF with the radar front end's Doppler ego-velocity as its only input (radar
-// odometry), against nuScenes ground truth. Built when core/ekf is staged; holds the figures recorded in
-// docs/radar-frontend.md ("The EKF alone").
+// odometry), against nuScenes ground truth; holds the figures recorded in docs/radar-frontend.md ("The EKF
+// alone").
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>

@@ -7,7 +7,7 @@ fleetslam_library(fleetslam_ekf
     measurement_models.cc
     ekf_options.cc
     ctra_ekf.cc
-  DEPS fleetslam_core fleetslam_radar Eigen3::Eigen)
+  DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_geo fleetslam_radar Eigen3::Eigen)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_ekf_test

@@ -16,7 +16,8 @@ fleetslam_library(fleetslam_engine
     pose_graph_export.cc
     fleet_engine.cc
     fleet_engine_state.cc
-  DEPS fleetslam_core fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_boundaries)
+  DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_mapping fleetslam_io fleetslam_runtime fleetslam_geo
+       fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_boundaries)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_engine_test
@@ -32,5 +33,5 @@ if(FLEETSLAM_BUILD_TESTS)
       fleet_map_test.cc
       vehicle_registry_test.cc
       fleet_engine_test.cc
-    DEPS fleetslam_engine)
+    DEPS fleetslam_engine octomap)
 endif()

@@ -16,7 +16,7 @@ fleetslam_library(fleetslam_optimization
     chordal_initialization.cc
     trajectory_error.cc
     g2o_benchmark.cc
-  DEPS fleetslam_core Ceres::ceres)
+  DEPS fleetslam_common fleetslam_transform Eigen3::Eigen Ceres::ceres)
 
 if(FLEETSLAM_BUILD_TESTS)
   # Fast unit tests (a few seconds together), label "unit". intel.g2o is read from ../shared/data when present.

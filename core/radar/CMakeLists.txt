@@ -11,7 +11,7 @@ fleetslam_library(fleetslam_radar
     dbscan.cc
     object_tracker.cc
     radar_frontend.cc
-  DEPS fleetslam_core Eigen3::Eigen)
+  DEPS fleetslam_common fleetslam_transform fleetslam_sensor Eigen3::Eigen)
 target_link_libraries(fleetslam_radar PRIVATE nanoflann::nanoflann)
 
 if(FLEETSLAM_BUILD_TESTS)

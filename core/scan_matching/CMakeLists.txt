@@ -11,7 +11,7 @@ fleetslam_library(fleetslam_scan_matching
     fast_correlative_scan_matcher.cc
     ceres_scan_matcher.cc
     loop_closure.cc
-  DEPS fleetslam_core fleetslam_optimization Ceres::ceres)
+  DEPS fleetslam_common fleetslam_transform fleetslam_mapping fleetslam_optimization Eigen3::Eigen Ceres::ceres)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_scan_matching_test
