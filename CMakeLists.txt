@@ -21,6 +21,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FleetslamTarget)
+include(FleetslamLayering)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
@@ -58,3 +59,5 @@ if(FLEETSLAM_BUILD_BENCHMARKS)
     add_subdirectory(bench)
   endif()
 endif()
+
+fleetslam_layering_test()

@@ -1,5 +1,5 @@
 # core: every algorithm of fleetslam, one static library per folder. No gRPC and no protobuf here (server/ and
-# client/ translate); tests/core_layering checks it. Each folder's CMakeLists.txt links what its #includes use:
+# client/ translate; the ctest `layering` checks it). Each folder's CMakeLists.txt links what its #includes use:
 # a dependency named in a header is PUBLIC (DEPS), one named only in .cc files is PRIVATE.
 #
 # Foundations, in dependency order (docs/architecture.md draws the graph):
