@@ -4,6 +4,7 @@ project(fleetslam VERSION 0.1.0 LANGUAGES CXX)
 option(FLEETSLAM_BUILD_TESTS "Build unit and end-to-end tests" ON)
 option(FLEETSLAM_BUILD_BENCHMARKS "Build Google Benchmark programs" ON)
 option(FLEETSLAM_WERROR "Treat warnings in project code as errors" OFF)
+option(FLEETSLAM_THREAD_SAFETY "Clang's thread-safety analysis on project code, violations are errors" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -21,6 +22,9 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FleetslamTarget)
+if(FLEETSLAM_THREAD_SAFETY AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "FLEETSLAM_THREAD_SAFETY needs Clang (-DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+endif()
 include(FleetslamLayering)
 
 find_package(Threads REQUIRED)

@@ -8,6 +8,10 @@ function(fleetslam_warnings target)
   if(FLEETSLAM_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # scripts/check-thread-safety.sh: the annotations of core/common/mutex.h checked, any violation an error.
+  if(FLEETSLAM_THREAD_SAFETY)
+    target_compile_options(${target} PRIVATE -Wthread-safety -Werror=thread-safety)
+  endif()
 endfunction()
 
 # fleetslam_library(name SOURCES ... DEPS ...): a static library rooted at the source tree.

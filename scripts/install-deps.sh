@@ -5,6 +5,7 @@
 #
 #   scripts/install-deps.sh            build + test dependencies, and clang-format-14 for scripts/format.sh (default)
 #   scripts/install-deps.sh --container  also buildah and debootstrap for scripts/container-test.sh
+#   scripts/install-deps.sh --clang      also clang-14 for scripts/check-thread-safety.sh
 set -euo pipefail
 
 packages=(
@@ -17,9 +18,13 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang-format-14
   python3
 )
-if [[ "${1:-}" == "--container" ]]; then
-  packages+=(buildah debootstrap)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --container) packages+=(buildah debootstrap) ;;
+    --clang) packages+=(clang-14) ;;
+    *) echo "install-deps: unknown option $arg (known: --container, --clang)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -5,11 +5,16 @@
 #   scripts/test.sh [extra ctest arguments, e.g. -R Engine]
 #
 # Warnings in project code are errors here (FLEETSLAM_WERROR=ON), locally as in CI: this script is the gate, and
-# a warning that only CI rejects would be found a push later.
+# a warning that only CI rejects would be found a push later. Under CI=true the Clang thread-safety analysis of
+# the engine and the service runs too (scripts/check-thread-safety.sh; it needs clang-14 and a second build
+# directory, so locally it runs only when asked: CI=true, or that script directly).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 FLEETSLAM_CMAKE_ARGS="-DFLEETSLAM_WERROR=ON" scripts/build.sh
+if [[ "${CI:-}" == "true" ]]; then
+  scripts/check-thread-safety.sh
+fi
 label_args=(-LE slow)
 if [[ "${FLEETSLAM_SLOW:-0}" == "1" ]]; then label_args=(); fi
 ctest --test-dir build --output-on-failure --timeout 600 -j"$(nproc)" "${label_args[@]}" "$@"

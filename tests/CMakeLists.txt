@@ -4,6 +4,8 @@ add_library(fleetslam_test_support STATIC server_process.cc)
 target_include_directories(fleetslam_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fleetslam_test_support PUBLIC
   FLEETSLAM_SERVER_BIN="$<TARGET_FILE:fleetslam-server>" FLEETSLAM_CLI_BIN="$<TARGET_FILE:fleetslam>")
+# message_json.h (header-only): CLI --json output parsed back into API messages.
+target_link_libraries(fleetslam_test_support PUBLIC protobuf::libprotobuf GTest::gtest nlohmann_json::nlohmann_json)
 fleetslam_warnings(fleetslam_test_support)
 
 fleetslam_test(fleetslam_e2e_test
