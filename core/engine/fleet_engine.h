@@ -27,6 +27,8 @@ namespace fleetslam {
 
 class FleetEngine final : public EngineInterface {
  public:
+  // `options` must be valid (EngineOptions::IsValid): the config loader checks them, naming the key, before a
+  // server or `fleetslam run` builds an engine; the pieces assume valid options.
   explicit FleetEngine(const EngineOptions& options);
   ~FleetEngine() override;  // processes everything accepted, then stops
   FleetEngine(const FleetEngine&) = delete;
