@@ -9,9 +9,10 @@
 #   mapping    grids, ray insertion, submaps, OctoMap        <- common transform
 #   io         PNG/PGM/YAML maps, TUM trajectories           <- common transform mapping
 #   runtime    thread pool                                   <- common
+#   store      log and checkpoints (SQLite), group commit    <- common
 #   geo        WGS84 <-> local ENU (GeographicLib)           <- common
 #   eval       scoring against truth                         <- common transform mapping io
-foreach(module common transform sensor mapping io runtime geo eval
+foreach(module common transform sensor mapping io runtime store geo eval
                radar ekf boundaries optimization scan_matching engine config dataset)
   add_subdirectory(${module})
 endforeach()
