@@ -1,5 +1,6 @@
-# The durable store behind the server's acknowledgements: the DurableStore interface and its SQLite backend. testing/: the backend-independent contract suite every backend's test instantiates.
-fleetslam_library(fleetslam_store SOURCES sqlite_store.cc DEPS fleetslam_common Threads::Threads)
+# The durable store behind the server's acknowledgements: the DurableStore interface, its SQLite backend and
+# the group committer. testing/: the backend-independent contract suite every backend's test instantiates.
+fleetslam_library(fleetslam_store SOURCES sqlite_store.cc group_commit.cc DEPS fleetslam_common Threads::Threads)
 # Debian libsqlite3-dev and zlib1g-dev; only the .cc files include them.
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -10,5 +11,6 @@ if(FLEETSLAM_BUILD_TESTS)
     SOURCES
       testing/store_contract.cc
       sqlite_store_test.cc
+      group_commit_test.cc
     DEPS fleetslam_store SQLite::SQLite3)
 endif()

@@ -61,14 +61,18 @@ class GroupCommitter {
   GroupCommitStats stats() const FLEETSLAM_EXCLUDES(mu_);
 
  private:
-  void Run();
+  void Run() FLEETSLAM_EXCLUDES(mu_);
+  // Records the outcome of one Append of `batch` (taken from the queue's front) that took `duration_ms`.
+  void Finish(std::vector<LogRecord>* batch, const Status& status, double duration_ms) FLEETSLAM_REQUIRES(mu_);
 
   DurableStore* const store_;
   const GroupCommitOptions options_;
+  const std::string store_name_;  // store_->Describe(), for messages
   mutable Mutex mu_;
   CondVar work_;     // a record queued, or stopping
   CondVar durable_;  // a commit succeeded or failed
-  std::deque<LogRecord> queue_ FLEETSLAM_GUARDED_BY(mu_);
+  std::deque<LogRecord> queue_ FLEETSLAM_GUARDED_BY(mu_);  // tickets durable_ticket_ + in_flight_ + 1, ...
+  std::size_t in_flight_ FLEETSLAM_GUARDED_BY(mu_) = 0;    // records taken from the queue by the running Append
   uint64_t last_ticket_ FLEETSLAM_GUARDED_BY(mu_) = 0;
   uint64_t durable_ticket_ FLEETSLAM_GUARDED_BY(mu_) = 0;
   Status health_ FLEETSLAM_GUARDED_BY(mu_);
