@@ -331,6 +331,22 @@ v1::SensorMessage ToProto(const SensorMessage& m) {
 
 GeodeticOrigin FromProto(const v1::GeodeticPoint& p) { return {p.latitude_deg(), p.longitude_deg(), p.altitude_m()}; }
 
+StatusOr<VehicleRegistration> FromProto(const v1::RegisterVehicleRequest& request) {
+  if (!request.has_vehicle()) return InvalidArgument("vehicle: not set");
+  VehicleRegistration registration;
+  FLEETSLAM_ASSIGN_OR_RETURN(registration.vehicle, FromProto(request.vehicle()));
+  if (request.has_map_origin()) {
+    const auto& o = request.map_origin();
+    if (!(std::abs(o.latitude_deg()) <= 90.0) || !(std::abs(o.longitude_deg()) <= 180.0) ||
+        !std::isfinite(o.altitude_m())) {
+      return InvalidArgument("map_origin: latitude_deg must be in [-90, 90], longitude_deg in [-180, 180], "
+                             "altitude_m finite");
+    }
+    registration.map_origin = FromProto(o);
+  }
+  return registration;
+}
+
 v1::GeodeticPoint ToProto(const GeodeticOrigin& o) {
   v1::GeodeticPoint p;
   p.set_latitude_deg(o.latitude_deg);

@@ -31,6 +31,13 @@ StatusOr<SensorMessage> FromProto(const v1::SensorMessage& message);
 v1::SensorMessage ToProto(const SensorMessage& message);
 
 GeodeticOrigin FromProto(const v1::GeodeticPoint& point);
+// A RegisterVehicleRequest: the vehicle and, when given, the origin of a new map (checked: latitude, longitude
+// in range, altitude finite).
+struct VehicleRegistration {
+  VehicleDescription vehicle;
+  std::optional<GeodeticOrigin> map_origin;
+};
+StatusOr<VehicleRegistration> FromProto(const v1::RegisterVehicleRequest& request);
 v1::GeodeticPoint ToProto(const GeodeticOrigin& origin);
 
 // 3D poses. An all-zero rotation reads as the identity; otherwise it must be a unit quaternion (within 1e-3).

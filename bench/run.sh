@@ -4,14 +4,15 @@
 # channel, as N vehicles or gateways would). Prints one JSON object (--json) or a table.
 #
 #   bench/run.sh [--vehicles N] [--duration S] [--seed N] [--scenario NAME] [--config FILE]
-#                [--rate R] [--max-in-flight M] [--keep DIR] [--json]
+#                [--rate R] [--max-in-flight M] [--durability log|none] [--keep DIR] [--json]
 #
 # The fleet: NAME:vehicles=N,only=K for K = 1..N (default urban-loop: N cars spread evenly along its 2.1 km
 # route, every log holding one car and the others driving in it as road users). Binaries come from
 # $FLEETSLAM_BUILD_DIR (default build/; built with scripts/build.sh if missing). This is a benchmark, not a
 # test: it fails only if something breaks (a server crash, a rejected message), never on timing.
 #
-# --rate and --max-in-flight are passed to every replay (default: 0 = full speed, 4096 unacknowledged).
+# --rate and --max-in-flight are passed to every replay (default: 0 = full speed, 4096 unacknowledged);
+# --durability overrides the config's server.durability (the store lives in the work directory).
 #
 # Definitions (docs/performance.md):
 #   scans_per_s      radar scans processed by the server / wall time of the streaming phase
@@ -26,7 +27,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 vehicles=1 duration=240 seed=1 scenario=urban-loop config=config/server.yaml keep="" json=0 rate=0 in_flight=4096
-usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
+durability=""
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --vehicles) vehicles="$2"; shift 2 ;;
@@ -37,6 +39,7 @@ while [[ $# -gt 0 ]]; do
     --keep) keep="$2"; shift 2 ;;
     --rate) rate="$2"; shift 2 ;;
     --max-in-flight) in_flight="$2"; shift 2 ;;
+    --durability) durability="$2"; shift 2 ;;
     --json) json=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bench/run.sh: unknown argument $1" >&2; usage >&2; exit 2 ;;
@@ -72,7 +75,8 @@ done
 
 log "== starting fleetslam-server"
 rm -f "$work/addr"
-"$server" --config "$config" --listen 127.0.0.1:0 --ready-file "$work/addr" > "$work/server.log" 2>&1 &
+"$server" --config "$config" --listen 127.0.0.1:0 --ready-file "$work/addr" --state-dir "$work/state" \
+  ${durability:+--durability "$durability"} > "$work/server.log" 2>&1 &
 server_pid=$!
 for _ in $(seq 1 300); do
   [[ -s "$work/addr" ]] && break

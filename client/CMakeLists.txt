@@ -1,6 +1,7 @@
 # client: the log format, the client library, and the `fleetslam` CLI (CLI11 only in cli_main.cc).
 fleetslam_library(fleetslam_log SOURCES log_file.cc DEPS fleetslam_common fleetslam_proto)
 fleetslam_library(fleetslam_client SOURCES fleet_client.cc DEPS fleetslam_grpc fleetslam_health_grpc fleetslam_common)
+fleetslam_library(fleetslam_log_source SOURCES log_source.cc DEPS fleetslam_client fleetslam_log)
 fleetslam_library(fleetslam_products SOURCES products.cc boundary_geojson.cc DEPS fleetslam_common fleetslam_mapping fleetslam_io fleetslam_geo
                   nlohmann_json::nlohmann_json)
 # fleetslam run --debug-dir: pictures and tables of a pose graph.
@@ -23,7 +24,7 @@ add_executable(fleetslam
   commands/eval_map_agreement.cc
   commands/optimize_command.cc
   commands/state_commands.cc)
-target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_products fleetslam_debug_products fleetslam_api_translate fleetslam_api_state
+target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_log_source fleetslam_products fleetslam_debug_products fleetslam_api_translate fleetslam_api_state
                                         fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)

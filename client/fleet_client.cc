@@ -1,8 +1,10 @@
 #include "client/fleet_client.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <random>
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -145,16 +147,31 @@ StatusOr<bool> FleetClient::CheckHealth() {
   return r->status() == grpc::health::v1::HealthCheckResponse::SERVING;
 }
 
-StatusOr<StreamReport> FleetClient::StreamVehicle(const std::string& vehicle_id, MessageSource* source,
-                                                  const StreamOptions& options, StreamProgress* progress) {
+StreamReport FleetClient::StreamVehicle(const std::string& vehicle_id, MessageSource* source,
+                                        const StreamOptions& options, StreamProgress* progress) {
   StreamReport report;
+  std::mt19937_64 random(std::random_device{}());
+  std::chrono::milliseconds step = options.backoff_initial;
   for (int attempt = 1;; ++attempt) {
     const auto done = StreamOnce(vehicle_id, source, options, progress, &report);
+    report.status = done.status();  // OK after the final ack
     if (done.ok()) return report;
-    if (!Retryable(done.status().code()) || attempt >= options.max_attempts) return done.status();
+    bool retry = Retryable(done.status().code());
+    // A server that restarted without its store no longer knows the vehicle: register it again.
+    if (done.status().code() == StatusCode::kNotFound && options.registration) retry = true;
+    if (!retry || attempt >= options.max_attempts) return report;
     ++report.reconnects;
     ++progress->reconnects;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200 * attempt));
+    std::uniform_int_distribution<int64_t> wait_ms(0, step.count());
+    std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms(random)));
+    step = std::min(options.backoff_max, step * 2);
+    if (options.registration) {
+      const auto registered = RegisterVehicle(*options.registration);
+      if (!registered.ok() && !Retryable(registered.status().code())) {
+        report.status = registered.status().WithContext("registering again");
+        return report;
+      }
+    }
   }
 }
 
@@ -169,6 +186,10 @@ StatusOr<bool> FleetClient::StreamOnce(const std::string& vehicle_id, MessageSou
   v1::IngestResponse first;
   if (!stream->Read(&first)) return FromGrpcStatus(stream->Finish());
   const uint64_t resume_after = first.ack().last_accepted_seq();
+  report->last_accepted_seq = first.ack().last_accepted_seq();
+  report->last_processed_seq = first.ack().last_processed_seq();
+  report->last_stored_seq = first.ack().last_stored_seq();
+  report->durable = first.ack().durable();
 
   std::mutex mutex;
   std::condition_variable cv;
@@ -197,7 +218,9 @@ StatusOr<bool> FleetClient::StreamOnce(const std::string& vehicle_id, MessageSou
       progress->duplicates += ack.duplicates();
       report->last_accepted_seq = ack.last_accepted_seq();
       report->last_processed_seq = ack.last_processed_seq();
-      progress->acknowledged_seq = ack.last_accepted_seq();
+      report->last_stored_seq = ack.last_stored_seq();
+      report->durable = ack.durable();
+      progress->acknowledged_seq = ack.durable() ? ack.last_stored_seq() : ack.last_accepted_seq();
       progress->processed_seq = ack.last_processed_seq();
       if (ack.final()) final_seen = true;
       cv.notify_all();

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,16 @@ class MessageSource {
 
 struct StreamOptions {
   uint64_t max_in_flight = 4096;  // messages sent but not yet acknowledged
-  int max_attempts = 5;           // stream attempts on UNAVAILABLE / RESOURCE_EXHAUSTED, resuming each time
+  // Stream attempts on UNAVAILABLE / RESOURCE_EXHAUSTED (a server restarting, a full queue), resuming from the
+  // server's last accepted seq each time. Between attempts: exponential backoff from backoff_initial to
+  // backoff_max with full jitter (a random wait up to the step), so a fleet does not reconnect in lockstep.
+  int max_attempts = 12;
+  std::chrono::milliseconds backoff_initial{100};
+  std::chrono::milliseconds backoff_max{5000};
   double rate = 0.0;              // 0 = as fast as the server takes it; 1 = real time (by stamp_ns); 2 = twice
+  // When set, sent again before every reconnect (registration is idempotent): a server that restarted
+  // without its durable store knows the vehicle again, and the stream starts over from its first message.
+  std::optional<v1::RegisterVehicleRequest> registration;
 };
 
 struct StreamProgress {
@@ -43,10 +52,17 @@ struct StreamProgress {
 };
 
 struct StreamReport {
+  // How the streaming ended: OK after the final ack, else the error of the last attempt. The counters below
+  // hold either way (what the server acknowledged before the error).
+  Status status;
   uint64_t sent = 0;
   uint64_t skipped_already_accepted = 0;
   uint64_t last_accepted_seq = 0;
   uint64_t last_processed_seq = 0;
+  uint64_t last_stored_seq = 0;  // IngestAck.last_stored_seq: durable on the server
+  bool durable = false;          // the server logs what it accepts (IngestAck.durable)
+  // What the server acknowledged: the last stored seq when it is durable, else the last accepted one.
+  uint64_t acknowledged_seq() const { return durable ? last_stored_seq : last_accepted_seq; }
   uint64_t duplicates = 0;
   int reconnects = 0;
   std::vector<v1::Rejection> rejections;
@@ -81,8 +97,9 @@ class FleetClient {
 
   // Streams a vehicle's messages through Ingest, honouring acknowledgements: at most max_in_flight messages
   // unacknowledged, resumes after the server's last accepted seq on reconnect, waits for the final ack
-  // (everything processed). Rejected messages are reported, not retried.
-  StatusOr<StreamReport> StreamVehicle(const std::string& vehicle_id, MessageSource* source,
+  // (everything processed). Rejected messages are reported, not retried. The report's status says whether it
+  // completed; its counters say what was acknowledged either way.
+  StreamReport StreamVehicle(const std::string& vehicle_id, MessageSource* source,
                                        const StreamOptions& options, StreamProgress* progress);
 
   v1::FleetSlam::Stub* stub() { return stub_.get(); }

@@ -26,6 +26,19 @@ server:
   # On SIGTERM / SIGINT, once every accepted message is processed, save the state to this file (relative to
   # state_dir; load it with --load-state at the next start). Empty: nothing is saved.
   save_state_on_shutdown: ""
+  # Durable ingest (docs/durability.md). `log`: every accepted message, registration and finished trajectory
+  # is committed to the store (SQLite, WAL, synchronous=FULL) before it is acknowledged
+  # (IngestAck.last_stored_seq), and a restart recovers from it. `none`: acknowledged data lives in memory only
+  # until a SaveState (GetStatus says so).
+  durability: log
+  # The store's file, relative to state_dir (a damaged file is moved aside as FILE.damaged-<unix ms>).
+  store_file: fleetslam.db
+  # Size limit of the store, MB (ingest answers RESOURCE_EXHAUSTED beyond it, before the disk fills); 0 = none.
+  store_max_mb: 0
+  # How often maps whose every vehicle has finished are checkpointed, which truncates their log.
+  checkpoint_interval_s: 60
+  # How long an acknowledgement waits for its commit before it is sent with what is durable so far.
+  commit_wait_ms: 1000
 
 engine:
   # Worker threads processing vehicles' data; each vehicle is processed by one worker at a time, in order.

@@ -1,7 +1,7 @@
 # server: the gRPC layer. It translates with the API's library (api/), which the CLI and tools share.
 fleetslam_library(fleetslam_service
   SOURCES fleetslam_service.cc ingest_handler.cc subscribe_handler.cc
-  DEPS fleetslam_api_translate fleetslam_api_state fleetslam_config fleetslam_grpc spdlog::spdlog)
+  DEPS fleetslam_api_translate fleetslam_api_state fleetslam_api_durable fleetslam_config fleetslam_grpc spdlog::spdlog)
 target_compile_definitions(fleetslam_service PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 
 add_executable(fleetslam-server server_main.cc)

@@ -17,28 +17,40 @@ grpc::Status NotYet(const char* rpc, const char* capability) {
 
 }  // namespace
 
-FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions& options)
-    : engine_(engine), options_(options) {}
+FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable,
+                                   v1::RecoveryReport recovery)
+    : engine_(engine), durable_(durable), recovery_(std::move(recovery)), options_(options) {}
+
+std::string FleetSlamService::MapOf(const std::string& vehicle_id) const {
+  for (const auto& v : engine_->ListVehicles("")) {
+    if (v.vehicle_id == vehicle_id) return v.map_id;
+  }
+  return "";
+}
+
+Status FleetSlamService::WaitStored(uint64_t ticket) const {
+  if (!durable_ || ticket == 0) return Status::Ok();
+  return durable_->WaitDurable(ticket, std::chrono::milliseconds(options_.commit_wait_ms));
+}
 
 void FleetSlamService::BeginShutdown() { shutting_down_ = true; }
 
 grpc::Status FleetSlamService::RegisterVehicle(grpc::ServerContext*, const v1::RegisterVehicleRequest* request,
                                                v1::RegisterVehicleResponse* response) {
-  if (!request->has_vehicle()) return ToGrpcStatus(InvalidArgument("vehicle: not set"));
-  auto vehicle = FromProto(request->vehicle());
-  if (!vehicle.ok()) return ToGrpcStatus(vehicle.status());
-  std::optional<GeodeticOrigin> origin;
-  if (request->has_map_origin()) {
-    const auto& o = request->map_origin();
-    if (!(std::abs(o.latitude_deg()) <= 90.0) || !(std::abs(o.longitude_deg()) <= 180.0) ||
-        !std::isfinite(o.altitude_m())) {
-      return ToGrpcStatus(InvalidArgument("map_origin: latitude_deg must be in [-90, 90], longitude_deg in "
-                                          "[-180, 180], altitude_m finite"));
-    }
-    origin = FromProto(o);
+  const auto registration = FromProto(*request);
+  if (!registration.ok()) return ToGrpcStatus(registration.status());
+  if (durable_) {
+    if (Status h = durable_->health(); !h.ok()) return ToGrpcStatus(h.WithContext("registration refused"));
   }
-  const auto outcome = engine_->RegisterVehicle(*vehicle, origin);
+  const auto outcome = engine_->RegisterVehicle(registration->vehicle, registration->map_origin);
   if (!outcome.ok()) return ToGrpcStatus(outcome.status());
+  if (durable_ && outcome->created) {
+    const uint64_t ticket = durable_->LogRegistration(*request, registration->vehicle.map_id);
+    if (Status stored = WaitStored(ticket); !stored.ok()) {
+      return ToGrpcStatus(stored.WithContext("vehicle \"" + registration->vehicle.vehicle_id +
+                                             "\" registered, but its registration is not durable yet"));
+    }
+  }
   response->set_created(outcome->created);
   response->set_last_accepted_seq(outcome->last_accepted_seq);
   return grpc::Status::OK;
@@ -178,6 +190,15 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
   response->set_worker_threads(static_cast<uint32_t>(engine_->worker_threads()));
   for (const auto& info : engine_->GetVehicleStatus()) *response->add_vehicles() = ToProto(info);
   for (const auto& info : engine_->GetMapStatus()) *response->add_maps() = ToProto(info);
+  auto* durability = response->mutable_durability();
+  if (durable_) {
+    *durability = durable_->ToStatusProto();
+    durability->set_mode("log");
+  } else {
+    durability->set_mode("none");
+    durability->set_healthy(true);
+  }
+  *durability->mutable_recovery() = recovery_;
   return grpc::Status::OK;
 }
 
@@ -185,6 +206,13 @@ grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::
                                                 v1::FinishTrajectoryResponse* response) {
   const auto counters =
       engine_->FinishTrajectory(request->vehicle_id(), std::chrono::milliseconds(options_.processing_timeout_ms));
+  // The trajectory is closed even when its processing outlasted the timeout: that is logged too.
+  if (durable_ && (counters.ok() || counters.status().code() == StatusCode::kDeadlineExceeded)) {
+    const uint64_t ticket = durable_->LogFinish(request->vehicle_id(), MapOf(request->vehicle_id()));
+    if (Status stored = WaitStored(ticket); !stored.ok()) {
+      return ToGrpcStatus(stored.WithContext("trajectory finished, but not durable yet"));
+    }
+  }
   if (!counters.ok()) return ToGrpcStatus(counters.status());
   response->set_last_processed_seq(counters->last_processed_seq);
   return grpc::Status::OK;
@@ -192,8 +220,14 @@ grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::
 
 grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest* request,
                                                     v1::RunFinalOptimizationResponse*) {
-  return ToGrpcStatus(engine_->RunFinalOptimization(MapIdOrDefault(request->map_id()),
-                                                    std::chrono::milliseconds(options_.processing_timeout_ms)));
+  const std::string map_id = MapIdOrDefault(request->map_id());
+  const Status optimized =
+      engine_->RunFinalOptimization(map_id, std::chrono::milliseconds(options_.processing_timeout_ms));
+  if (!optimized.ok() || !durable_) return ToGrpcStatus(optimized);
+  if (Status stored = WaitStored(durable_->LogFinalOptimization(map_id)); !stored.ok()) {
+    return ToGrpcStatus(stored.WithContext("final optimisation done, but not durable yet"));
+  }
+  return grpc::Status::OK;
 }
 
 grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::ExportOctoMapRequest* request,
@@ -238,6 +272,13 @@ grpc::Status FleetSlamService::LoadState(grpc::ServerContext*, const v1::LoadSta
   if (Status restored = engine_->RestoreState(std::move(*state)); !restored.ok()) {
     response->Clear();
     return ToGrpcStatus(restored.WithContext(*path));
+  }
+  // The loaded maps are settled (restored vehicles are finished): checkpointed now, they survive a crash.
+  if (durable_) {
+    if (const auto round = durable_->CheckpointSettledMaps(*engine_); !round.ok()) {
+      return ToGrpcStatus(round.status().WithContext(
+          *path + " is loaded, but not durable yet (the checkpoint is retried every server.checkpoint_interval_s)"));
+    }
   }
   return grpc::Status::OK;
 }

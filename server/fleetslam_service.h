@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 
+#include "api/durable_ingest.h"
 #include "core/config/server_config.h"
 #include "core/engine/engine_interface.h"
 #include "fleetslam/v1/service.grpc.pb.h"
@@ -14,7 +15,10 @@ namespace fleetslam {
 
 class FleetSlamService final : public v1::FleetSlam::Service {
  public:
-  FleetSlamService(EngineInterface* engine, const ServerOptions& options);
+  // `durable`: the durable store's writer (server.durability: log), null for `none`; `recovery`: what the
+  // start recovered from it (GetStatus reports both).
+  FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable = nullptr,
+                   v1::RecoveryReport recovery = {});
 
   // After this, new streams and data are refused with UNAVAILABLE and Subscribe streams end.
   void BeginShutdown();
@@ -44,8 +48,14 @@ class FleetSlamService final : public v1::FleetSlam::Service {
 
  private:
   void FillAck(const std::string& vehicle_id, v1::IngestAck* ack) const;
+  // The map of a registered vehicle (empty when unknown).
+  std::string MapOf(const std::string& vehicle_id) const;
+  // Waits (server.commit_wait_ms) for a logged record; OK without a durable store.
+  Status WaitStored(uint64_t ticket) const;
 
   EngineInterface* const engine_;  // not owned
+  DurableIngest* const durable_;   // not owned; null: server.durability none
+  const v1::RecoveryReport recovery_;
   const ServerOptions options_;
   const std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   std::atomic<bool> shutting_down_{false};

@@ -30,7 +30,10 @@ void FleetSlamService::FillAck(const std::string& vehicle_id, v1::IngestAck* ack
     ack->set_last_accepted_seq(counters->last_accepted_seq);
     ack->set_last_processed_seq(counters->last_processed_seq);
   }
-  ack->set_last_stored_seq(0);  // no durable store yet (documented in service.proto)
+  if (durable_) {
+    ack->set_durable(true);
+    ack->set_last_stored_seq(durable_->stored_seq(vehicle_id));
+  }
 }
 
 grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stream) {
@@ -49,8 +52,10 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
   FillAck(vehicle_id, response.mutable_ack());
   if (!stream->Write(response)) return grpc::Status::OK;
 
+  const std::string map_id = durable_ ? MapOf(vehicle_id) : std::string();
   v1::IngestAck pending;
   int since_ack = 0;
+  uint64_t last_ticket = 0;  // the latest message logged on this stream
   const auto send_pending = [&]() -> bool {
     v1::IngestResponse r;
     *r.mutable_ack() = pending;
@@ -59,11 +64,26 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
     since_ack = 0;
     return stream->Write(r);
   };
+  // An ack reports what is durable: it waits for the stream's latest commit (the other streams' messages go
+  // into the same commit meanwhile). A store that fails ends the stream with its reason; a slow one only
+  // makes the ack report less.
+  const auto wait_stored = [&]() -> Status {
+    const Status stored = WaitStored(last_ticket);
+    return stored.code() == StatusCode::kDeadlineExceeded ? Status::Ok() : stored;
+  };
 
   while (stream->Read(&request)) {
     if (!request.has_message()) {
       return ToGrpcStatus(InvalidArgument(request.has_open() ? "`open` may only be the first request of a stream"
                                                               : "IngestRequest: neither `open` nor `message` is set"));
+    }
+    if (durable_) {
+      // Nothing is taken in that cannot be made durable (RESOURCE_EXHAUSTED for a full store, UNAVAILABLE...).
+      if (Status h = durable_->health(); !h.ok()) {
+        send_pending();
+        spdlog::warn("ingest: vehicle {} refused: {}", vehicle_id, h.ToString());
+        return ToGrpcStatus(h.WithContext("the durable store takes no data"));
+      }
     }
     const uint64_t seq = request.message().seq();
     auto message = FromProto(request.message());
@@ -76,6 +96,7 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
     }
     switch (outcome.kind) {
       case AcceptOutcome::Kind::kAccepted:
+        if (durable_) last_ticket = durable_->LogMessage(vehicle_id, map_id, request.message());
         ++since_ack;
         break;
       case AcceptOutcome::Kind::kDuplicate:
@@ -96,11 +117,23 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
         spdlog::warn("ingest: vehicle {} stream ended: {}", vehicle_id, outcome.status.ToString());
         return ToGrpcStatus(outcome.status);
     }
-    if (since_ack >= options_.ack_every && !send_pending()) return grpc::Status::OK;
+    if (since_ack >= options_.ack_every) {
+      const Status stored = wait_stored();
+      if (!send_pending()) return grpc::Status::OK;
+      if (!stored.ok()) return ToGrpcStatus(stored);
+    }
   }
   if (context->IsCancelled()) return grpc::Status::CANCELLED;
 
-  // The client half-closed: report once everything accepted has been processed.
+  // The client half-closed: report once everything accepted is durable and processed.
+  if (durable_ && last_ticket > 0) {
+    const Status stored =
+        durable_->WaitDurable(last_ticket, std::chrono::milliseconds(options_.processing_timeout_ms));
+    if (!stored.ok()) {
+      send_pending();
+      return ToGrpcStatus(stored);
+    }
+  }
   const auto processed = engine_->WaitProcessed(vehicle_id, std::chrono::milliseconds(options_.processing_timeout_ms));
   if (!processed.ok()) return ToGrpcStatus(processed.status());
   pending.set_final(true);

@@ -1,9 +1,12 @@
 // fleetslam-server: the gRPC SLAM service.
 //
-//   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--state-dir DIR] [--load-state FILE]
+//   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--state-dir DIR]
+//                    [--durability log|none] [--load-state FILE]
 //
+// Start: with server.durability `log` (the default), the durable store under state_dir is opened and
+// recovered (checkpoints restored, the log replayed) before the port is opened (docs/durability.md).
 // SIGTERM / SIGINT: stop accepting, let in-flight RPCs and queued processing finish (up to
-// server.shutdown_grace_s), exit 0.
+// server.shutdown_grace_s), checkpoint settled maps, exit 0. SIGKILL loses nothing acknowledged.
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
@@ -14,9 +17,12 @@
 #include <fstream>
 #include <thread>
 
+#include "api/durable_ingest.h"
+#include "api/recovery.h"
 #include "api/state_file.h"
 #include "core/config/server_config.h"
 #include "core/engine/fleet_engine.h"
+#include "core/store/sqlite_store.h"
 #include "server/fleetslam_service.h"
 
 namespace {
@@ -29,6 +35,46 @@ int WaitForSignal() {
   int sig = 0;
   sigwait(&set, &sig);
   return sig;
+}
+
+// The durable store (server.durability: log) and what the start recovered from it. A store that cannot be
+// opened does not stop the server: queries work, and every write answers why (UNAVAILABLE naming the file).
+struct Durability {
+  std::unique_ptr<fleetslam::SqliteStore> store;
+  std::unique_ptr<fleetslam::DurableIngest> ingest;
+  fleetslam::v1::RecoveryReport recovery;
+};
+
+Durability OpenDurability(const fleetslam::ServerOptions& options, fleetslam::FleetEngine* engine) {
+  Durability d;
+  fleetslam::SqliteStoreOptions store_options;
+  store_options.path = options.state_dir + "/" + options.store_file;
+  store_options.max_size_bytes = static_cast<uint64_t>(options.store_max_mb) * 1024 * 1024;
+  std::vector<fleetslam::StoreCorruption> damage;
+  auto store = fleetslam::SqliteStore::Open(store_options, &damage);
+  if (!store.ok()) {
+    spdlog::error("durable store: {}; the server takes no data until it can be opened", store.status().ToString());
+    d.ingest = std::make_unique<fleetslam::DurableIngest>(nullptr, store.status(), fleetslam::GroupCommitOptions{});
+    return d;
+  }
+  d.store = std::move(*store);
+  const fleetslam::RecoveryResult recovered =
+      fleetslam::Recover(*d.store, engine, std::chrono::milliseconds(options.processing_timeout_ms));
+  d.recovery = recovered.report;
+  for (const auto& c : damage) {
+    const std::string what = "store: " + (c.lsn > 0 ? "record " + std::to_string(c.lsn) + ": " : "") + c.reason;
+    spdlog::error("recovery: {}", what);
+    d.recovery.add_problems(what);
+  }
+  d.ingest = std::make_unique<fleetslam::DurableIngest>(d.store.get(), fleetslam::Status::Ok(),
+                                                        fleetslam::GroupCommitOptions{});
+  for (const auto& [vehicle_id, seq] : recovered.stored_seq) d.ingest->SetRecovered(vehicle_id, seq);
+  spdlog::info("durable store {}: recovered {} vehicle(s), {} map(s) from checkpoints, {} record(s) replayed "
+               "({} messages) in {:.2f} s, {} problem(s)",
+               d.store->Describe(), d.recovery.vehicles_recovered(), d.recovery.maps_restored(),
+               d.recovery.records_replayed(), d.recovery.messages_replayed(), d.recovery.duration_s(),
+               d.recovery.problems_size());
+  return d;
 }
 
 std::string HostOf(const std::string& address) {
@@ -52,10 +98,13 @@ int main(int argc, char** argv) {
   std::string ready_file;
   std::string load_state;
   std::string state_dir;
+  std::string durability_mode;
   app.add_option("--config", config_path, "server configuration YAML")->capture_default_str();
   app.add_option("--listen", listen, "HOST:PORT to listen on (overrides server.listen; port 0 = any free port)");
   app.add_option("--ready-file", ready_file, "write the bound HOST:PORT to this file once serving");
   app.add_option("--state-dir", state_dir, "directory of saved states (overrides server.state_dir)");
+  app.add_option("--durability", durability_mode, "log | none (overrides server.durability)")
+      ->check(CLI::IsMember({"log", "none"}));
   app.add_option("--load-state", load_state, "load a saved state (SaveState) before serving")->check(CLI::ExistingFile);
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   CLI11_PARSE(app, argc, argv);
@@ -67,6 +116,7 @@ int main(int argc, char** argv) {
   }
   if (!listen.empty()) config->server.listen_address = listen;
   if (!state_dir.empty()) config->server.state_dir = state_dir;
+  if (!durability_mode.empty()) config->server.durability = durability_mode;
   std::string shutdown_state;
   if (!config->server.save_state_on_shutdown.empty()) {
     auto path = fleetslam::ResolveStatePath(config->server.state_dir, config->server.save_state_on_shutdown);
@@ -79,17 +129,33 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(config->server.log_level));
 
   fleetslam::FleetEngine engine(config->engine);
+  Durability durability;
+  if (config->server.durability == "log") {
+    durability = OpenDurability(config->server, &engine);
+  } else {
+    spdlog::warn("server.durability is none: acknowledged data lives in memory only until a SaveState");
+  }
   if (!load_state.empty()) {
     auto state = fleetslam::ReadStateFile(load_state);
     const fleetslam::Status restored =
         state.ok() ? engine.RestoreState(std::move(*state)) : state.status();
-    if (!restored.ok()) {
+    if (restored.code() == fleetslam::StatusCode::kAlreadyExists && durability.recovery.maps_restored() > 0) {
+      spdlog::warn("--load-state {}: {} (recovered from the durable store already)", load_state, restored.ToString());
+    } else if (!restored.ok()) {
       spdlog::error("--load-state {}: {}", load_state, restored.ToString());
       return 1;
+    } else {
+      spdlog::info("loaded state {}", load_state);
+      if (durability.store) {
+        const auto round = durability.ingest->CheckpointSettledMaps(engine);
+        if (!round.ok()) spdlog::warn("--load-state {}: not checkpointed yet: {}", load_state, round.status().ToString());
+      }
     }
-    spdlog::info("loaded state {}", load_state);
   }
-  fleetslam::FleetSlamService service(&engine, config->server);
+  fleetslam::FleetSlamService service(&engine, config->server, durability.ingest.get(), durability.recovery);
+  if (durability.ingest) {
+    durability.ingest->StartCheckpoints(&engine, std::chrono::seconds(config->server.checkpoint_interval_s));
+  }
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -124,6 +190,16 @@ int main(int argc, char** argv) {
   engine.BeginShutdown();
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(config->server.shutdown_grace_s));
   server->Wait();
+  if (durability.ingest) {
+    // What is still queued is committed, and settled maps are checkpointed (their log cut) before exit.
+    for (const auto& v : engine.ListVehicles("")) {
+      const auto waited = engine.WaitProcessed(v.vehicle_id, std::chrono::seconds(config->server.shutdown_grace_s));
+      if (!waited.ok()) spdlog::warn("checkpoint on shutdown: {}", waited.status().ToString());
+    }
+    durability.ingest->StopCheckpoints();
+    const auto flushed = durability.ingest->Flush(std::chrono::seconds(config->server.shutdown_grace_s));
+    if (!flushed.ok()) spdlog::error("durable store: {}", flushed.ToString());
+  }
   if (!shutdown_state.empty()) {
     // Everything accepted is processed first, so the file holds every acknowledged message's effect.
     for (const auto& v : engine.ListVehicles("")) {

@@ -16,6 +16,14 @@ fleetslam_test(fleetslam_e2e_test
   LABELS e2e)
 add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)
 
+# Durable ingest: SIGKILL at random moments while two cars stream (FLEETSLAM_CRASH_ROUNDS, bench/crash.sh),
+# and the store's faults (full, unwritable) as a client meets them.
+fleetslam_test(fleetslam_e2e_crash_test
+  SOURCES e2e_crash_test.cc e2e_store_faults_test.cc
+  DEPS fleetslam_test_support fleetslam_client fleetslam_log_source nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(fleetslam_e2e_crash_test fleetslam-server fleetslam)
+
 # The real nuScenes extract (../shared/data) through dataset nuscenes, eval doppler, replay and run; skips
 # when the data are absent, fails under CI=true (core/common/testing/shared_data.h).
 fleetslam_test(fleetslam_e2e_nuscenes_test

@@ -20,10 +20,11 @@ namespace {
 using testing::ReadFile;
 using testing::RunCli;
 
-// The default configuration with the state directory in `dir`.
+// The default configuration with the state directory in `dir`. Without the durable store: these tests are
+// about state files, which a server with its store would not need to load (e2e_crash_test.cc covers that).
 std::string ConfigWithStateDir(const std::string& dir) {
   const std::string path = dir + "/server.yaml";
-  std::ofstream(path) << "server:\n  state_dir: " << dir << "/state\n";
+  std::ofstream(path) << "server:\n  state_dir: " << dir << "/state\n  durability: none\n";
   return path;
 }
 
@@ -113,7 +114,8 @@ TEST(StateE2eTest, SavedMapLoadsIntoANewServerAndALocalizingDriveLeavesItUnchang
 TEST(StateE2eTest, ServerSavesItsStateOnShutdownAndTheNextOneStartsFromIt) {
   const std::string dir = testing::MakeTempDir();
   const std::string config = dir + "/server.yaml";
-  std::ofstream(config) << "server:\n  state_dir: " << dir << "/state\n  save_state_on_shutdown: last/shutdown.fsstate\n";
+  std::ofstream(config) << "server:\n  state_dir: " << dir << "/state\n  durability: none\n"
+                         << "  save_state_on_shutdown: last/shutdown.fsstate\n";
   const std::string log = dir + "/drive.log";
   ASSERT_EQ(RunCli({"sim", "--scenario", "demo-loop", "--seed", "3", "--duration", "20", "-o", log}).exit_code, 0);
   std::string before;
@@ -128,7 +130,7 @@ TEST(StateE2eTest, ServerSavesItsStateOnShutdownAndTheNextOneStartsFromIt) {
   }
   const std::string saved = dir + "/state/last/shutdown.fsstate";
   ASSERT_FALSE(ReadFile(saved).empty()) << "nothing saved on shutdown";
-  std::ofstream(dir + "/plain.yaml") << "server:\n  state_dir: " << dir << "/state\n";
+  std::ofstream(dir + "/plain.yaml") << "server:\n  state_dir: " << dir << "/state\n  durability: none\n";
   testing::ServerProcess next(dir + "/plain.yaml", {"--load-state", saved});
   ASSERT_TRUE(next.ready());
   ASSERT_EQ(RunCli({"--server", next.address(), "trajectory", "demo-car", "-o", dir + "/after.tum"}).exit_code, 0);

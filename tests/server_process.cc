@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -41,7 +42,21 @@ std::string MakeTempDir() {
 ServerProcess::ServerProcess(const std::string& config, const std::vector<std::string>& extra_args)
     : dir_(MakeTempDir()) {
   const std::string ready = dir_ + "/ready";
-  std::vector<std::string> args = {FLEETSLAM_SERVER_BIN, "--config", config, "--listen", "127.0.0.1:0", "--ready-file", ready};
+  std::vector<std::string> args = {FLEETSLAM_SERVER_BIN, "--config", config, "--ready-file", ready};
+  if (std::find(extra_args.begin(), extra_args.end(), "--listen") == extra_args.end()) {
+    args.insert(args.end(), {"--listen", "127.0.0.1:0"});
+  }
+  state_dir_ = dir_ + "/state";
+  for (std::size_t i = 0; i + 1 < extra_args.size(); ++i) {
+    if (extra_args[i] == "--state-dir") state_dir_ = extra_args[i + 1];
+  }
+  bool config_names_state_dir = false;
+  if (config.rfind("config/", 0) != 0) {  // a test's own config may set server.state_dir itself
+    config_names_state_dir = ReadFile(config).find("state_dir:") != std::string::npos;
+  }
+  if (std::find(extra_args.begin(), extra_args.end(), "--state-dir") == extra_args.end() && !config_names_state_dir) {
+    args.insert(args.end(), {"--state-dir", state_dir_});
+  }
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -79,6 +94,13 @@ int ServerProcess::Terminate(double timeout_s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return -1;
+}
+
+void ServerProcess::Kill() {
+  if (pid_ <= 0) return;
+  kill(pid_, SIGKILL);
+  waitpid(pid_, nullptr, 0);
+  pid_ = -1;
 }
 
 ServerProcess::~ServerProcess() {

@@ -7,7 +7,10 @@
 
 namespace fleetslam::testing {
 
-// Starts fleetslam-server with `config` (and `extra_args`) on 127.0.0.1:0 and waits for its ready file.
+// Starts fleetslam-server with `config` (and `extra_args`) on 127.0.0.1:0 (unless they name a --listen) and
+// waits for its ready file. Unless
+// `extra_args` name a --state-dir, the server's state (its durable store included) goes to a fresh temporary
+// directory, so tests never share a store or write into the source tree.
 class ServerProcess {
  public:
   explicit ServerProcess(const std::string& config = "config/server.yaml", const std::vector<std::string>& extra_args = {});
@@ -19,11 +22,15 @@ class ServerProcess {
   const std::string& address() const { return address_; }
   // Sends SIGTERM and returns the exit status (or -1 if it did not exit within `timeout_s`).
   int Terminate(double timeout_s = 30.0);
+  // SIGKILL, as a crash or an OOM kill would: no shutdown code runs. Returns once the process is gone.
+  void Kill();
+  const std::string& state_dir() const { return state_dir_; }
 
  private:
   pid_t pid_ = -1;
   std::string address_;
   std::string dir_;
+  std::string state_dir_;
 };
 
 struct CommandResult {

@@ -13,39 +13,11 @@
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/log_file.h"
+#include "client/log_source.h"
 #include "core/config/vehicle_config.h"
 
 namespace fleetslam::cli {
 namespace {
-
-// One vehicle's messages from a log file, restartable by reopening the file.
-class LogVehicleSource final : public MessageSource {
- public:
-  LogVehicleSource(std::string path, std::string vehicle_id) : path_(std::move(path)), vehicle_id_(std::move(vehicle_id)) {}
-
-  fleetslam::Status Restart() override {
-    auto reader = LogReader::Open(path_);
-    if (!reader.ok()) return reader.status();
-    reader_ = std::move(*reader);
-    return fleetslam::Status::Ok();
-  }
-  bool Next(v1::SensorMessage* message) override {
-    v1::LogRecord record;
-    while (reader_ && reader_->Next(&record)) {
-      if (record.vehicle_id() == vehicle_id_) {
-        *message = std::move(*record.mutable_message());
-        return true;
-      }
-    }
-    return false;
-  }
-  fleetslam::Status status() const override { return reader_ ? reader_->status() : fleetslam::Status::Ok(); }
-
- private:
-  std::string path_;
-  std::string vehicle_id_;
-  std::unique_ptr<LogReader> reader_;
-};
 
 // Acknowledgement latencies: exact percentiles, and a histogram with fixed log-spaced buckets (20 per
 // decade from 1 us) that summaries of several replays can be merged with (bench/run.sh does).
@@ -80,13 +52,19 @@ nlohmann::json LatencySummary(std::vector<float> ms) {
   return j;
 }
 
+v1::RegisterVehicleRequest RegistrationFor(const v1::LogHeader& header, int vehicle,
+                                           const LogVehicleOptions& options) {
+  v1::RegisterVehicleRequest request;
+  *request.mutable_vehicle() = ApplyLogVehicleOptions(header.vehicles(vehicle), options);
+  if (header.has_geodetic_origin()) *request.mutable_map_origin() = header.geodetic_origin();
+  return request;
+}
+
 int RegisterAll(FleetClient* client, const v1::LogHeader& header, const LogVehicleOptions& options, bool quiet) {
-  for (const auto& v : header.vehicles()) {
-    v1::RegisterVehicleRequest request;
-    *request.mutable_vehicle() = ApplyLogVehicleOptions(v, options);
-    if (header.has_geodetic_origin()) *request.mutable_map_origin() = header.geodetic_origin();
+  for (int i = 0; i < header.vehicles_size(); ++i) {
+    const v1::RegisterVehicleRequest request = RegistrationFor(header, i, options);
     const auto r = client->RegisterVehicle(request);
-    if (!r.ok()) return Fail("register " + v.vehicle_id(), r.status());
+    if (!r.ok()) return Fail("register " + request.vehicle().vehicle_id(), r.status());
     if (!quiet) {
       std::fprintf(stderr, "%s %s (last accepted seq %llu)\n", r->created() ? "registered" : "already registered",
                    request.vehicle().vehicle_id().c_str(), static_cast<unsigned long long>(r->last_accepted_seq()));
@@ -142,14 +120,15 @@ int Replay(const Global& g, const ReplayOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = static_cast<std::size_t>(header.vehicles_size());
   std::vector<StreamProgress> progress(n);
-  std::vector<StatusOr<StreamReport>> reports(n, StatusOr<StreamReport>(Unavailable("not run")));
+  std::vector<StreamReport> reports(n);
   std::vector<std::thread> threads;
   StreamOptions options;
   options.rate = o.rate;
   options.max_in_flight = o.max_in_flight;
   for (std::size_t i = 0; i < n; ++i) {
-    threads.emplace_back([&, i] {
+    threads.emplace_back([&, i, options]() mutable {
       const std::string& log_id = header.vehicles(static_cast<int>(i)).vehicle_id();
+      options.registration = RegistrationFor(header, static_cast<int>(i), o.vehicles);
       LogVehicleSource source(o.log, log_id);
       reports[i] = client->StreamVehicle(log_id + o.vehicles.id_suffix, &source, options, &progress[i]);
     });
@@ -179,23 +158,36 @@ int Replay(const Global& g, const ReplayOptions& o) {
   if (bar) std::fprintf(stderr, "\n");
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  // The log's messages that the server acknowledged (each vehicle's up to its acknowledged seq).
+  std::map<std::string, uint64_t> acknowledged_seq;
+  for (std::size_t i = 0; i < n; ++i) {
+    acknowledged_seq[header.vehicles(static_cast<int>(i)).vehicle_id()] = reports[i].acknowledged_seq();
+  }
+  uint64_t acknowledged = 0;
+  if (auto again = LogReader::Open(o.log); again.ok()) {
+    v1::LogRecord record;
+    while ((*again)->Next(&record)) {
+      const auto it = acknowledged_seq.find(record.vehicle_id());
+      if (it != acknowledged_seq.end() && record.message().seq() <= it->second) ++acknowledged;
+    }
+  }
   int rc = 0;
   uint64_t sent = 0, rejected = 0, skipped = 0;
   nlohmann::json per_vehicle = nlohmann::json::object();
   std::vector<float> all_latencies_ms;
   for (std::size_t i = 0; i < n; ++i) {
     const std::string id = header.vehicles(static_cast<int>(i)).vehicle_id() + o.vehicles.id_suffix;
-    if (!reports[i].ok()) {
-      rc = Fail("replay " + id, reports[i].status());
-      continue;
-    }
-    const StreamReport& r = *reports[i];
+    const StreamReport& r = reports[i];
+    if (!r.status.ok()) rc = Fail("replay " + id, r.status);
     sent += r.sent;
     rejected += r.rejections.size();
     skipped += r.skipped_already_accepted;
     per_vehicle[id] = {{"sent", r.sent}, {"rejected", r.rejections.size()}, {"duplicates", r.duplicates},
                        {"skipped_already_accepted", r.skipped_already_accepted},
-                       {"last_processed_seq", r.last_processed_seq}, {"reconnects", r.reconnects},
+                       {"last_processed_seq", r.last_processed_seq}, {"last_accepted_seq", r.last_accepted_seq},
+                       {"last_stored_seq", r.last_stored_seq}, {"durable", r.durable},
+                       {"acknowledged_seq", r.acknowledged_seq()}, {"reconnects", r.reconnects},
+                       {"status", r.status.ToString()},
                        {"ack_latency_ms", LatencySummary(r.ack_latency_ms)}};
     per_vehicle[id]["ack_latency_ms"].erase("histogram");
     all_latencies_ms.insert(all_latencies_ms.end(), r.ack_latency_ms.begin(), r.ack_latency_ms.end());
@@ -203,7 +195,7 @@ int Replay(const Global& g, const ReplayOptions& o) {
       std::fprintf(stderr, "fleetslam: replay %s: rejected seq %llu: %s\n", id.c_str(),
                    static_cast<unsigned long long>(r.rejections[k].seq()), r.rejections[k].message().c_str());
     }
-    if (o.finish) {
+    if (o.finish && r.status.ok()) {
       const auto f = client->FinishTrajectory(id);
       if (!f.ok()) rc = Fail("finish " + id, f.status());
     }
@@ -211,13 +203,20 @@ int Replay(const Global& g, const ReplayOptions& o) {
   if (rc == 0 && rejected > 0) rc = 3;
   const nlohmann::json latency = LatencySummary(all_latencies_ms);
   if (g.json) {
-    PrintJson({{"log", o.log}, {"messages", total}, {"sent", sent}, {"rejected", rejected},
+    PrintJson({{"log", o.log}, {"messages", total}, {"sent", sent}, {"acknowledged", acknowledged},
+               {"rejected", rejected},
                {"skipped_already_accepted", skipped}, {"wall_s", wall_s}, {"vehicles", per_vehicle},
                {"ack_latency_ms", latency}});
   } else {
-    std::printf("replayed %llu of %llu messages for %zu vehicles in %.2f s (%llu rejected, %llu already accepted)\n",
-                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(total), n, wall_s,
-                static_cast<unsigned long long>(rejected), static_cast<unsigned long long>(skipped));
+    // What the server acknowledged (durably when it says so), not what was written to the socket.
+    std::printf("acknowledged %llu of %llu messages%s for %zu vehicles in %.2f s (%llu sent, %llu rejected, "
+                "%llu already accepted)\n",
+                static_cast<unsigned long long>(acknowledged), static_cast<unsigned long long>(total),
+                std::all_of(reports.begin(), reports.end(), [](const StreamReport& r) { return r.durable; })
+                    ? " durably"
+                    : "",
+                n, wall_s, static_cast<unsigned long long>(sent), static_cast<unsigned long long>(rejected),
+                static_cast<unsigned long long>(skipped));
     if (!all_latencies_ms.empty()) {
       std::printf("acknowledgement latency: p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", latency["p50"].get<double>(),
                   latency["p99"].get<double>(), latency["max"].get<double>());

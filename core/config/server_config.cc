@@ -21,6 +21,15 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("state_dir", &o->state_dir));
   if (o->state_dir.empty()) return InvalidArgument("server.state_dir: must not be empty");
   FLEETSLAM_RETURN_IF_ERROR(s.Get("save_state_on_shutdown", &o->save_state_on_shutdown));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("durability", &o->durability));
+  if (o->durability != "log" && o->durability != "none") {
+    return InvalidArgument("server.durability: \"" + o->durability + "\" is not one of log, none");
+  }
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("store_file", &o->store_file));
+  if (o->store_file.empty()) return InvalidArgument("server.store_file: must not be empty");
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("store_max_mb", &o->store_max_mb, 0, 1024 * 1024));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("checkpoint_interval_s", &o->checkpoint_interval_s, 1, 7 * 24 * 3600));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("commit_wait_ms", &o->commit_wait_ms, 1, 600 * 1000));
   static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error"};
   if (kLevels.count(o->log_level) == 0) {
     return InvalidArgument("server.log_level: \"" + o->log_level + "\" is not one of trace, debug, info, warn, error");

@@ -20,6 +20,13 @@ struct ServerOptions {
   std::string log_level = "info";                  // trace, debug, info, warn, error
   std::string state_dir = "state";                 // SaveState / LoadState paths are relative to it
   std::string save_state_on_shutdown;              // relative to state_dir; empty = do not save on SIGTERM
+  // Durable ingest (docs/durability.md): `log` commits every accepted message to the store before it is
+  // acknowledged (IngestAck.last_stored_seq) and recovers from it on start; `none` keeps data in memory only.
+  std::string durability = "log";
+  std::string store_file = "fleetslam.db";         // the SQLite store, relative to state_dir
+  int store_max_mb = 0;                            // the store's size limit (RESOURCE_EXHAUSTED beyond); 0 = none
+  int checkpoint_interval_s = 60;                  // how often settled maps are checkpointed (and their log cut)
+  int commit_wait_ms = 1000;                       // how long an acknowledgement waits for its commit
 };
 
 struct ServerConfig {

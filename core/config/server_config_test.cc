@@ -66,6 +66,8 @@ TEST(ServerConfigTest, TypeAndRangeErrorsNameTheKey) {
   EXPECT_NE(c.status().message().find("engine.grid.resolution_m: -1 outside"), std::string::npos) << c.status().message();
   c = ParseServerConfig("server: [1, 2]\n", "t.yaml");
   EXPECT_FALSE(c.ok());
+  c = ParseServerConfig("server:\n  durability: sometimes\n", "t.yaml");
+  EXPECT_NE(c.status().message().find("server.durability: \"sometimes\" is not one of log, none"), std::string::npos);
   c = ParseServerConfig("server:\n  log_level: loud\n", "t.yaml");
   EXPECT_NE(c.status().message().find("log_level"), std::string::npos);
   c = ParseServerConfig("server: {listen: [\n", "t.yaml");
@@ -113,6 +115,13 @@ TEST(ServerConfigTest, FrontendAndEkfSectionsAreReadAndChecked) {
 TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   const auto shipped = LoadServerConfig("config/server.yaml");
   ASSERT_TRUE(shipped.ok()) << shipped.status().ToString();
+  const ServerOptions server;
+  EXPECT_EQ(shipped->server.ack_every, server.ack_every);
+  EXPECT_EQ(shipped->server.durability, server.durability);
+  EXPECT_EQ(shipped->server.store_file, server.store_file);
+  EXPECT_EQ(shipped->server.store_max_mb, server.store_max_mb);
+  EXPECT_EQ(shipped->server.checkpoint_interval_s, server.checkpoint_interval_s);
+  EXPECT_EQ(shipped->server.commit_wait_ms, server.commit_wait_ms);
   const TrajectoryBuilderOptions& s = shipped->engine.trajectory;
   const TrajectoryBuilderOptions d;
   EXPECT_EQ(s.max_cycle_span_s, d.max_cycle_span_s);

@@ -84,6 +84,9 @@ class EngineInterface {
   // while vehicles stream each is saved as it is at the moment it is read; finish their trajectories (or stop
   // their streams) first for one consistent cut. A pose graph being solved is read when the solve ends.
   virtual EngineState CaptureState() const = 0;
+  // One map and its vehicles, read as CaptureState reads them (NOT_FOUND for an unknown map): what the durable
+  // store checkpoints (core/store/durable_store.h).
+  virtual StatusOr<EngineState> CaptureMapState(const std::string& map_id) const = 0;
   // Adds the saved maps and vehicles (restored vehicles are finished; engine_state.h). All or nothing:
   // ALREADY_EXISTS when a saved map or vehicle id is already on this engine, FAILED_PRECONDITION when the
   // state does not fit this engine's configuration, INVALID_ARGUMENT for an inconsistent state (names the item).

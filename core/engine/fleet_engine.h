@@ -69,6 +69,7 @@ class FleetEngine final : public EngineInterface {
   StatusOr<TrajectoryGraphDiagnostics> GetGraphDiagnostics(const std::string& vehicle_id) const;
 
   EngineState CaptureState() const override;
+  StatusOr<EngineState> CaptureMapState(const std::string& map_id) const override;
   Status RestoreState(EngineState state) override;
 
   void BeginShutdown() override;
@@ -88,6 +89,8 @@ class FleetEngine final : public EngineInterface {
   // The map's sessions, NOT_FOUND for an unknown map, FAILED_PRECONDITION when the pose graph is disabled.
   StatusOr<std::vector<std::shared_ptr<VehicleSession>>> PoseGraphSessions(const std::string& map_id) const;
   bool pose_graph_enabled() const;
+  // CaptureState of every map (`only_map_id` empty) or of one.
+  EngineState Capture(const std::string& only_map_id) const;
 
   const EngineOptions options_;
   VehicleRegistry registry_;

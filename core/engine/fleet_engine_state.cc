@@ -7,12 +7,20 @@
 
 namespace fleetslam {
 
-EngineState FleetEngine::CaptureState() const {
-  const auto sessions = registry_.Sessions();
+EngineState FleetEngine::CaptureState() const { return Capture(""); }
+
+StatusOr<EngineState> FleetEngine::CaptureMapState(const std::string& map_id) const {
+  FLEETSLAM_RETURN_IF_ERROR(FindMap(map_id).status());
+  return Capture(map_id);
+}
+
+EngineState FleetEngine::Capture(const std::string& only_map_id) const {
+  const auto sessions = registry_.Sessions(only_map_id);
   const auto maps = registry_.Maps();
   EngineState state;
   std::map<std::string, std::pair<std::vector<WorldSubmap>, std::vector<WorldNodeRays>>> shares;  // by vehicle
   for (const auto& m : maps) {
+    if (!only_map_id.empty() && m->map_id() != only_map_id) continue;
     FleetMap::Capture capture = m->CaptureState();
     for (auto& [vehicle_id, share] : capture.shares) shares[vehicle_id] = std::move(share);
     state.maps.push_back(std::move(capture.map));

@@ -438,6 +438,27 @@ TEST(FleetEngineStateTest, ARestoredMapAndTrajectoryAnswerAsBeforeAndTakeNoData)
   EXPECT_TRUE(b.RegisterVehicle(localizing, std::nullopt).ok());
 }
 
+TEST(FleetEngineStateTest, CaptureMapStateHoldsOnlyThatMapAndItsVehicles) {
+  FleetEngine a{EngineOptions{}};
+  ASSERT_TRUE(a.RegisterVehicle(testing::TestVehicle(), std::nullopt).ok());
+  auto other = testing::TestVehicle("car-2");
+  other.map_id = "depot";
+  ASSERT_TRUE(a.RegisterVehicle(other, std::nullopt).ok());
+  DriveAndFinish(&a);
+  const auto depot = a.CaptureMapState("depot");
+  ASSERT_TRUE(depot.ok()) << depot.status().ToString();
+  ASSERT_EQ(depot->maps.size(), 1u);
+  EXPECT_EQ(depot->maps[0].map_id, "depot");
+  ASSERT_EQ(depot->vehicles.size(), 1u);
+  EXPECT_EQ(depot->vehicles[0].vehicle.vehicle_id, "car-2");
+  const auto main_map = a.CaptureMapState("default");
+  ASSERT_TRUE(main_map.ok());
+  ASSERT_EQ(main_map->vehicles.size(), 1u);
+  EXPECT_EQ(main_map->vehicles[0].vehicle.vehicle_id, "car-1");
+  EXPECT_FALSE(main_map->vehicles[0].submaps.empty());
+  EXPECT_EQ(a.CaptureMapState("nowhere").status().code(), StatusCode::kNotFound);
+}
+
 TEST(FleetEngineStateTest, AMapWithoutSubmapsKeepsItsGridAndAMismatchedConfigIsRefused) {
   EngineOptions options;
   options.pose_graph.enabled = false;

@@ -35,6 +35,7 @@ class MockEngine : public EngineInterface {
   MOCK_METHOD(Status, RunFinalOptimization, (const std::string&, std::chrono::milliseconds), (override));
   MOCK_METHOD(StatusOr<std::string>, ExportPoseGraph, (const std::string&), (const, override));
   MOCK_METHOD(EngineState, CaptureState, (), (const, override));
+  MOCK_METHOD(StatusOr<EngineState>, CaptureMapState, (const std::string&), (const, override));
   MOCK_METHOD(Status, RestoreState, (EngineState), (override));
   MOCK_METHOD(void, BeginShutdown, (), (override));
   MOCK_METHOD(void, AddListener, (EngineListener*), (override));
