@@ -22,7 +22,7 @@ if [[ ! -f $build_dir/CMakeCache.txt ]]; then
 fi
 cmake -S . -B "$build_dir" "${configure[@]}" > /dev/null
 
-mapfile -t folders < <({ grep -rl --include='*.h' --include='*.cc' '#include "core/common/mutex.h"' core server client tools |
+mapfile -t folders < <({ grep -rl --include='*.h' --include='*.cc' '#include "core/common/mutex.h"' core api server client tools |
                            xargs -r -n1 dirname
                          printf '%s\n' "$@"; } | sort -u)
 pattern="^($(IFS='|'; echo "${folders[*]}"))/CMakeFiles/[^/]+\\.dir/.*\\.o\$"
