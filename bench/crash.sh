@@ -31,8 +31,8 @@ if [[ ! -x "$test_bin" || ! -x "$build_dir/bin/fleetslam-server" ]]; then
 fi
 report=$(mktemp /tmp/fleetslam-crash.XXXXXX.json)
 trap 'rm -f "$report"' EXIT
-FLEETSLAM_CRASH_ROUNDS="$rounds" FLEETSLAM_CRASH_REPORT="$report" ${seed:+FLEETSLAM_CRASH_SEED="$seed"} \
-  "$test_bin" > "$report.log" 2>&1 || { cat "$report.log" >&2; rm -f "$report.log"; exit 1; }
+env FLEETSLAM_CRASH_ROUNDS="$rounds" FLEETSLAM_CRASH_REPORT="$report" ${seed:+FLEETSLAM_CRASH_SEED="$seed"} \
+  "$test_bin" --gtest_filter='CrashE2eTest.*' > "$report.log" 2>&1 || { cat "$report.log" >&2; rm -f "$report.log"; exit 1; }
 rm -f "$report.log"
 if [[ $json -eq 1 ]]; then
   cat "$report"

@@ -129,6 +129,19 @@ int ShowStatus(const Global& g) {
   }
   std::printf("fleetslam-server %s at %s: %s, up %.1f s, %u worker threads\n", s->version().c_str(), g.server.c_str(),
               s->serving() ? "serving" : "shutting down", s->uptime_s(), s->worker_threads());
+  const v1::DurabilityStatus& d = s->durability();
+  if (d.mode() == "log") {
+    std::printf("  durability log, %s: %s; %llu log records (%.1f MB), %llu map checkpoints, %.1f MB on disk; "
+                "recovered %llu vehicles in %.2f s (%llu messages replayed, %d problems)\n",
+                d.store().c_str(), d.healthy() ? "healthy" : d.error().c_str(),
+                static_cast<unsigned long long>(d.log_records()), static_cast<double>(d.log_bytes()) / 1e6,
+                static_cast<unsigned long long>(d.checkpoints()), static_cast<double>(d.file_bytes()) / 1e6,
+                static_cast<unsigned long long>(d.recovery().vehicles_recovered()), d.recovery().duration_s(),
+                static_cast<unsigned long long>(d.recovery().messages_replayed()), d.recovery().problems_size());
+    for (const auto& p : d.recovery().problems()) std::printf("    recovery problem: %s\n", p.c_str());
+  } else {
+    std::printf("  durability %s: acknowledged data lives in memory only\n", d.mode().c_str());
+  }
   for (const auto& v : s->vehicles()) {
     std::printf("  vehicle %-16s map %-10s %s%s%s%s accepted %llu rejected %llu processed %llu scans %llu queue %u "
                 "distance %.1f m\n",
