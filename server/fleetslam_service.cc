@@ -28,6 +28,13 @@ std::string FleetSlamService::MapOf(const std::string& vehicle_id) const {
   return "";
 }
 
+std::shared_ptr<Mutex> FleetSlamService::VehicleLogOrder(const std::string& vehicle_id) {
+  MutexLock lock(&log_order_mu_);
+  std::shared_ptr<Mutex>& mu = log_order_[vehicle_id];
+  if (!mu) mu = std::make_shared<Mutex>();
+  return mu;
+}
+
 Status FleetSlamService::WaitStored(uint64_t ticket) const {
   if (!durable_ || ticket == 0) return Status::Ok();
   return durable_->WaitDurable(ticket, std::chrono::milliseconds(options_.commit_wait_ms));
@@ -42,10 +49,18 @@ grpc::Status FleetSlamService::RegisterVehicle(grpc::ServerContext*, const v1::R
   if (durable_) {
     if (Status h = durable_->health(); !h.ok()) return ToGrpcStatus(h.WithContext("registration refused"));
   }
-  const auto outcome = engine_->RegisterVehicle(registration->vehicle, registration->map_origin);
+  uint64_t ticket = 0;
+  StatusOr<RegisterOutcome> outcome = Unavailable("not registered");
+  {
+    const auto order = VehicleLogOrder(registration->vehicle.vehicle_id);
+    MutexLock lock(order.get());
+    outcome = engine_->RegisterVehicle(registration->vehicle, registration->map_origin);
+    if (durable_ && outcome.ok() && outcome->created) {
+      ticket = durable_->LogRegistration(*request, registration->vehicle.map_id);
+    }
+  }
   if (!outcome.ok()) return ToGrpcStatus(outcome.status());
-  if (durable_ && outcome->created) {
-    const uint64_t ticket = durable_->LogRegistration(*request, registration->vehicle.map_id);
+  if (ticket > 0) {
     if (Status stored = WaitStored(ticket); !stored.ok()) {
       return ToGrpcStatus(stored.WithContext("vehicle \"" + registration->vehicle.vehicle_id +
                                              "\" registered, but its registration is not durable yet"));
@@ -204,11 +219,19 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
 
 grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::FinishTrajectoryRequest* request,
                                                 v1::FinishTrajectoryResponse* response) {
-  const auto counters =
-      engine_->FinishTrajectory(request->vehicle_id(), std::chrono::milliseconds(options_.processing_timeout_ms));
-  // The trajectory is closed even when its processing outlasted the timeout: that is logged too.
-  if (durable_ && (counters.ok() || counters.status().code() == StatusCode::kDeadlineExceeded)) {
-    const uint64_t ticket = durable_->LogFinish(request->vehicle_id(), MapOf(request->vehicle_id()));
+  StatusOr<SessionCounters> counters = Unavailable("not finished");
+  uint64_t ticket = 0;
+  {
+    const auto order = VehicleLogOrder(request->vehicle_id());
+    MutexLock lock(order.get());
+    counters =
+        engine_->FinishTrajectory(request->vehicle_id(), std::chrono::milliseconds(options_.processing_timeout_ms));
+    // The trajectory is closed even when its processing outlasted the timeout: that is logged too.
+    if (durable_ && (counters.ok() || counters.status().code() == StatusCode::kDeadlineExceeded)) {
+      ticket = durable_->LogFinish(request->vehicle_id(), MapOf(request->vehicle_id()));
+    }
+  }
+  if (ticket > 0) {
     if (Status stored = WaitStored(ticket); !stored.ok()) {
       return ToGrpcStatus(stored.WithContext("trajectory finished, but not durable yet"));
     }

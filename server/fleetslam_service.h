@@ -5,6 +5,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
+#include <memory>
+#include <string>
 
 #include "api/durable_ingest.h"
 #include "core/config/server_config.h"
@@ -52,6 +55,10 @@ class FleetSlamService final : public v1::FleetSlam::Service {
   std::string MapOf(const std::string& vehicle_id) const;
   // Waits (server.commit_wait_ms) for a logged record; OK without a durable store.
   Status WaitStored(uint64_t ticket) const;
+  // Held across an engine call that changes a vehicle and the logging of it (registration, each accepted
+  // message, finish), so the log holds each vehicle's inputs in the order the engine took them: a message
+  // accepted on a stream just before another RPC finished the trajectory is never logged after the finish.
+  std::shared_ptr<Mutex> VehicleLogOrder(const std::string& vehicle_id) FLEETSLAM_EXCLUDES(log_order_mu_);
 
   EngineInterface* const engine_;  // not owned
   DurableIngest* const durable_;   // not owned; null: server.durability none
@@ -59,6 +66,8 @@ class FleetSlamService final : public v1::FleetSlam::Service {
   const ServerOptions options_;
   const std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   std::atomic<bool> shutting_down_{false};
+  Mutex log_order_mu_;
+  std::map<std::string, std::shared_ptr<Mutex>> log_order_ FLEETSLAM_GUARDED_BY(log_order_mu_);
 };
 
 }  // namespace fleetslam

@@ -53,6 +53,7 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
   if (!stream->Write(response)) return grpc::Status::OK;
 
   const std::string map_id = durable_ ? MapOf(vehicle_id) : std::string();
+  const std::shared_ptr<Mutex> log_order = VehicleLogOrder(vehicle_id);
   v1::IngestAck pending;
   int since_ack = 0;
   uint64_t last_ticket = 0;  // the latest message logged on this stream
@@ -92,11 +93,14 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
       engine_->CountRejected(vehicle_id);
       outcome = {AcceptOutcome::Kind::kRejected, message.status()};
     } else {
+      MutexLock lock(log_order.get());
       outcome = engine_->Accept(vehicle_id, std::move(*message));
+      if (durable_ && outcome.kind == AcceptOutcome::Kind::kAccepted) {
+        last_ticket = durable_->LogMessage(vehicle_id, map_id, request.message());
+      }
     }
     switch (outcome.kind) {
       case AcceptOutcome::Kind::kAccepted:
-        if (durable_) last_ticket = durable_->LogMessage(vehicle_id, map_id, request.message());
         ++since_ack;
         break;
       case AcceptOutcome::Kind::kDuplicate:
