@@ -107,6 +107,11 @@ void DurableIngest::SetRecovered(const std::string& vehicle_id, uint64_t seq) {
   recovered_seq_[vehicle_id] = seq;
 }
 
+void DurableIngest::SetCheckpointCurrent(const std::string& map_id) {
+  MutexLock lock(&mu_);
+  checkpointed_generation_[map_id] = map_generation_[map_id];
+}
+
 StatusOr<CheckpointRound> DurableIngest::CheckpointSettledMaps(const EngineInterface& engine) {
   if (!committer_) return store_error_;
   MutexLock round(&round_mu_);
@@ -136,7 +141,9 @@ StatusOr<CheckpointRound> DurableIngest::CheckpointSettledMaps(const EngineInter
     checkpoint.lsn = stats.last_lsn;
     checkpoint.created_unix_ms = UnixMillisNow();
     checkpoint.payload = ToProto(*state, FLEETSLAM_VERSION).SerializeAsString();
+    const auto write_start = std::chrono::steady_clock::now();
     FLEETSLAM_RETURN_IF_ERROR(store_->WriteCheckpoint(checkpoint).WithContext("checkpoint of map \"" + map_id + "\""));
+    result.write_s += SecondsSince(write_start);
     ++result.maps_written;
     result.bytes += checkpoint.payload.size();
     MutexLock lock(&mu_);
@@ -145,8 +152,8 @@ StatusOr<CheckpointRound> DurableIngest::CheckpointSettledMaps(const EngineInter
   }
   result.duration_s = SecondsSince(start);
   if (result.maps_written > 0) {
-    spdlog::info("checkpoint: {} settled map(s), {} bytes, {:.3f} s ({} map(s) still live)", result.maps_written,
-                 result.bytes, result.duration_s, result.maps_skipped_live);
+    spdlog::info("checkpoint: {} settled map(s), {} bytes, {:.3f} s of which {:.3f} s writing ({} map(s) still live)",
+                 result.maps_written, result.bytes, result.duration_s, result.write_s, result.maps_skipped_live);
   }
   return result;
 }

@@ -42,6 +42,7 @@ struct CheckpointRound {
   int maps_skipped_live = 0;  // maps with a vehicle still taking data
   uint64_t bytes = 0;
   double duration_s = 0.0;
+  double write_s = 0.0;  // of which writing to the store (commits wait meanwhile; capturing does not stop them)
 };
 
 class DurableIngest {
@@ -68,6 +69,8 @@ class DurableIngest {
   // The highest seq of the vehicle that survives a crash (committed now, or recovered at the start).
   uint64_t stored_seq(const std::string& vehicle_id) const FLEETSLAM_EXCLUDES(mu_);
   void SetRecovered(const std::string& vehicle_id, uint64_t seq) FLEETSLAM_EXCLUDES(mu_);
+  // The map's checkpoint in the store is current (restored at start, no record since): not written again.
+  void SetCheckpointCurrent(const std::string& map_id) FLEETSLAM_EXCLUDES(mu_);
 
   // One checkpoint round over the engine's maps: every settled map with records since its last checkpoint
   // (or never checkpointed) is captured and written, which truncates its log. StartCheckpoints runs a round

@@ -150,6 +150,7 @@ TEST(DurableIngestTest, ASettledMapIsCheckpointedItsLogCutAndRestoredBesideALive
   EXPECT_EQ(result.report.messages_replayed(), 40u);
   EXPECT_EQ(result.report.vehicles_recovered(), 2u);
   EXPECT_EQ(result.stored_seq.at("car-2"), 40u);
+  EXPECT_EQ(result.maps_checkpoint_current, (std::set<std::string>{"depot"}));  // car-1's records touch default
   ExpectSameTrajectory(original, recovered, "car-1");
   ExpectSameTrajectory(original, recovered, "car-2");
   const auto status = recovered.GetVehicleStatus();

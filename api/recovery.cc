@@ -54,9 +54,11 @@ class Replayer {
       if (const auto c = engine_->GetCounters(id); c.ok()) result_->stored_seq[id] = c->last_accepted_seq;
     }
     result_->report.set_maps_restored(result_->report.maps_restored() + 1);
+    result_->maps_checkpoint_current.insert(checkpoint.map_id);
   }
 
   Status Apply(const LogRecord& record) {
+    result_->maps_checkpoint_current.erase(record.map_id);  // the next checkpoint absorbs this record
     // A checkpointed vehicle is finished and complete in its checkpoint: records after the checkpoint's
     // position (a finish logged while the capture ran) add nothing.
     if (checkpointed_.count(record.vehicle_id) > 0 || damaged_.count(record.vehicle_id) > 0) return Status::Ok();

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ namespace fleetslam {
 struct RecoveryResult {
   v1::RecoveryReport report;
   std::map<std::string, uint64_t> stored_seq;  // per vehicle: the last seq recovered (what survives)
+  // Maps restored from a checkpoint that no later log record touches: their checkpoint is current.
+  std::set<std::string> maps_checkpoint_current;
 };
 
 // `engine` is empty (no vehicle registered yet). `timeout` bounds each wait for a vehicle's processing.

@@ -69,6 +69,7 @@ Durability OpenDurability(const fleetslam::ServerOptions& options, fleetslam::Fl
   d.ingest = std::make_unique<fleetslam::DurableIngest>(d.store.get(), fleetslam::Status::Ok(),
                                                         fleetslam::GroupCommitOptions{});
   for (const auto& [vehicle_id, seq] : recovered.stored_seq) d.ingest->SetRecovered(vehicle_id, seq);
+  for (const std::string& map_id : recovered.maps_checkpoint_current) d.ingest->SetCheckpointCurrent(map_id);
   spdlog::info("durable store {}: recovered {} vehicle(s), {} map(s) from checkpoints, {} record(s) replayed "
                "({} messages) in {:.2f} s, {} problem(s)",
                d.store->Describe(), d.recovery.vehicles_recovered(), d.recovery.maps_restored(),

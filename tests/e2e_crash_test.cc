@@ -1,7 +1,9 @@
 // Durable ingest under crashes (issue "durable ingest"): a client streams a simulated two-car drive into the
 // real server while the test kills the server with SIGKILL at random moments and restarts it on the same port
 // and state directory. After every restart, every sequence number the client saw acknowledged as stored is
-// there and nothing was applied twice; at the end, each trajectory equals an uninterrupted run's exactly.
+// there and nothing was applied twice. Then both cars finish, so their map settles and is checkpointed
+// (checkpoint_interval_s 1), and the kills go on through checkpoints; a clean restart at the end starts from
+// the checkpoint. Each trajectory, after all of it, equals an uninterrupted run's exactly.
 //
 // FLEETSLAM_CRASH_ROUNDS (default 3) and FLEETSLAM_CRASH_SEED choose the number of kills and their moments
 // (the seed is printed so a failure can be rerun); FLEETSLAM_CRASH_REPORT names a JSON file for the figures
@@ -94,7 +96,9 @@ TEST(CrashE2eTest, KilledAtRandomMomentsTheServerLosesNothingAcknowledgedAndAppl
 
   // The run that crashes: one streaming client per car, resuming after every restart.
   const std::string state_dir = dir + "/state";
-  auto server = std::make_unique<ServerProcess>(kConfig, std::vector<std::string>{"--state-dir", state_dir});
+  const std::string config = dir + "/server.yaml";  // the defaults, checkpointing every second
+  std::ofstream(config) << "server:\n  checkpoint_interval_s: 1\n";
+  auto server = std::make_unique<ServerProcess>(config, std::vector<std::string>{"--state-dir", state_dir});
   ASSERT_TRUE(server->ready());
   const std::string address = server->address();
   auto client = ConnectTo(address);
@@ -127,20 +131,24 @@ TEST(CrashE2eTest, KilledAtRandomMomentsTheServerLosesNothingAcknowledgedAndAppl
   std::uniform_int_distribution<int> kill_after_ms(100, 1500);
   uint64_t acked_messages = 0, lost_acked = 0, duplicated = 0;
   std::vector<double> recovery_s, restart_s;
-  for (int round = 0; round < rounds; ++round) {
+  // Kills the server at a random moment, restarts it, and checks every car against what it had acknowledged.
+  const auto kill_round = [&](int round) {
     std::this_thread::sleep_for(std::chrono::milliseconds(kill_after_ms(random)));
     std::vector<uint64_t> acknowledged;
     for (const auto& p : progress) acknowledged.push_back(p.acknowledged_seq);
     server->Kill();
     const auto killed = std::chrono::steady_clock::now();
-    server = std::make_unique<ServerProcess>(kConfig,
+    server = std::make_unique<ServerProcess>(config,
                                              std::vector<std::string>{"--state-dir", state_dir, "--listen", address});
     ASSERT_TRUE(server->ready()) << "round " << round << ": the server did not restart";
     restart_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count());
     // A fresh channel: the streaming one may still be backing off from the dead server.
     auto checker = ConnectTo(address);
     ASSERT_TRUE(checker);
-    if (const auto s = checker->GetStatus(); s.ok()) recovery_s.push_back(s->durability().recovery().duration_s());
+    if (const auto s = checker->GetStatus(); s.ok()) {
+      recovery_s.push_back(s->durability().recovery().duration_s());
+      EXPECT_EQ(s->durability().recovery().problems_size(), 0) << s->durability().recovery().problems(0);
+    }
     auto status = StatusByVehicle(checker.get());
     for (std::size_t i = 0; i < registrations.size(); ++i) {
       const std::string& id = registrations[i].vehicle().vehicle_id();
@@ -153,18 +161,44 @@ TEST(CrashE2eTest, KilledAtRandomMomentsTheServerLosesNothingAcknowledgedAndAppl
       if (v.last_accepted_seq() < acknowledged[i]) lost_acked += acknowledged[i] - v.last_accepted_seq();
       if (v.messages_accepted() > v.last_accepted_seq()) duplicated += v.messages_accepted() - v.last_accepted_seq();
     }
+  };
+  for (int round = 0; round < rounds; ++round) {
+    kill_round(round);
+    if (::testing::Test::HasFatalFailure()) return;
   }
   for (auto& t : streams) t.join();
   client = ConnectTo(address);
   ASSERT_TRUE(client);
-  double sum_sq_m = 0.0;
-  std::size_t nodes = 0;
   int reconnects = 0;
   for (std::size_t i = 0; i < registrations.size(); ++i) {
     const std::string& id = registrations[i].vehicle().vehicle_id();
     ASSERT_TRUE(reports[i].status.ok()) << id << ": " << reports[i].status.ToString();
     ASSERT_TRUE(client->FinishTrajectory(id).ok());
+    reconnects += reports[i].reconnects;
+  }
+  // The map is settled: the kills now land before, during or after its checkpoints.
+  for (int round = rounds; round < rounds + 2; ++round) {
+    kill_round(round);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  // A clean stop checkpoints what is left; the next start restores the map instead of replaying its log.
+  EXPECT_EQ(server->Terminate(), 0);
+  server = std::make_unique<ServerProcess>(config, std::vector<std::string>{"--state-dir", state_dir, "--listen", address});
+  ASSERT_TRUE(server->ready());
+  client = ConnectTo(address);
+  ASSERT_TRUE(client);
+  const auto final_status = client->GetStatus();
+  ASSERT_TRUE(final_status.ok());
+  EXPECT_EQ(final_status->durability().recovery().maps_restored(), 1u);
+  EXPECT_EQ(final_status->durability().recovery().messages_replayed(), 0u);
+  EXPECT_EQ(final_status->durability().log_records(), 0u);
+
+  double sum_sq_m = 0.0;
+  std::size_t nodes = 0;
+  for (std::size_t i = 0; i < registrations.size(); ++i) {
+    const std::string& id = registrations[i].vehicle().vehicle_id();
     const auto status = StatusByVehicle(client.get());
+    EXPECT_TRUE(status.at(id).finished());
     EXPECT_EQ(status.at(id).messages_accepted(), status.at(id).last_accepted_seq());
     const auto trajectory = Trajectory(client.get(), id);
     const auto& expected = reference[id];
@@ -176,16 +210,14 @@ TEST(CrashE2eTest, KilledAtRandomMomentsTheServerLosesNothingAcknowledgedAndAppl
       const double dy = trajectory[k].t_world_vehicle().y_m() - expected[k].t_world_vehicle().y_m();
       sum_sq_m += dx * dx + dy * dy;
       ++nodes;
-      max_diff_m = std::max({max_diff_m, std::abs(trajectory[k].t_world_vehicle().x_m() - expected[k].t_world_vehicle().x_m()),
-                             std::abs(trajectory[k].t_world_vehicle().y_m() - expected[k].t_world_vehicle().y_m())});
+      max_diff_m = std::max({max_diff_m, std::abs(dx), std::abs(dy)});
     }
     // The replay applies each car's messages in the order they were first accepted, which is all its
-    // trajectory depends on (the pose graph's solves run on one thread: solver num_threads 1), so the
-    // trajectory is equal to the last bit, however many times the server died.
+    // trajectory depends on (the pose graph's solves run on one thread: solver num_threads 1), and the
+    // checkpoint holds the trajectory as solved, so it is equal to the last bit however often the server died.
     EXPECT_EQ(max_diff_m, 0.0) << id;
     std::printf("crash test: %s: %zu nodes, max difference to the uninterrupted run %.3g m, %d reconnects\n",
                 id.c_str(), trajectory.size(), max_diff_m, reports[i].reconnects);
-    reconnects += reports[i].reconnects;
   }
   if (const char* report = std::getenv("FLEETSLAM_CRASH_REPORT")) {
     const auto percentile = [](std::vector<double> v, double q) {
@@ -193,7 +225,7 @@ TEST(CrashE2eTest, KilledAtRandomMomentsTheServerLosesNothingAcknowledgedAndAppl
       std::sort(v.begin(), v.end());
       return v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1)];
     };
-    const nlohmann::json j = {{"rounds", rounds},
+    const nlohmann::json j = {{"rounds", rounds + 2},
                               {"seed", seed},
                               {"acked_messages", acked_messages},
                               {"lost_acked", lost_acked},
