@@ -74,8 +74,10 @@ class DurableStore {
   virtual Status ReadLog(uint64_t after_lsn, const std::function<Status(const LogRecord&)>& visit,
                          std::vector<StoreCorruption>* corruption = nullptr) const = 0;
 
-  // Replaces `checkpoint.map_id`'s checkpoint and deletes that map's log records with lsn <= checkpoint.lsn,
-  // in one transaction (a crash leaves either the old checkpoint and its log, or the new one).
+  // Replaces `checkpoint.map_id`'s checkpoint and deletes that map's log records with lsn <= checkpoint.lsn.
+  // Atomic as readers see it: once the new checkpoint is stored, ReadLog never visits the records it absorbed,
+  // even if a crash interrupted their deletion (a backend may delete them in small steps, so that appends are
+  // not held up); a crash before that leaves the old checkpoint and its log.
   virtual Status WriteCheckpoint(const StoreCheckpoint& checkpoint) = 0;
   // Every map's checkpoint, by map id. A checkpoint that fails its integrity check is reported in
   // `corruption` and not visited (its map's log records after the previous checkpoint are still there, but

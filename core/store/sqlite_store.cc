@@ -24,6 +24,9 @@ constexpr int kSchemaVersion = 1;
 constexpr int kBusyTimeoutMs = 5000;
 // ReadLog hands records to `visit` in chunks read under the lock; bounded in rows and bytes.
 constexpr int kReadChunkRows = 256;
+// A checkpoint deletes the records it absorbed this many per transaction, so commits are never held up for
+// long (one transaction deleting 20,000 records held the store for about 100 ms).
+constexpr int kTruncateChunkRows = 256;
 constexpr std::size_t kReadChunkBytes = std::size_t{16} << 20;
 
 constexpr const char* kSchema =
@@ -521,7 +524,8 @@ SqliteStore::SqliteStore(SqliteStoreOptions options, sqlite3* db, uint64_t last_
 SqliteStore::~SqliteStore() {
   MutexLock lock(&mu_);
   for (sqlite3_stmt* s : {statements_.insert_log, statements_.set_last_lsn, statements_.read_log,
-                          statements_.put_checkpoint, statements_.truncate_log, statements_.read_checkpoint,
+                          statements_.put_checkpoint, statements_.truncate_log, statements_.truncate_chunk,
+                          statements_.read_checkpoint,
                           statements_.log_stats, statements_.checkpoint_stats, statements_.begin,
                           statements_.commit, statements_.rollback}) {
     sqlite3_finalize(s);
@@ -534,12 +538,17 @@ Status SqliteStore::Prepare() {
   const std::pair<sqlite3_stmt**, std::string> statements[] = {
       {&statements_.insert_log, std::string("INSERT INTO log(") + kLogColumns + ") VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)"},
       {&statements_.set_last_lsn, "UPDATE meta SET value = ?1 WHERE key = 'last_lsn'"},
+      // Records a checkpoint absorbed but whose deletion a crash interrupted are not log any more.
       {&statements_.read_log,
-       std::string("SELECT ") + kLogColumns + " FROM log WHERE lsn > ?1 ORDER BY lsn LIMIT " +
-           std::to_string(kReadChunkRows)},
+       std::string("SELECT ") + kLogColumns +
+           " FROM log WHERE lsn > ?1 AND NOT EXISTS (SELECT 1 FROM checkpoints c WHERE c.map_id = log.map_id AND "
+           "c.lsn >= log.lsn) ORDER BY lsn LIMIT " + std::to_string(kReadChunkRows)},
       {&statements_.put_checkpoint,
        std::string("INSERT OR REPLACE INTO checkpoints(") + kCheckpointColumns + ") VALUES(?1, ?2, ?3, ?4, ?5)"},
       {&statements_.truncate_log, "DELETE FROM log WHERE map_id = ?1 AND lsn <= ?2"},
+      {&statements_.truncate_chunk,
+       "DELETE FROM log WHERE lsn IN (SELECT lsn FROM log WHERE map_id = ?1 AND lsn <= ?2 ORDER BY lsn LIMIT " +
+           std::to_string(kTruncateChunkRows) + ")"},
       // One checkpoint per call (they are large): the first with ?1 NULL, then the one after the map ?1.
       {&statements_.read_checkpoint,
        std::string("SELECT ") + kCheckpointColumns +
@@ -646,13 +655,43 @@ Status SqliteStore::ReadLog(uint64_t after_lsn, const std::function<Status(const
 }
 
 Status SqliteStore::WriteCheckpoint(const StoreCheckpoint& checkpoint) {
-  MutexLock lock(&mu_);
-  if (checkpoint.lsn > last_lsn_) {
-    return InvalidArgument("checkpoint of map " + checkpoint.map_id + " at lsn " + std::to_string(checkpoint.lsn) +
-                           " is past the store's last lsn " + std::to_string(last_lsn_));
-  }
   const std::string what = "write checkpoint of map " + checkpoint.map_id;
-  FLEETSLAM_RETURN_IF_ERROR(Exec(statements_.begin, what.c_str()));
+  {
+    MutexLock lock(&mu_);
+    if (checkpoint.lsn > last_lsn_) {
+      return InvalidArgument("checkpoint of map " + checkpoint.map_id + " at lsn " + std::to_string(checkpoint.lsn) +
+                             " is past the store's last lsn " + std::to_string(last_lsn_));
+    }
+    const int rc = PutCheckpoint(checkpoint, /*truncate_first=*/false);
+    if (rc == SQLITE_FULL) {
+      // A full store: truncating in the same transaction first frees the pages the checkpoint needs.
+      const int again = PutCheckpoint(checkpoint, /*truncate_first=*/true);
+      return again == SQLITE_DONE ? Status::Ok() : Error(again, what);
+    }
+    if (rc != SQLITE_DONE) return Error(rc, what);
+  }
+  // The checkpoint is durable, and ReadLog no longer visits what it absorbed: the records go in small
+  // transactions, the lock released between them so the committer's appends interleave.
+  for (;;) {
+    MutexLock lock(&mu_);
+    FLEETSLAM_RETURN_IF_ERROR(Exec(statements_.begin, what.c_str()));
+    sqlite3_stmt* chunk = statements_.truncate_chunk;
+    BindText(chunk, 1, checkpoint.map_id);
+    BindU64(chunk, 2, checkpoint.lsn);
+    int rc = StepOnce(chunk);
+    const int deleted = rc == SQLITE_DONE ? sqlite3_changes(db_) : 0;
+    if (rc == SQLITE_DONE) rc = StepOnce(statements_.commit);
+    if (rc != SQLITE_DONE) {
+      const Status failure = Error(rc, what + ": truncating its log");
+      RollbackIfOpen();
+      return failure;
+    }
+    if (deleted == 0) return Status::Ok();
+  }
+}
+
+int SqliteStore::PutCheckpoint(const StoreCheckpoint& checkpoint, bool truncate_first) {
+  if (const int rc = StepOnce(statements_.begin); rc != SQLITE_DONE) return rc;
   sqlite3_stmt* truncate = statements_.truncate_log;
   BindText(truncate, 1, checkpoint.map_id);
   BindU64(truncate, 2, checkpoint.lsn);
@@ -662,16 +701,18 @@ Status SqliteStore::WriteCheckpoint(const StoreCheckpoint& checkpoint) {
   sqlite3_bind_int64(put, 3, checkpoint.created_unix_ms);
   BindBlob(put, 4, checkpoint.payload);
   sqlite3_bind_int64(put, 5, CheckpointCrc(checkpoint));
-  // Truncating first frees pages for the checkpoint: a full store can still take one that shrinks the log.
-  for (sqlite3_stmt* s : {truncate, put, statements_.commit}) {
+  std::vector<sqlite3_stmt*> steps;
+  if (truncate_first) steps.push_back(truncate);
+  steps.push_back(put);
+  steps.push_back(statements_.commit);
+  for (sqlite3_stmt* s : steps) {
     const int rc = StepOnce(s);
     if (rc != SQLITE_DONE) {
-      const Status failure = Error(rc, what);
       RollbackIfOpen();
-      return failure;
+      return rc;
     }
   }
-  return Status::Ok();
+  return SQLITE_DONE;
 }
 
 Status SqliteStore::ReadCheckpoints(const std::function<Status(const StoreCheckpoint&)>& visit,

@@ -56,6 +56,7 @@ class SqliteStore final : public DurableStore {
     sqlite3_stmt* read_log = nullptr;
     sqlite3_stmt* put_checkpoint = nullptr;
     sqlite3_stmt* truncate_log = nullptr;
+    sqlite3_stmt* truncate_chunk = nullptr;
     sqlite3_stmt* read_checkpoint = nullptr;
     sqlite3_stmt* log_stats = nullptr;
     sqlite3_stmt* checkpoint_stats = nullptr;
@@ -73,6 +74,9 @@ class SqliteStore final : public DurableStore {
   Status Exec(sqlite3_stmt* statement, const char* what) FLEETSLAM_REQUIRES(mu_);
   // Rolls back the open transaction, if SQLite has not already.
   void RollbackIfOpen() FLEETSLAM_REQUIRES(mu_);
+  // One transaction writing the checkpoint (after deleting every record it absorbs when `truncate_first`):
+  // SQLITE_DONE, or the failing step's result code (rolled back).
+  int PutCheckpoint(const StoreCheckpoint& checkpoint, bool truncate_first) FLEETSLAM_REQUIRES(mu_);
 
   const SqliteStoreOptions options_;
   mutable Mutex mu_;

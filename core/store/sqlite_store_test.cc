@@ -378,6 +378,51 @@ TEST_F(SqliteStoreTest, FlippedPayloadByteIsReportedAndSkipped) {
   EXPECT_NE(corruption[0].reason.find("map m"), std::string::npos) << corruption[0].reason;
 }
 
+// A checkpoint deletes the records it absorbed in small transactions after it is stored. A crash in between
+// leaves some of them in the file: they are not log any more, and ReadLog never visits them.
+void ExecSql(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* error = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK) << (error ? error : "");
+  sqlite3_free(error);
+  sqlite3_close(db);
+}
+
+TEST_F(SqliteStoreTest, RecordsAbsorbedByACheckpointAreNeverReadEvenIfTheirDeletionWasInterrupted) {
+  {
+    std::unique_ptr<SqliteStore> store = OpenOk();
+    ASSERT_NE(store, nullptr);
+    std::vector<LogRecord> records;
+    for (uint64_t seq = 1; seq <= 600; ++seq) records.push_back(Message(seq % 2 ? "m" : "other", "v", seq, "x"));
+    ASSERT_TRUE(store->Append(&records).ok());
+  }
+  ExecSql(path_, "CREATE TABLE kept AS SELECT * FROM log WHERE map_id = 'm'");  // the rows, CRCs and all
+  {
+    std::unique_ptr<SqliteStore> store = OpenOk();
+    StoreCheckpoint checkpoint;
+    checkpoint.map_id = "m";
+    checkpoint.lsn = 500;
+    checkpoint.payload = "state of m";
+    ASSERT_TRUE(store->WriteCheckpoint(checkpoint).ok());
+    EXPECT_EQ(store->Stats()->log_records, 300u + 50u);  // every "other" record, and m's after lsn 500
+  }
+  // As if the deletion had been cut short: m's absorbed records are back in the file.
+  ExecSql(path_, "INSERT INTO log SELECT * FROM kept WHERE lsn <= 500; DROP TABLE kept");
+  std::unique_ptr<SqliteStore> store = OpenOk();
+  std::vector<StoreCorruption> corruption;
+  const std::vector<LogRecord> read = ReadAll(*store, 0, &corruption);
+  EXPECT_TRUE(corruption.empty());
+  ASSERT_EQ(read.size(), 350u);
+  for (const LogRecord& r : read) EXPECT_TRUE(r.map_id == "other" || r.lsn > 500) << r.lsn;
+  // The next checkpoint of m deletes them for good.
+  StoreCheckpoint again;
+  again.map_id = "m";
+  again.lsn = 600;
+  ASSERT_TRUE(store->WriteCheckpoint(again).ok());
+  EXPECT_EQ(store->Stats()->log_records, 300u);
+}
+
 // (e) Not a database at all: moved aside, reported, and the store starts empty.
 TEST_F(SqliteStoreTest, GarbageFileIsMovedAsideAndReported) {
   std::string garbage(10000, '\0');
