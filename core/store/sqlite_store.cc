@@ -617,7 +617,13 @@ Status SqliteStore::Append(std::vector<LogRecord>* records) {
       return failure;
     }
   }
-  for (LogRecord& r : *records) r.lsn = ++last_lsn_;
+  for (LogRecord& r : *records) {
+    r.lsn = ++last_lsn_;
+    if (log_counts_) {
+      ++log_counts_->first;
+      log_counts_->second += r.payload.size();
+    }
+  }
   return Status::Ok();
 }
 
@@ -665,6 +671,7 @@ Status SqliteStore::WriteCheckpoint(const StoreCheckpoint& checkpoint) {
     const int rc = PutCheckpoint(checkpoint, /*truncate_first=*/false);
     if (rc == SQLITE_FULL) {
       // A full store: truncating in the same transaction first frees the pages the checkpoint needs.
+      log_counts_.reset();
       const int again = PutCheckpoint(checkpoint, /*truncate_first=*/true);
       return again == SQLITE_DONE ? Status::Ok() : Error(again, what);
     }
@@ -687,6 +694,7 @@ Status SqliteStore::WriteCheckpoint(const StoreCheckpoint& checkpoint) {
       return failure;
     }
     if (deleted == 0) return Status::Ok();
+    log_counts_.reset();  // counted again by the next Stats
   }
 }
 
@@ -750,10 +758,9 @@ Status SqliteStore::ReadCheckpoints(const std::function<Status(const StoreCheckp
 StatusOr<StoreStats> SqliteStore::Stats() const {
   StoreStats stats;
   MutexLock lock(&mu_);
-  const std::pair<sqlite3_stmt*, std::pair<uint64_t*, uint64_t*>> queries[] = {
-      {statements_.log_stats, {&stats.log_records, &stats.log_bytes}},
-      {statements_.checkpoint_stats, {&stats.checkpoints, &stats.checkpoint_bytes}},
-  };
+  std::vector<std::pair<sqlite3_stmt*, std::pair<uint64_t*, uint64_t*>>> queries = {
+      {statements_.checkpoint_stats, {&stats.checkpoints, &stats.checkpoint_bytes}}};
+  if (!log_counts_) queries.push_back({statements_.log_stats, {&stats.log_records, &stats.log_bytes}});
   for (const auto& [query, out] : queries) {
     const int rc = sqlite3_step(query);
     if (rc == SQLITE_ROW) {
@@ -763,6 +770,12 @@ StatusOr<StoreStats> SqliteStore::Stats() const {
     const Status failure = rc == SQLITE_ROW ? Status::Ok() : Error(rc, "stats");
     sqlite3_reset(query);
     FLEETSLAM_RETURN_IF_ERROR(failure);
+  }
+  if (log_counts_) {
+    stats.log_records = log_counts_->first;
+    stats.log_bytes = log_counts_->second;
+  } else {
+    log_counts_ = std::make_pair(stats.log_records, stats.log_bytes);
   }
   stats.last_lsn = last_lsn_;
   stats.file_bytes = FileSize(options_.path) + FileSize(options_.path + "-wal");

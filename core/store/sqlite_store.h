@@ -10,7 +10,9 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/mutex.h"
@@ -83,6 +85,9 @@ class SqliteStore final : public DurableStore {
   sqlite3* const db_ FLEETSLAM_PT_GUARDED_BY(mu_);
   Statements statements_ FLEETSLAM_GUARDED_BY(mu_);
   uint64_t last_lsn_ FLEETSLAM_GUARDED_BY(mu_);
+  // The log's records and payload bytes, counted by the first Stats and kept up by Append, so that polling
+  // Stats does not scan the log; a checkpoint's deletions drop it (the next Stats counts once).
+  mutable std::optional<std::pair<uint64_t, uint64_t>> log_counts_ FLEETSLAM_GUARDED_BY(mu_);
 };
 
 }  // namespace fleetslam

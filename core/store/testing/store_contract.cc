@@ -289,6 +289,20 @@ TEST_P(DurableStoreContractTest, StatsCountRecordsCheckpointsAndBytes) {
   EXPECT_EQ(stats->checkpoint_bytes, 10u);
   EXPECT_EQ(stats->last_lsn, r[2].lsn);
   EXPECT_GT(stats->file_bytes, 0u);
+
+  // Appends after a Stats are counted too (a backend may keep the counts rather than scan the log).
+  AppendOk({Message("b", "w", 2, "abc")});
+  stats = store_->Stats();
+  ASSERT_TRUE(stats.ok());
+  EXPECT_EQ(stats->log_records, 3u);
+  EXPECT_EQ(stats->log_bytes, 10u);
+  ASSERT_TRUE(store_->WriteCheckpoint(Checkpoint("b", stats->last_lsn, "xy")).ok());
+  stats = store_->Stats();
+  ASSERT_TRUE(stats.ok());
+  EXPECT_EQ(stats->log_records, 1u);  // a's second record
+  EXPECT_EQ(stats->log_bytes, 7u);
+  EXPECT_EQ(stats->checkpoints, 2u);
+  EXPECT_EQ(stats->checkpoint_bytes, 12u);
 }
 
 TEST_P(DurableStoreContractTest, DescribeNamesTheStore) { EXPECT_FALSE(store_->Describe().empty()); }
