@@ -45,6 +45,13 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   rep->add_option("--max-in-flight", replay.max_in_flight, "unacknowledged messages allowed per vehicle")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  rep->add_option("--max-attempts", replay.max_attempts,
+                  "stream attempts per vehicle on UNAVAILABLE / RESOURCE_EXHAUSTED (a restarting server), resuming "
+                  "each time; raise it to ride out a long recovery")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  rep->add_option("--backoff-max-ms", replay.backoff_max_ms,
+                  "longest wait between attempts (exponential from 100 ms, full jitter)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   rep->add_flag("--finish", replay.finish, "finish each vehicle's trajectory afterwards");
   rep->add_flag("!--no-progress", replay.progress, "no progress bar");
   rep->add_flag("--json", g.json, "machine-readable summary");

@@ -66,6 +66,8 @@ struct ReplayOptions {
   bool progress = true;
   bool finish = false;
   uint64_t max_in_flight = 4096;
+  int max_attempts = 12;      // stream attempts per vehicle (StreamOptions, client/fleet_client.h)
+  int backoff_max_ms = 5000;  // the longest wait between them
   LogVehicleOptions vehicles;
 };
 int Replay(const Global& g, const ReplayOptions& o);

@@ -125,6 +125,8 @@ int Replay(const Global& g, const ReplayOptions& o) {
   StreamOptions options;
   options.rate = o.rate;
   options.max_in_flight = o.max_in_flight;
+  options.max_attempts = o.max_attempts;
+  options.backoff_max = std::chrono::milliseconds(o.backoff_max_ms);
   for (std::size_t i = 0; i < n; ++i) {
     threads.emplace_back([&, i, options]() mutable {
       const std::string& log_id = header.vehicles(static_cast<int>(i)).vehicle_id();
