@@ -515,6 +515,7 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const SqliteStoreOption
   if (!last_lsn.ok()) return last_lsn.status();
   std::unique_ptr<SqliteStore> store(new SqliteStore(options, c.Release().release(), *last_lsn));
   FLEETSLAM_RETURN_IF_ERROR(store->Prepare());
+  store->FinishInterruptedTruncations();
   return store;
 }
 
@@ -531,6 +532,23 @@ SqliteStore::~SqliteStore() {
     sqlite3_finalize(s);
   }
   sqlite3_close_v2(db_);
+}
+
+void SqliteStore::FinishInterruptedTruncations() {
+  static constexpr char kAbsorbed[] =
+      " FROM log WHERE EXISTS (SELECT 1 FROM checkpoints c WHERE c.map_id = log.map_id AND c.lsn >= log.lsn)";
+  MutexLock lock(&mu_);
+  bool any = false;
+  sqlite3_exec(
+      db_, (std::string("SELECT 1") + kAbsorbed + " LIMIT 1").c_str(),
+      [](void* found, int, char**, char**) {
+        *static_cast<bool*>(found) = true;
+        return 0;
+      },
+      &any, nullptr);
+  // Nothing appends yet, so one transaction holds up no one. On a store that cannot be written (read-only)
+  // they stay: ReadLog skips them either way.
+  if (any) sqlite3_exec(db_, (std::string("DELETE") + kAbsorbed).c_str(), nullptr, nullptr, nullptr);
 }
 
 Status SqliteStore::Prepare() {

@@ -70,6 +70,9 @@ class SqliteStore final : public DurableStore {
   SqliteStore(SqliteStoreOptions options, sqlite3* db, uint64_t last_lsn);
 
   Status Prepare() FLEETSLAM_EXCLUDES(mu_);
+  // Deletes the records a checkpoint absorbed whose deletion a crash cut short (WriteCheckpoint deletes
+  // them in small steps after the checkpoint is stored), when there are any and the store can be written.
+  void FinishInterruptedTruncations() FLEETSLAM_EXCLUDES(mu_);
   // The status for SQLite result `rc` of `what`, naming the file.
   Status Error(int rc, const std::string& what) const FLEETSLAM_REQUIRES(mu_);
   // Runs one of the transaction statements.

@@ -379,16 +379,8 @@ TEST_F(SqliteStoreTest, FlippedPayloadByteIsReportedAndSkipped) {
 }
 
 // A checkpoint deletes the records it absorbed in small transactions after it is stored. A crash in between
-// leaves some of them in the file: they are not log any more, and ReadLog never visits them.
-void ExecSql(const std::string& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  char* error = nullptr;
-  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error), SQLITE_OK) << (error ? error : "");
-  sqlite3_free(error);
-  sqlite3_close(db);
-}
-
+// leaves some of them in the file: they are not log any more, ReadLog never visits them, and the next Open
+// deletes them.
 TEST_F(SqliteStoreTest, RecordsAbsorbedByACheckpointAreNeverReadEvenIfTheirDeletionWasInterrupted) {
   {
     std::unique_ptr<SqliteStore> store = OpenOk();
@@ -397,7 +389,7 @@ TEST_F(SqliteStoreTest, RecordsAbsorbedByACheckpointAreNeverReadEvenIfTheirDelet
     for (uint64_t seq = 1; seq <= 600; ++seq) records.push_back(Message(seq % 2 ? "m" : "other", "v", seq, "x"));
     ASSERT_TRUE(store->Append(&records).ok());
   }
-  ExecSql(path_, "CREATE TABLE kept AS SELECT * FROM log WHERE map_id = 'm'");  // the rows, CRCs and all
+  RawExec(path_, "CREATE TABLE kept AS SELECT * FROM log WHERE map_id = 'm'");  // the rows, CRCs and all
   {
     std::unique_ptr<SqliteStore> store = OpenOk();
     StoreCheckpoint checkpoint;
@@ -408,8 +400,9 @@ TEST_F(SqliteStoreTest, RecordsAbsorbedByACheckpointAreNeverReadEvenIfTheirDelet
     EXPECT_EQ(store->Stats()->log_records, 300u + 50u);  // every "other" record, and m's after lsn 500
   }
   // As if the deletion had been cut short: m's absorbed records are back in the file.
-  ExecSql(path_, "INSERT INTO log SELECT * FROM kept WHERE lsn <= 500; DROP TABLE kept");
+  RawExec(path_, "INSERT INTO log SELECT * FROM kept WHERE lsn <= 500; DROP TABLE kept");
   std::unique_ptr<SqliteStore> store = OpenOk();
+  EXPECT_EQ(store->Stats()->log_records, 350u);  // the interrupted deletion finished at Open
   std::vector<StoreCorruption> corruption;
   const std::vector<LogRecord> read = ReadAll(*store, 0, &corruption);
   EXPECT_TRUE(corruption.empty());
