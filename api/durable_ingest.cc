@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <set>
-
 #include "api/state_file.h"
 
 namespace fleetslam {

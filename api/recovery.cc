@@ -124,10 +124,12 @@ class Replayer {
 
 }  // namespace
 
-RecoveryResult Recover(const DurableStore& store, EngineInterface* engine, std::chrono::milliseconds timeout) {
+RecoveryResult Recover(const DurableStore& store, EngineInterface* engine, std::chrono::milliseconds timeout,
+                       const std::vector<StoreCorruption>& damage_at_open) {
   const auto start = std::chrono::steady_clock::now();
   RecoveryResult result;
   Replayer replayer(engine, timeout, &result);
+  for (const StoreCorruption& c : damage_at_open) replayer.Problem("opening the store: " + Describe(c));
 
   std::vector<StoreCorruption> damage;
   Status read = store.ReadCheckpoints(

@@ -31,6 +31,8 @@ struct RecoveryResult {
 };
 
 // `engine` is empty (no vehicle registered yet). `timeout` bounds each wait for a vehicle's processing.
-RecoveryResult Recover(const DurableStore& store, EngineInterface* engine, std::chrono::milliseconds timeout);
+// `damage_at_open`: what opening the store found and salvaged, reported with the recovery's own problems.
+RecoveryResult Recover(const DurableStore& store, EngineInterface* engine, std::chrono::milliseconds timeout,
+                       const std::vector<StoreCorruption>& damage_at_open = {});
 
 }  // namespace fleetslam

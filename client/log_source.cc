@@ -2,6 +2,13 @@
 
 namespace fleetslam {
 
+v1::RegisterVehicleRequest LogRegistration(const v1::LogHeader& header, int index) {
+  v1::RegisterVehicleRequest request;
+  *request.mutable_vehicle() = header.vehicles(index);
+  if (header.has_geodetic_origin()) *request.mutable_map_origin() = header.geodetic_origin();
+  return request;
+}
+
 LogVehicleSource::LogVehicleSource(std::string path, std::string vehicle_id)
     : path_(std::move(path)), vehicle_id_(std::move(vehicle_id)) {}
 

@@ -1,5 +1,6 @@
-// One vehicle's messages from a log file (client/log_file.h) as a restartable MessageSource: what `fleetslam
-// replay` streams, restarted (the file reopened) after every reconnect.
+// A log file (client/log_file.h) as a client streams it: one vehicle's messages as a restartable
+// MessageSource (what `fleetslam replay` streams, the file reopened after every reconnect), and the
+// registration of a vehicle of its header.
 #pragma once
 
 #include <memory>
@@ -9,6 +10,9 @@
 #include "client/log_file.h"
 
 namespace fleetslam {
+
+// The header's vehicle `index` registered as the log has it (with the log's geodetic origin, if any).
+v1::RegisterVehicleRequest LogRegistration(const v1::LogHeader& header, int index);
 
 class LogVehicleSource final : public MessageSource {
  public:

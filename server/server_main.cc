@@ -59,13 +59,8 @@ Durability OpenDurability(const fleetslam::ServerOptions& options, fleetslam::Fl
   }
   d.store = std::move(*store);
   const fleetslam::RecoveryResult recovered =
-      fleetslam::Recover(*d.store, engine, std::chrono::milliseconds(options.processing_timeout_ms));
+      fleetslam::Recover(*d.store, engine, std::chrono::milliseconds(options.processing_timeout_ms), damage);
   d.recovery = recovered.report;
-  for (const auto& c : damage) {
-    const std::string what = "store: " + (c.lsn > 0 ? "record " + std::to_string(c.lsn) + ": " : "") + c.reason;
-    spdlog::error("recovery: {}", what);
-    d.recovery.add_problems(what);
-  }
   d.ingest = std::make_unique<fleetslam::DurableIngest>(d.store.get(), fleetslam::Status::Ok(),
                                                         fleetslam::GroupCommitOptions{});
   for (const auto& [vehicle_id, seq] : recovered.stored_seq) d.ingest->SetRecovered(vehicle_id, seq);

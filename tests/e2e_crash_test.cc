@@ -47,12 +47,7 @@ std::vector<v1::RegisterVehicleRequest> Registrations(const std::string& log) {
   EXPECT_TRUE(reader.ok());
   std::vector<v1::RegisterVehicleRequest> out;
   if (!reader.ok()) return out;
-  for (const auto& v : (*reader)->header().vehicles()) {
-    v1::RegisterVehicleRequest r;
-    *r.mutable_vehicle() = v;
-    if ((*reader)->header().has_geodetic_origin()) *r.mutable_map_origin() = (*reader)->header().geodetic_origin();
-    out.push_back(r);
-  }
+  for (int i = 0; i < (*reader)->header().vehicles_size(); ++i) out.push_back(LogRegistration((*reader)->header(), i));
   return out;
 }
 

@@ -24,9 +24,7 @@ std::string WriteConfig(const std::string& dir, const std::string& server_keys) 
 v1::RegisterVehicleRequest FirstVehicle(const std::string& log) {
   auto reader = LogReader::Open(log);
   EXPECT_TRUE(reader.ok());
-  v1::RegisterVehicleRequest r;
-  if (reader.ok()) *r.mutable_vehicle() = (*reader)->header().vehicles(0);
-  return r;
+  return reader.ok() ? LogRegistration((*reader)->header(), 0) : v1::RegisterVehicleRequest{};
 }
 
 TEST(StoreFaultsE2eTest, AFullStoreRefusesDataWithResourceExhaustedAndKeepsWhatItAcknowledged) {

@@ -54,9 +54,8 @@ nlohmann::json LatencySummary(std::vector<float> ms) {
 
 v1::RegisterVehicleRequest RegistrationFor(const v1::LogHeader& header, int vehicle,
                                            const LogVehicleOptions& options) {
-  v1::RegisterVehicleRequest request;
-  *request.mutable_vehicle() = ApplyLogVehicleOptions(header.vehicles(vehicle), options);
-  if (header.has_geodetic_origin()) *request.mutable_map_origin() = header.geodetic_origin();
+  v1::RegisterVehicleRequest request = LogRegistration(header, vehicle);
+  *request.mutable_vehicle() = ApplyLogVehicleOptions(request.vehicle(), options);
   return request;
 }
 
