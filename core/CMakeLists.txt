@@ -13,6 +13,6 @@
 #   geo        WGS84 <-> local ENU (GeographicLib)           <- common
 #   eval       scoring against truth                         <- common transform mapping io
 foreach(module common transform sensor mapping io runtime store geo eval
-               radar ekf boundaries optimization scan_matching engine config dataset)
+               radar ekf boundaries optimization scan_matching merging engine config dataset)
   add_subdirectory(${module})
 endforeach()

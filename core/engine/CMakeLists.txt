@@ -12,13 +12,14 @@ fleetslam_library(fleetslam_engine
     vehicle_pipeline.cc
     fleet_map.cc
     trajectory_optimizer.cc
+    vehicle_merge.cc
     vehicle_session.cc
     vehicle_registry.cc
     pose_graph_export.cc
     fleet_engine.cc
     fleet_engine_state.cc
   DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_mapping fleetslam_io fleetslam_runtime fleetslam_geo
-       fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_boundaries)
+       fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_merging fleetslam_boundaries)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_engine_test

@@ -62,7 +62,8 @@ bool EngineOptions::IsValid(std::string* error) const {
       .Member("boundary_map", boundary_map)
       .Member("pose_graph", pose_graph)
       .Member("pose_graph.gnss_loss", pose_graph.gnss_loss)  // not checked by TrajectoryGraphOptions::IsValid
-      .Member("octomap", octomap);
+      .Member("octomap", octomap)
+      .Member("merge", merge);
   if (!checks.ok() && error != nullptr) *error = WithYamlKey(e);
   return checks.ok();
 }

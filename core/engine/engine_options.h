@@ -14,12 +14,21 @@
 #include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
 #include "core/mapping/ray_insertion.h"
+#include "core/merging/map_merge_search.h"
 #include "core/sensor/message_validation.h"
 
 namespace fleetslam {
 
 // The geodetic origin of a map's world frame (core/geo/local_enu.h converts to and from it).
 using GeodeticOrigin = GeodeticPoint;
+
+// Merging vehicles that have no frame in common with their map (section `engine.merge`; vehicle_merge.h).
+struct MergeOptions {
+  bool enabled = true;
+  MapMergeSearchOptions search;
+
+  bool IsValid(std::string* error) const { return search.IsValid(error); }
+};
 
 struct EngineOptions {
   int worker_threads = 2;                         // vehicles processed in parallel
@@ -39,6 +48,7 @@ struct EngineOptions {
   TrajectoryGraphOptions pose_graph;              // each vehicle's pose graph (section `engine.pose_graph`)
   bool octomap_enabled = true;                    // section `engine.octomap`: point clouds into each map's OctoMap
   OctoMap3dOptions octomap;
+  MergeOptions merge;                             // section `engine.merge`
 
   // Every option in its valid range. The error names the option by its key in config/server.yaml below
   // `engine` ("road_boundaries.challenge_after_m: must be > 0, got -1"); options the file does not hold, by

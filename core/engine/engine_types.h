@@ -60,6 +60,33 @@ struct PointCloudMapCounters {
   uint64_t points_out_of_bounds = 0;          // outside the OctoMap's cube (core/mapping/octo_map_3d.h)
 };
 
+// How a vehicle's trajectory is placed in its map's frame (vehicle_merge.h, docs/fleet.md).
+struct MergeStatusInfo {
+  // "pending": the world alignment (or the map root's) is undecided; "map": in the map frame; "own": in its
+  // own frame, not yet merged (its share is held out of the map).
+  std::string frame = "pending";
+  // How it came into the map frame: "root" (the map's first vehicle), "gnss", "odometry" (merging disabled:
+  // the odometry frame is taken as the map's), "place_recognition", "saved" (restored). Empty until then.
+  std::string method;
+  bool in_map_frame() const { return frame == "map"; }
+  std::optional<double> merged_at_data_s;  // from the vehicle's first pose-graph node to its joining the map frame
+  Rigid2d T_map_frame;                     // the vehicle's own frame in the map frame (identity unless merged)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of T_map_frame [x_m, y_m, yaw_rad]; 0 unless merged
+  uint64_t attempts = 0;    // merge attempts (one per finished submap while in its own frame)
+  uint64_t candidates = 0;  // attempts whose best match passed every gate (hypotheses)
+  double total_attempt_ms = 0.0;
+  double max_attempt_ms = 0.0;
+  std::string last_rejection;  // why the latest attempt found no candidate
+  // The deciding match (place recognition): the other vehicle, its score, and the frame each stage implied
+  // (seed 001 Table 1: the global search's q0, ICP, CSM = T_map_frame).
+  std::string matched_vehicle_id;
+  double search_score = 0.0;
+  double icp_inlier_fraction = 0.0;
+  Rigid2d T_map_frame_search;
+  Rigid2d T_map_frame_icp;
+  std::size_t agreeing_matches = 0;
+};
+
 struct VehicleStatusInfo {
   VehicleDescription vehicle;
   bool finished = false;
@@ -77,6 +104,7 @@ struct VehicleStatusInfo {
   bool restored = false;              // restored from a saved state (finished; engine_state.h)
   PointCloudMapCounters point_cloud_map;
   std::string world_alignment;        // how the trajectory is placed in the map: AlignmentStateName()
+  MergeStatusInfo merge;
 };
 
 struct MapStatusInfo {

@@ -58,7 +58,12 @@ StatusOr<RegisterOutcome> FleetEngine::RegisterVehicle(const VehicleDescription&
     }
     return std::make_shared<VehicleSession>(vehicle, std::move(map), std::move(*builder), std::move(graph), options_);
   };
-  return registry_.Register(vehicle, map_origin.value_or(options_.default_origin), make_session);
+  auto outcome = registry_.Register(vehicle, map_origin.value_or(options_.default_origin), make_session);
+  // The map's first vehicle is its root (vehicle_merge.h); taken after the registry's lock is released.
+  if (outcome.ok() && outcome->created && vehicle.mode != SessionMode::kLocalization) {
+    if (auto map = registry_.FindMap(vehicle.map_id)) map->RegisterVehicle(vehicle.vehicle_id);
+  }
+  return outcome;
 }
 
 std::vector<VehicleDescription> FleetEngine::ListVehicles(const std::string& map_id) const {
@@ -197,6 +202,7 @@ std::vector<VehicleStatusInfo> FleetEngine::GetVehicleStatus() const {
     info.boundaries = v.boundaries;
     info.point_cloud_map = v.point_cloud_map;
     info.world_alignment = view ? v.world_alignment : AlignmentStateName(AlignmentState::kWaiting);
+    info.merge = s->merge_status();
     if (s->restored()) {
       info.optimized = s->restored()->optimized;
       info.scans_processed = s->restored()->scans_processed;

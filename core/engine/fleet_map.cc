@@ -31,6 +31,7 @@ StatusOr<std::unique_ptr<FleetMap>> FleetMap::FromSaved(SavedMap saved, const En
   const std::string where = m->Where();
   // Not yet shared: the lock is taken only for the analysis' sake.
   WriterLock lock(&m->mu_);
+  m->saved_frame_ = true;
   if (saved.grid) {
     if (saved.grid->resolution_m() != options.grid.resolution_m) {
       return FailedPrecondition(where + ": saved with grid.resolution_m " + std::to_string(saved.grid->resolution_m()) +
@@ -88,6 +89,44 @@ void FleetMap::UpdateShare(const std::string& vehicle_id, const std::vector<Traj
 void FleetMap::AddFrozenShare(const std::string& vehicle_id, VehicleMapPart part) {
   WriterLock lock(&mu_);
   parts_[vehicle_id] = std::move(part);
+  in_map_frame_.insert(vehicle_id);
+}
+
+void FleetMap::RegisterVehicle(const std::string& vehicle_id) {
+  WriterLock lock(&mu_);
+  if (!root_vehicle_id_ && !saved_frame_) root_vehicle_id_ = vehicle_id;
+}
+
+FleetMap::FrameDecision FleetMap::ResolveFrame(const std::string& vehicle_id, bool gnss, std::string* method) {
+  WriterLock lock(&mu_);
+  if (!root_vehicle_id_ && !saved_frame_) root_vehicle_id_ = vehicle_id;
+  if (root_vehicle_id_ == vehicle_id) {
+    root_gnss_ = gnss;
+    *method = gnss ? "gnss" : "root";
+    return FrameDecision::kMapFrame;
+  }
+  const bool map_is_enu = saved_frame_ || root_gnss_.value_or(false);
+  if (!saved_frame_ && !root_gnss_) return FrameDecision::kPending;
+  if (gnss && map_is_enu) {
+    *method = "gnss";
+    return FrameDecision::kMapFrame;
+  }
+  return FrameDecision::kOwnFrame;
+}
+
+void FleetMap::AdmitToMapFrame(const std::string& vehicle_id) {
+  WriterLock lock(&mu_);
+  in_map_frame_.insert(vehicle_id);
+}
+
+std::vector<MergeTargetSubmap> FleetMap::MergeTargets(const std::string& except_vehicle_id) const {
+  std::vector<MergeTargetSubmap> out;
+  ReaderLock lock(&mu_);
+  for (const auto& [vehicle_id, part] : parts_) {
+    if (vehicle_id == except_vehicle_id || in_map_frame_.count(vehicle_id) == 0) continue;
+    for (WorldSubmap& w : part.WorldSubmaps()) out.push_back({vehicle_id, std::move(w.submap), w.T_world_submap});
+  }
+  return out;
 }
 
 MapEvent FleetMap::Rebuild() {
@@ -111,7 +150,9 @@ MapEvent FleetMap::RebuildLocked() {
   std::map<std::string, VehicleMapPart> parts;
   {
     WriterLock lock(&mu_);
-    parts = parts_;
+    for (const auto& [vehicle_id, part] : parts_) {
+      if (in_map_frame_.count(vehicle_id) > 0) parts.emplace(vehicle_id, part);
+    }
     inserted_during_rebuild_.emplace();
   }
   ProbabilityGrid grid = base_grid_ ? base_grid_->Copy() : ProbabilityGrid(grid_options_);
@@ -133,7 +174,7 @@ std::vector<WorldSubmap> FleetMap::FinishedSubmapsOf(const std::vector<std::stri
   ReaderLock lock(&mu_);
   for (const std::string& id : vehicle_ids) {
     const auto part = parts_.find(id);
-    if (part == parts_.end()) continue;
+    if (part == parts_.end() || in_map_frame_.count(id) == 0) continue;
     for (WorldSubmap& w : part->second.WorldSubmaps()) out.push_back(std::move(w));
   }
   return out;
@@ -180,7 +221,11 @@ FleetMap::Capture FleetMap::CaptureState() const {
   saved.map_id = map_id_;
   saved.origin = origin_;
   ReaderLock lock(&mu_);
-  for (const auto& [vehicle_id, part] : parts_) capture.shares[vehicle_id] = {part.WorldSubmaps(), part.WorldRecentNodes()};
+  // A vehicle still in its own frame has no place in the map yet (vehicle_merge.h).
+  for (const auto& [vehicle_id, part] : parts_) {
+    if (in_map_frame_.count(vehicle_id) == 0) continue;
+    capture.shares[vehicle_id] = {part.WorldSubmaps(), part.WorldRecentNodes()};
+  }
   if (parts_.empty() && grid_.tile_count() > 0) saved.grid = grid_.Copy();
   saved.boundaries = boundaries_.lines();
   saved.next_boundary_id = boundaries_.next_id();

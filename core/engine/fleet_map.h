@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "core/engine/map_assembly.h"
 #include "core/mapping/octo_map_3d.h"
 #include "core/mapping/probability_grid.h"
+#include "core/merging/map_merge_search.h"
 
 namespace fleetslam {
 
@@ -47,6 +49,19 @@ class FleetMap {
                                     const std::vector<Eigen::Vector3d>& points_world_m) FLEETSLAM_EXCLUDES(mu_);
   bool has_octomap() const { return has_octomap_; }
   void AddBoundaryFrame(const std::string& vehicle_id, const BoundaryFrameResult& frame) FLEETSLAM_EXCLUDES(mu_);
+
+  // The map's frame (vehicle_merge.h): the first vehicle registered is the map's root. A saved map's frame is
+  // its own (restored shares are in it), taken to be the ENU frame at its origin.
+  void RegisterVehicle(const std::string& vehicle_id) FLEETSLAM_EXCLUDES(mu_);
+  enum class FrameDecision { kPending, kMapFrame, kOwnFrame };
+  // Once the vehicle's world alignment is decided (`gnss`: placed by GNSS fixes): whether it is in the map
+  // frame (the method in *method: "root", "gnss"), in its own frame, or must wait for the root's decision.
+  FrameDecision ResolveFrame(const std::string& vehicle_id, bool gnss, std::string* method) FLEETSLAM_EXCLUDES(mu_);
+  // The vehicle's share joins the map: assembly, merge targets, localisation's prior map and saved states
+  // leave out the shares of vehicles not (yet) in the map frame.
+  void AdmitToMapFrame(const std::string& vehicle_id) FLEETSLAM_EXCLUDES(mu_);
+  // The finished submaps of every map-frame vehicle but `except_vehicle_id`, at their solved poses.
+  std::vector<MergeTargetSubmap> MergeTargets(const std::string& except_vehicle_id) const FLEETSLAM_EXCLUDES(mu_);
 
   // A vehicle's share after a pose-graph step: its new nodes and finished submaps, placed by `snapshot`.
   void UpdateShare(const std::string& vehicle_id, const std::vector<TrajectoryGraphNodeInput>& nodes,
@@ -99,6 +114,10 @@ class FleetMap {
   BoundaryMap boundaries_ FLEETSLAM_GUARDED_BY(mu_);
   // By vehicle id (sorted: assembly is deterministic).
   std::map<std::string, VehicleMapPart> parts_ FLEETSLAM_GUARDED_BY(mu_);
+  std::optional<std::string> root_vehicle_id_ FLEETSLAM_GUARDED_BY(mu_);
+  std::optional<bool> root_gnss_ FLEETSLAM_GUARDED_BY(mu_);  // decided once the root's alignment is
+  bool saved_frame_ FLEETSLAM_GUARDED_BY(mu_) = false;        // restored from a saved state
+  std::set<std::string> in_map_frame_ FLEETSLAM_GUARDED_BY(mu_);
   // While an assembly is being built: the rays inserted since it read the shares, replayed before the swap.
   std::optional<std::vector<std::vector<Ray>>> inserted_during_rebuild_ FLEETSLAM_GUARDED_BY(mu_);
   uint64_t rebuilds_ FLEETSLAM_GUARDED_BY(mu_) = 0;

@@ -64,6 +64,72 @@ TEST(FleetMapTest, ASavedMapThatDoesNotFitTheConfigurationIsRefusedNamingTheSett
   EXPECT_NE(no_octomap.status().message().find("engine.octomap.enabled"), std::string::npos);
 }
 
+using Decision = FleetMap::FrameDecision;
+
+TEST(FleetMapFrameTest, TheFirstVehicleIsTheRootAndWithoutGnssTheOthersWaitThenMerge) {
+  FleetMap map("default", GeodeticOrigin{}, EngineOptions{});
+  map.RegisterVehicle("a");
+  map.RegisterVehicle("b");
+  map.RegisterVehicle("c");
+  std::string method;
+  // b decides first, but the map's frame is the root's: b waits for it.
+  EXPECT_EQ(map.ResolveFrame("b", /*gnss=*/false, &method), Decision::kPending);
+  EXPECT_EQ(map.ResolveFrame("a", false, &method), Decision::kMapFrame);
+  EXPECT_EQ(method, "root");
+  // The map is in a's odometry frame: neither b without GNSS nor c with it shares that frame.
+  EXPECT_EQ(map.ResolveFrame("b", false, &method), Decision::kOwnFrame);
+  EXPECT_EQ(map.ResolveFrame("c", true, &method), Decision::kOwnFrame);
+}
+
+TEST(FleetMapFrameTest, AGnssRootPutsTheMapInEnuWhereEveryGnssVehicleIs) {
+  FleetMap map("default", GeodeticOrigin{}, EngineOptions{});
+  map.RegisterVehicle("a");
+  std::string method;
+  EXPECT_EQ(map.ResolveFrame("a", true, &method), Decision::kMapFrame);
+  EXPECT_EQ(method, "gnss");
+  EXPECT_EQ(map.ResolveFrame("b", true, &method), Decision::kMapFrame);
+  EXPECT_EQ(method, "gnss");
+  EXPECT_EQ(map.ResolveFrame("c", false, &method), Decision::kOwnFrame);
+}
+
+TEST(FleetMapFrameTest, ASavedMapIsInEnuAndItsRestoredSharesAreInItsFrame) {
+  auto map = FleetMap::FromSaved(SavedMap{}, EngineOptions{});
+  ASSERT_TRUE(map.ok());
+  (*map)->RegisterVehicle("new");
+  std::string method;
+  EXPECT_EQ((*map)->ResolveFrame("new", false, &method), Decision::kOwnFrame) << "a saved map has no root to wait for";
+  EXPECT_EQ((*map)->ResolveFrame("gnss", true, &method), Decision::kMapFrame);
+}
+
+TEST(FleetMapFrameTest, AVehicleOutsideTheMapFrameIsHeldOutOfAssemblyTargetsAndSavedState) {
+  FleetMap map("default", GeodeticOrigin{}, EngineOptions{});
+  ProbabilityGridOptions grid_options;
+  ProbabilityGrid grid(grid_options);
+  (void)InsertRays(WallRays(5.0), RayInsertionOptions{}, &grid);
+  auto submap = std::make_shared<Submap2d>(0, Rigid2d(), std::move(grid), 40);
+  submap->Finish();
+  map.AddFrozenShare("anchor", VehicleMapPart::Frozen({{submap, Rigid2d()}}, {}));
+  map.UpdateShare("own", {}, {submap}, [] {
+    TrajectoryGraphSnapshot s;
+    s.started = true;
+    s.T_world_submap[0] = Rigid2d({100.0, 0.0}, 0.0);  // in its own frame: nowhere in the map
+    return s;
+  }());
+  const auto targets = map.MergeTargets("someone");
+  ASSERT_EQ(targets.size(), 1u);
+  EXPECT_EQ(targets[0].vehicle_id, "anchor");
+  EXPECT_TRUE(map.MergeTargets("anchor").empty());
+  EXPECT_EQ(map.FinishedSubmapsOf({"anchor", "own"}).size(), 1u);
+  EXPECT_EQ(map.CaptureState().shares.count("own"), 0u);
+  map.Rebuild();
+  ASSERT_TRUE(map.Status().extent.has_value());
+  EXPECT_LT(map.Status().extent->max_x_m, 50.0) << "the held-out share was assembled";
+  map.AdmitToMapFrame("own");
+  EXPECT_EQ(map.MergeTargets("anchor").size(), 1u);
+  map.Rebuild();
+  EXPECT_GT(map.Status().extent->max_x_m, 100.0);
+}
+
 TEST(FleetMapTest, ExportOctoMapSaysWhyThereIsNothingToExport) {
   EngineOptions options;
   FleetMap empty("default", GeodeticOrigin{}, options);

@@ -6,6 +6,16 @@
 #include "core/common/time.h"
 
 namespace fleetslam {
+namespace {
+
+TrajectoryGraphSnapshot InFrame(const Rigid2d& T_map_frame, TrajectoryGraphSnapshot snapshot) {
+  for (Rigid2d& T : snapshot.T_world_node) T = T_map_frame * T;
+  for (auto& [index, T] : snapshot.T_world_submap) T = T_map_frame * T;
+  snapshot.T_world_local = T_map_frame * snapshot.T_world_local;
+  return snapshot;
+}
+
+}  // namespace
 
 TrajectoryOptimizer::TrajectoryOptimizer(std::unique_ptr<TrajectoryGraph> graph) : graph_(std::move(graph)) {
   MutexLock lock(&counters_mu_);
@@ -36,13 +46,22 @@ std::optional<TrajectoryOptimizer::Step> TrajectoryOptimizer::Advance(VehiclePip
     const auto due = graph_->OptimizeIfDue();
     step.solved = due.ok() && *due;
   }
-  step.snapshot = graph_->Snapshot();
+  step.snapshot = InFrame(T_map_frame_, graph_->Snapshot());
   if (step.solved) pipeline->SetGraphSnapshot(step.snapshot);
   if (map != nullptr) map->UpdateShare(vehicle_id, input.nodes, input.finished, step.snapshot);
   step.nodes = std::move(input.nodes);
   step.finished = std::move(input.finished);
   PublishCounters();
   return step;
+}
+
+void TrajectoryOptimizer::PlaceInMap(const Rigid2d& T_map_frame, VehiclePipeline* pipeline, FleetMap* map,
+                                     const std::string& vehicle_id) {
+  MutexLock lock(&mu_);
+  T_map_frame_ = T_map_frame;
+  const TrajectoryGraphSnapshot snapshot = InFrame(T_map_frame_, graph_->Snapshot());
+  pipeline->SetGraphSnapshot(snapshot);
+  if (map != nullptr) map->UpdateShare(vehicle_id, {}, {}, snapshot);
 }
 
 bool TrajectoryOptimizer::AssemblyDue(const Step& step, double interval_s) const {

@@ -43,6 +43,12 @@ class TrajectoryOptimizer {
   std::optional<Step> Advance(VehiclePipeline* pipeline, FleetMap* map, const std::string& vehicle_id, bool full)
       FLEETSLAM_EXCLUDES(mu_, counters_mu_);
 
+  // Places the vehicle's own frame in the map frame (a merge, vehicle_merge.h): from now on every solution the
+  // pipeline and the map's share receive is T_map_frame * (the graph's own-frame solution); the latest one is
+  // handed to both at once. The graph itself stays in its own frame.
+  void PlaceInMap(const Rigid2d& T_map_frame, VehiclePipeline* pipeline, FleetMap* map, const std::string& vehicle_id)
+      FLEETSLAM_EXCLUDES(mu_, counters_mu_);
+
   // Map assembly pacing (engine.pose_graph.map_rebuild_interval_s): whether `step`'s data time since the last
   // assembly this vehicle caused is at least `interval_s`; RecordAssembly once the assembly ran.
   bool AssemblyDue(const Step& step, double interval_s) const FLEETSLAM_EXCLUDES(mu_);
@@ -60,6 +66,7 @@ class TrajectoryOptimizer {
   mutable Mutex mu_ FLEETSLAM_ACQUIRED_BEFORE(counters_mu_);
   const std::unique_ptr<TrajectoryGraph> graph_ FLEETSLAM_PT_GUARDED_BY(mu_);
   int64_t last_rebuild_stamp_ns_ FLEETSLAM_GUARDED_BY(mu_) = 0;  // newest node stamp at the last assembly
+  Rigid2d T_map_frame_ FLEETSLAM_GUARDED_BY(mu_);                 // PlaceInMap's; identity before
 
   mutable Mutex counters_mu_;
   TrajectoryGraphCounters counters_ FLEETSLAM_GUARDED_BY(counters_mu_);

@@ -67,6 +67,11 @@ void VehiclePipeline::CountCloudInserted(const OctoInsertCounts& counts) {
   point_cloud_map_.points_out_of_bounds += counts.points_out_of_bounds;
 }
 
+AlignmentState VehiclePipeline::alignment_state() const {
+  MutexLock lock(&mu_);
+  return builder_.alignment().state();
+}
+
 GraphInput VehiclePipeline::TakeGraphInput() {
   MutexLock lock(&mu_);
   GraphInput input;

@@ -64,6 +64,7 @@ class VehiclePipeline {
   void CountCloudInserted(const OctoInsertCounts& counts) FLEETSLAM_EXCLUDES(mu_);
 
   GraphInput TakeGraphInput() FLEETSLAM_EXCLUDES(mu_);
+  AlignmentState alignment_state() const FLEETSLAM_EXCLUDES(mu_);
   void SetGraphSnapshot(const TrajectoryGraphSnapshot& snapshot) FLEETSLAM_EXCLUDES(mu_);
 
   // Publishes the view after the message `seq` was processed (or, with nullopt, refreshes it at the same seq

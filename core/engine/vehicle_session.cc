@@ -18,6 +18,15 @@ std::chrono::milliseconds EnqueueTimeout(const EngineOptions& options) {
   return std::chrono::milliseconds(options.enqueue_timeout_ms);
 }
 
+VehicleMerge MakeMerge(const VehicleDescription& vehicle, const EngineOptions& options, bool pose_graph) {
+  if (vehicle.mode == SessionMode::kLocalization) return VehicleMerge(vehicle.vehicle_id, "localization");
+  // Merging places a pose graph's solution; without one, the world alignment alone places the vehicle.
+  if (!pose_graph) return VehicleMerge(vehicle.vehicle_id, "alignment");
+  if (!options.merge.enabled) return VehicleMerge(vehicle.vehicle_id, std::unique_ptr<MapMergeSearch>());
+  auto search = MapMergeSearch::Create(options.merge.search);  // options were validated with the engine's
+  return VehicleMerge(vehicle.vehicle_id, search.ok() ? std::move(*search) : nullptr);
+}
+
 }  // namespace
 
 VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_ptr<FleetMap> map,
@@ -28,7 +37,8 @@ VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_pt
       options_(options),
       queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options)),
       pipeline_(vehicle, std::move(builder), options),
-      optimizer_(graph ? std::make_unique<TrajectoryOptimizer>(std::move(graph)) : nullptr) {}
+      optimizer_(graph ? std::make_unique<TrajectoryOptimizer>(std::move(graph)) : nullptr),
+      merge_(MakeMerge(vehicle, options, optimizer_ != nullptr)) {}
 
 VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_ptr<FleetMap> map,
                                TrajectoryBuilder builder, const EngineOptions& options, TrajectoryRecord record,
@@ -38,7 +48,8 @@ VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_pt
       options_(options),
       restored_(std::move(record)),
       queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options)),
-      pipeline_(vehicle, std::move(builder), options) {
+      pipeline_(vehicle, std::move(builder), options),
+      merge_(vehicle.vehicle_id, "saved") {
   queue_.Restore(counters);
 }
 
@@ -46,12 +57,15 @@ EngineEvents VehicleSession::Process(const SensorMessage& message) {
   EngineEvents events;
   PipelineStep step = pipeline_.Process(message);
   events.pose = PoseEvent{id(), step.pose, message.seq};
-  if (!localization()) {
+  if (!localization() && merge_.Resolve(pipeline_.alignment_state(), map_.get())) events.maps.push_back(map_->Rebuild());
+  // A vehicle in its own frame has no place in the map yet (vehicle_merge.h).
+  const bool into_map = !localization() && merge_.in_map_frame();
+  if (into_map) {
     if (step.boundaries) map_->AddBoundaryFrame(id(), *step.boundaries);
     if (auto inserted = map_->InsertRays(step.rays_world)) events.maps.push_back(std::move(*inserted));
   }
   if (auto rebuilt = AdvanceGraph(/*full=*/false)) events.maps.push_back(std::move(*rebuilt));
-  if (step.map_cloud) {
+  if (step.map_cloud && (localization() || merge_.in_map_frame())) {
     // The vehicle's pose at the cloud's stamp (the newest message): CurrentPose() after the message.
     pipeline_.CountCloudInserted(InsertIntoOctoMap(std::get<PointCloud>(message.payload), step.pose.T_world_vehicle));
   }
@@ -64,7 +78,8 @@ EngineEvents VehicleSession::Process(const SensorMessage& message) {
 EngineEvents VehicleSession::FinishOpenCycle() {
   EngineEvents events;
   const std::vector<Ray> rays_world = pipeline_.Flush();
-  if (!localization()) {
+  if (!localization() && merge_.Resolve(pipeline_.alignment_state(), map_.get())) events.maps.push_back(map_->Rebuild());
+  if (!localization() && merge_.in_map_frame()) {
     if (auto inserted = map_->InsertRays(rays_world)) events.maps.push_back(std::move(*inserted));
   }
   if (auto rebuilt = AdvanceGraph(/*full=*/false)) events.maps.push_back(std::move(*rebuilt));
@@ -79,6 +94,11 @@ std::optional<MapEvent> VehicleSession::AdvanceGraph(bool full) {
   }
   FleetMap* share = localization() ? nullptr : map_.get();  // a localising vehicle has no share in the map
   const auto step = optimizer_->Advance(&pipeline_, share, id(), full);
+  if (step && share != nullptr && merge_.AfterStep(*step, optimizer_.get(), &pipeline_, share)) {
+    // Merged: the share's history joins the map at once.
+    pipeline_.Publish(std::nullopt);
+    return map_->Rebuild();
+  }
   if (full) pipeline_.Publish(std::nullopt);
   if (!step || share == nullptr || !step->solved || full) return std::nullopt;
   if (!optimizer_->AssemblyDue(*step, options_.pose_graph.map_rebuild_interval_s)) return std::nullopt;

@@ -18,6 +18,7 @@
 #include "core/engine/trajectory_builder.h"
 #include "core/engine/trajectory_graph.h"
 #include "core/engine/trajectory_optimizer.h"
+#include "core/engine/vehicle_merge.h"
 #include "core/engine/vehicle_pipeline.h"
 
 namespace fleetslam {
@@ -45,6 +46,8 @@ class VehicleSession {
   const VehiclePipeline& pipeline() const { return pipeline_; }
   // Null when the pose graph is disabled.
   const TrajectoryOptimizer* optimizer() const { return optimizer_.get(); }
+  // Which frame the vehicle is in, and its merge (vehicle_merge.h).
+  MergeStatusInfo merge_status() const { return merge_.Status(); }
 
   // The worker's step for one message: the pipeline, the map, the pose graph when due, the OctoMap; then the
   // view is published and the message counted as processed. Returns what the listeners are told.
@@ -68,6 +71,7 @@ class VehicleSession {
   IngestQueue queue_;
   VehiclePipeline pipeline_;
   const std::unique_ptr<TrajectoryOptimizer> optimizer_;
+  VehicleMerge merge_;
 };
 
 }  // namespace fleetslam
