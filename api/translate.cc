@@ -422,8 +422,35 @@ static_assert(sizeof(LocalSlamCounters) == 7 * 8, "LocalSlamCounters changed: up
 static_assert(sizeof(RoadBoundaryCounters) == 5 * 8, "RoadBoundaryCounters changed: update its message and ToProto");
 static_assert(sizeof(PointCloudMapCounters) == 4 * 8, "PointCloudMapCounters changed: update its message and ToProto");
 
+v1::MergeStatus ToProto(const MergeStatusInfo& m) {
+  v1::MergeStatus out;
+  out.set_frame(m.frame);
+  out.set_method(m.method);
+  out.set_has_merged_at(m.merged_at_data_s.has_value());
+  out.set_merged_at_data_s(m.merged_at_data_s.value_or(0.0));
+  *out.mutable_t_map_frame() = ToProto(m.T_map_frame);
+  if (m.method == "place_recognition") {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) out.add_covariance(m.covariance(r, c));
+    }
+  }
+  out.set_attempts(m.attempts);
+  out.set_candidates(m.candidates);
+  out.set_mean_attempt_ms(m.attempts > 0 ? m.total_attempt_ms / static_cast<double>(m.attempts) : 0.0);
+  out.set_max_attempt_ms(m.max_attempt_ms);
+  out.set_last_rejection(m.last_rejection);
+  out.set_matched_vehicle_id(m.matched_vehicle_id);
+  out.set_search_score(m.search_score);
+  out.set_icp_inlier_fraction(m.icp_inlier_fraction);
+  *out.mutable_t_map_frame_search() = ToProto(m.T_map_frame_search);
+  *out.mutable_t_map_frame_icp() = ToProto(m.T_map_frame_icp);
+  out.set_agreeing_matches(static_cast<uint32_t>(m.agreeing_matches));
+  return out;
+}
+
 v1::VehicleStatus ToProto(const VehicleStatusInfo& info) {
   v1::VehicleStatus v;
+  *v.mutable_merge() = ToProto(info.merge);
   v.set_vehicle_id(info.vehicle.vehicle_id);
   v.set_map_id(info.vehicle.map_id);
   v.set_mode(ModeToProto(info.vehicle.mode));

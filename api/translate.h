@@ -58,6 +58,7 @@ v1::DynamicObject ToProto(const WorldObject& object);
 
 // Status: every field of the engine's status structs, translated here and nowhere else (service.proto's
 // VehicleStatus and MapStatus document them; `fleetslam status --json` prints these messages).
+v1::MergeStatus ToProto(const MergeStatusInfo& merge);
 v1::VehicleStatus ToProto(const VehicleStatusInfo& info);
 v1::MapStatus ToProto(const MapStatusInfo& info);
 v1::RadarFrontendCounters ToProto(const TrajectoryBuilderCounters& counters);

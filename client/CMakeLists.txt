@@ -23,7 +23,8 @@ add_executable(fleetslam
   commands/eval_command.cc
   commands/eval_map_agreement.cc
   commands/optimize_command.cc
-  commands/state_commands.cc)
+  commands/state_commands.cc
+  commands/merges_command.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_log_source fleetslam_products fleetslam_debug_products fleetslam_api_translate fleetslam_api_state
                                         fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")

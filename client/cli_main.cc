@@ -21,6 +21,13 @@ int main(int argc, char** argv) {
   status->add_flag("--json", g.json, "machine-readable output");
   status->callback([&] { rc = ShowStatus(g); });
 
+  std::string merges_map_id = "default";
+  auto* merges = app.add_subcommand("merges", "how each vehicle of a map is placed in its frame: root, GNSS, merged by "
+                                              "place recognition, or still in its own frame (docs/fleet.md)");
+  merges->add_option("--map", merges_map_id, "map id (default: default)");
+  merges->add_flag("--json", g.json, "machine-readable output (merges.json's format)");
+  merges->callback([&] { rc = Merges(g, merges_map_id); });
+
   auto* health = app.add_subcommand("health", "grpc.health.v1 check; exit status 0 when SERVING");
   health->add_flag("--json", g.json, "machine-readable output");
   health->callback([&] { rc = Health(g); });

@@ -344,6 +344,37 @@ engine:
     clamp_min_probability: 0.1192
     clamp_max_probability: 0.971
 
+  merge:
+    # Vehicles that share no frame with their map (docs/fleet.md; seed 001 section 4.2). The map's first
+    # vehicle is its root: its frame is the map's (ENU when it is placed by GNSS). A vehicle without that frame
+    # (no GNSS, or GNSS in a map whose root has none) lives in its own frame, held out of the map, until each
+    # of its finished submaps, matched against the map-frame vehicles' finished submaps (branch and bound over
+    # the whole submap at every yaw, then ICP and Ceres refinement), has given two independent, agreeing
+    # matches. false: every vehicle is in the map frame once its alignment is decided (without GNSS, its
+    # odometry frame is taken as the map's).
+    enabled: true
+    # Global search: the least correlation score of a match (mean cell probability; 0.1 = unknown) and the
+    # branch-and-bound depth (the coarsest level pools 2^depth cells).
+    min_search_score: 0.6
+    branch_and_bound_depth: 6
+    # The query submap's occupied cells are decimated to 0.1 m and at most this many points.
+    max_query_points: 400
+    # Gates: the Ceres refinement's mean probability on the smoothed grid, ICP's overlap (share of points within
+    # 0.3 m of the other submap's after alignment, correspondences up to icp_max_correspondence_m), and how far
+    # ICP and the Ceres refinement may land apart.
+    min_refined_probability: 0.35
+    icp_max_correspondence_m: 1.0
+    min_inlier_fraction: 0.5
+    max_icp_csm_translation_m: 0.3
+    max_icp_csm_rotation_rad: 0.03
+    # Verification: matches of query submaps that share no scan must imply the same frame within these (plus
+    # 2 % / 0.001 rad per metre between them) before the merge; min_consistent of them.
+    consistency_translation_m: 0.5
+    consistency_rotation_rad: 0.03
+    min_consistent: 2
+    # Target submaps whose precomputed search grids are kept per merging vehicle.
+    max_cached_targets: 48
+
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.
     geodetic_origin:

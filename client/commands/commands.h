@@ -5,6 +5,11 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fleetslam/v1/service.pb.h"
 
 namespace fleetslam::cli {
 
@@ -48,6 +53,9 @@ int Finish(const Global& g, const std::string& vehicle_id);
 // `export-octomap --map MAP -o FILE.bt`: the map's 3D occupancy (ExportOctoMap) as an OctoMap binary file.
 int ExportOctoMap(const Global& g, const std::string& map_id, const std::string& out);
 int Export(const Global& g, const std::string& map_id, const std::string& out_dir);
+// How each vehicle of the map is placed in its frame (docs/fleet.md); merges.json's content for `run`/`export`.
+int Merges(const Global& g, const std::string& map_id);
+nlohmann::json MergesJson(const std::string& map_id, const std::vector<v1::VehicleStatus>& vehicles);
 // SaveState / LoadState: `path` is on the server, relative to its server.state_dir.
 int SaveState(const Global& g, const std::string& path);
 int LoadState(const Global& g, const std::string& path);

@@ -458,6 +458,9 @@ int Export(const Global& g, const std::string& map_id_in, const std::string& out
       {"pose_source", all_optimized ? "OPTIMIZED" : "EKF"}};
   w = WriteJson(out_dir + "/summary.json", summary);
   if (!w.ok()) return Fail("export", w);
+  w = WriteJson(out_dir + "/merges.json",
+                MergesJson(map_id, std::vector<v1::VehicleStatus>(status->vehicles().begin(), status->vehicles().end())));
+  if (!w.ok()) return Fail("export", w);
   if (g.json) PrintJson(summary);
   else std::printf("exported map %s (%ux%u cells) and %zu trajectories to %s/\n", map_id.c_str(), raster.width,
                    raster.height, trajectories.size(), out_dir.c_str());

@@ -228,6 +228,11 @@ int Run(const Global& g, const RunOptions& o) {
     with_graph["debug_dir"] = o.debug_dir;
   }
   if (auto s = WriteJson(o.out + "/summary.json", with_graph); !s.ok()) return Fail("run", s);
+  {
+    std::vector<v1::VehicleStatus> statuses;
+    for (const auto& v : engine.GetVehicleStatus()) statuses.push_back(ToProto(v));
+    if (auto s = WriteJson(o.out + "/merges.json", MergesJson(map_id, statuses)); !s.ok()) return Fail("run", s);
+  }
   if (g.json) PrintJson(with_graph);
   else std::printf("processed %llu messages (%llu scans) of %.1f s of data in %.2f s; products in %s/\n",
                    static_cast<unsigned long long>(records), static_cast<unsigned long long>(scans), data_duration_s,

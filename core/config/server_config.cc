@@ -119,6 +119,25 @@ Status ReadOctoMap(YamlSection s, EngineOptions* e) {
   return s.CheckNoUnknownKeys();
 }
 
+// `engine.merge` (core/engine/vehicle_merge.h, core/merging/map_merge_search.h; docs/fleet.md).
+Status ReadMerge(YamlSection s, MergeOptions* o) {
+  MapMergeSearchOptions* m = &o->search;
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &o->enabled));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_search_score", &m->search.min_score, 0.0, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("branch_and_bound_depth", &m->search.branch_and_bound_depth, 1, 12));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_query_points", &m->max_query_points, std::size_t{3}, std::size_t{100000}));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_refined_probability", &m->min_refined_probability, 0.0, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("icp_max_correspondence_m", &m->icp.max_correspondence_m, 0.01, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_inlier_fraction", &m->min_inlier_fraction, 0.0, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_icp_csm_translation_m", &m->max_icp_csm_translation_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_icp_csm_rotation_rad", &m->max_icp_csm_rotation_rad, 0.0, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("consistency_translation_m", &m->consistency.translation_tolerance_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("consistency_rotation_rad", &m->consistency.rotation_tolerance_rad, 0.0, 3.2));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_consistent", &m->consistency.min_consistent, std::size_t{1}, std::size_t{100}));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_cached_targets", &m->max_cached_targets, 1, 100000));
+  return s.CheckNoUnknownKeys();
+}
+
 Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("worker_threads", &o->worker_threads, 1, 256));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("queue_capacity_per_vehicle", &o->queue_capacity_per_vehicle, std::size_t{1},
@@ -178,6 +197,9 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   auto pose_graph = s.Child("pose_graph");
   FLEETSLAM_RETURN_IF_ERROR(pose_graph.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadPoseGraph(*pose_graph, &o->pose_graph));
+  auto merge = s.Child("merge");
+  FLEETSLAM_RETURN_IF_ERROR(merge.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadMerge(*merge, &o->merge));
   FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));
   FLEETSLAM_RETURN_IF_ERROR(s.CheckNoUnknownKeys());
   // Every option, including those the file does not hold, in its valid range; the error names the key.
