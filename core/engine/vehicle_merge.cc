@@ -59,8 +59,12 @@ bool VehicleMerge::AfterStep(const TrajectoryOptimizer::Step& step, TrajectoryOp
     MutexLock lock(&mu_);
     if (status_.frame != "own") return false;
   }
-  // In its own frame: try each new finished submap once the graph has a solution to place it.
-  if (step.finished.empty() || step.snapshot.optimizations == 0) return false;
+  // In its own frame: try each new finished submap once the graph has a solution to place it (they come with
+  // the node that finished them, or at the end of the trajectory on their own).
+  std::vector<std::shared_ptr<const Submap2d>> finished = step.finished;
+  for (const TrajectoryGraphNodeInput& n : step.nodes) finished.insert(finished.end(), n.node.finished.begin(), n.node.finished.end());
+  pending_queries_.insert(pending_queries_.end(), finished.begin(), finished.end());
+  if (pending_queries_.empty() || step.snapshot.optimizations == 0) return false;
   Attempt(step, map);
   if (!search_->decision()) return false;
   optimizer->PlaceInMap(search_->decision()->T_map_frame, pipeline, map, vehicle_id_);
@@ -70,9 +74,14 @@ bool VehicleMerge::AfterStep(const TrajectoryOptimizer::Step& step, TrajectoryOp
 
 void VehicleMerge::Attempt(const TrajectoryOptimizer::Step& step, FleetMap* map) {
   const std::vector<MergeTargetSubmap> targets = map->MergeTargets(vehicle_id_);
-  for (const std::shared_ptr<const Submap2d>& submap : step.finished) {
+  std::vector<std::shared_ptr<const Submap2d>> queries;
+  queries.swap(pending_queries_);
+  for (const std::shared_ptr<const Submap2d>& submap : queries) {
     const auto pose = step.snapshot.T_world_submap.find(submap->index());
-    if (pose == step.snapshot.T_world_submap.end()) continue;
+    if (pose == step.snapshot.T_world_submap.end()) {
+      pending_queries_.push_back(submap);  // not in the solution yet: the next step's
+      continue;
+    }
     const auto attempt = search_->Attempt({submap, pose->second}, targets);
     MutexLock lock(&mu_);
     if (!attempt.ok()) {

@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/common/mutex.h"
 #include "core/engine/engine_types.h"
@@ -62,6 +63,7 @@ class VehicleMerge {
   std::optional<int64_t> first_node_ns_;          // worker only
   int64_t newest_node_ns_ = 0;                    // worker only
   bool held_out_ = false;                         // worker only: the graph had nodes outside the map frame
+  std::vector<std::shared_ptr<const Submap2d>> pending_queries_;  // worker only: finished, not yet tried
   std::atomic<bool> in_map_frame_{false};
   mutable Mutex mu_;
   MergeStatusInfo status_ FLEETSLAM_GUARDED_BY(mu_);
