@@ -9,6 +9,9 @@ fleetslam_library(fleetslam_debug_products SOURCES debug_products.cc DEPS fleets
 # Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
 fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc
                   DEPS fleetslam_log fleetslam_api_translate fleetslam_dataset)
+# merges.json of a run, for `fleetslam eval merge --run` (the metric itself is core/eval/fleet_merge_metrics.h).
+fleetslam_library(fleetslam_merges_file SOURCES merges_file.cc
+                  DEPS fleetslam_common fleetslam_transform fleetslam_eval nlohmann_json::nlohmann_json)
 # `fleetslam eval map-agreement`'s two maps from a log's scans (the metric itself is core/eval/map_agreement.h).
 fleetslam_library(fleetslam_map_agreement SOURCES map_agreement_maps.cc
                   DEPS fleetslam_log fleetslam_api_translate fleetslam_eval fleetslam_mapping fleetslam_io fleetslam_sensor)
@@ -25,7 +28,7 @@ add_executable(fleetslam
   commands/optimize_command.cc
   commands/state_commands.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_log_source fleetslam_products fleetslam_debug_products fleetslam_api_translate fleetslam_api_state
-                                        fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement CLI11::CLI11)
+                                        fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement fleetslam_merges_file CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)
 # `fleetslam dataset ...` and `fleetslam eval doppler`.
@@ -36,5 +39,6 @@ if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_client_test SOURCES log_file_test.cc DEPS fleetslam_log)
   fleetslam_test(fleetslam_debug_products_test SOURCES debug_products_test.cc DEPS fleetslam_debug_products)
   fleetslam_test(fleetslam_dataset_log_test SOURCES dataset/nuscenes_log_test.cc dataset/carmen_log_test.cc DEPS fleetslam_dataset_log)
+  fleetslam_test(fleetslam_merges_file_test SOURCES merges_file_test.cc DEPS fleetslam_merges_file)
   fleetslam_test(fleetslam_map_agreement_test SOURCES map_agreement_maps_test.cc DEPS fleetslam_map_agreement)
 endif()

@@ -206,9 +206,12 @@ int main(int argc, char** argv) {
   em->add_option("--tolerance", ev.tolerance_m, "match tolerance, metres")->capture_default_str();
   em->add_flag("--json", g.json, "machine-readable output");
   em->callback([&] { rc = EvalMap(g, ev); });
-  auto* eg = eval->add_subcommand("merge", "error of an estimated inter-vehicle relative pose (seed 001 Table 1)");
+  auto* eg = eval->add_subcommand("merge", "map merging: the error of an estimated inter-vehicle relative pose (seed "
+                                  "001 Table 1, --estimate), or of a whole run's vehicles in one frame (--run)");
   eg->add_option("--reference", ev.reference, "truth file")->required()->check(CLI::ExistingFile);
-  eg->add_option("--estimate", ev.estimate, "relative pose JSON {vehicle_a, vehicle_b, stamp_ns, T_a_b}")->required()->check(CLI::ExistingFile);
+  eg->add_option("--estimate", ev.estimate, "relative pose JSON {vehicle_a, vehicle_b, stamp_ns, T_a_b}")->check(CLI::ExistingFile);
+  eg->add_option("--run", ev.run_dir, "directory of fleetslam run --out or fleetslam export: trajectory_<vehicle>.tum "
+                 "per vehicle, merges.json when the run wrote one");
   eg->add_flag("--json", g.json, "machine-readable output");
   eg->callback([&] { rc = EvalMerge(g, ev); });
   auto* eb = eval->add_subcommand("boundaries", "road boundaries: P / R / F within 30 m, seed 002 detection rates");

@@ -8,8 +8,10 @@
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/dataset/nuscenes_log.h"
+#include "client/merges_file.h"
 #include "core/dataset/doppler_eval.h"
 #include "core/eval/boundary_metrics.h"
+#include "core/eval/fleet_merge_metrics.h"
 #include "core/eval/map_metrics.h"
 #include "core/eval/merge_metrics.h"
 #include "core/eval/trajectory_metrics.h"
@@ -164,7 +166,10 @@ int EvalMap(const Global& g, const EvalOptions& o) {
   return 0;
 }
 
-int EvalMerge(const Global& g, const EvalOptions& o) {
+namespace {
+
+// `eval merge --estimate FILE`: one relative pose.
+int EvalMergeRelativePose(const Global& g, const EvalOptions& o) {
   auto truth = sim::ReadTruth(o.reference);
   if (!truth.ok()) return Fail("eval merge", truth.status());
   std::ifstream f(o.estimate);
@@ -189,6 +194,112 @@ int EvalMerge(const Global& g, const EvalOptions& o) {
   } catch (const nlohmann::json::exception& ex) {
     return Fail("eval merge", InvalidArgument(o.estimate + ": " + ex.what()));
   }
+}
+
+nlohmann::json PoseJson(const Rigid2d& T) { return {{"x_m", T.x_m()}, {"y_m", T.y_m()}, {"yaw_rad", T.yaw_rad()}}; }
+
+std::string OptionalText(const std::optional<double>& v, const char* format) {
+  if (!v) return "n/a";
+  char text[64];
+  std::snprintf(text, sizeof(text), format, *v);
+  return text;
+}
+
+// `eval merge --run DIR`: every vehicle of the truth that has a trajectory in DIR (core/eval/fleet_merge_metrics.h).
+int EvalMergeRun(const Global& g, const EvalOptions& o) {
+  const char* what = "eval merge";
+  auto truth = sim::ReadTruth(o.reference);
+  if (!truth.ok()) return Fail(what, truth.status());
+  std::error_code ec;
+  if (!std::filesystem::is_directory(o.run_dir, ec)) {
+    return Fail(what, NotFound("--run: " + o.run_dir + " is not a directory (fleetslam run --out, fleetslam export)"));
+  }
+  const std::string merges_path = o.run_dir + "/" + kMergesFileName;
+  std::optional<MergesFile> merges;
+  if (std::filesystem::exists(merges_path, ec)) {
+    auto m = ReadMergesFile(merges_path);
+    if (!m.ok()) return Fail(what, m.status());
+    merges = *std::move(m);
+  }
+  std::vector<FleetMergeVehicle> vehicles;
+  std::vector<std::string> missing;
+  for (const auto& [id, poses] : truth->poses) {
+    const std::string path = o.run_dir + "/trajectory_" + id + ".tum";
+    if (!std::filesystem::exists(path, ec)) {
+      missing.push_back(id);
+      continue;
+    }
+    auto estimate = ReadTumFile(path);
+    if (!estimate.ok()) return Fail(what, estimate.status());
+    FleetMergeVehicle& v = vehicles.emplace_back();
+    v.vehicle_id = id;
+    v.reference = poses;
+    v.estimate = *std::move(estimate);
+    if (merges) {
+      // A vehicle the run's merges.json does not list stays unknown.
+      if (const auto it = merges->vehicles.find(id); it != merges->vehicles.end()) v.merge = it->second.state;
+    }
+  }
+  for (const std::string& id : missing) {
+    std::fprintf(stderr, "fleetslam: %s: warning: %s has no trajectory_%s.tum: vehicle %s not scored\n", what,
+                 o.run_dir.c_str(), id.c_str(), id.c_str());
+  }
+  if (vehicles.empty()) {
+    return Fail(what, NotFound(o.run_dir + " holds no trajectory_<vehicle>.tum of any vehicle of " + o.reference));
+  }
+  const auto m = EvaluateFleetMerge(vehicles);
+  if (!m.ok()) return Fail(what, m.status().WithContext(o.reference + " vs " + o.run_dir));
+  // Every vehicle of the truth: one without a trajectory has not merged into the run's map either.
+  const bool all_merged = m->all_merged && missing.empty();
+
+  const auto merged_json = [](const std::optional<bool>& b) { return b ? nlohmann::json(*b) : nlohmann::json(nullptr); };
+  nlohmann::json pairs = nlohmann::json::array(), scored = nlohmann::json::array();
+  for (const FleetMergePairScore& p : m->pairs) {
+    pairs.push_back({{"vehicle_a", p.vehicle_a}, {"vehicle_b", p.vehicle_b}, {"merged", merged_json(p.merged)},
+                     {"translation_error_m", p.translation_error_m}, {"orientation_error_deg", p.orientation_error_deg},
+                     {"merge_data_time_s", OptionalJson(p.merge_data_time_s)},
+                     {"merge_compute_ms", OptionalJson(p.merge_compute_ms)}});
+  }
+  for (const FleetMergeVehicleScore& v : m->vehicles) {
+    scored.push_back({{"vehicle_id", v.vehicle_id}, {"poses_used", v.poses_used}, {"ate_rmse_m", v.ate_rmse_m},
+                      {"T_reference_estimate", PoseJson(v.T_reference_estimate)},
+                      {"merged", v.merge ? nlohmann::json(v.merge->merged) : nlohmann::json(nullptr)},
+                      {"method", v.merge ? nlohmann::json(v.merge->method) : nlohmann::json(nullptr)},
+                      {"merged_at_data_s", v.merge ? OptionalJson(v.merge->merged_at_data_s) : nlohmann::json(nullptr)}});
+  }
+  if (g.json) {
+    PrintJson({{"pairs", pairs}, {"all_merged", all_merged}, {"fleet_ate_rmse_m", m->fleet_ate_rmse_m},
+               {"poses_used", m->poses_used}, {"vehicles", scored}, {"missing_vehicles", missing},
+               {"merges_file", merges ? nlohmann::json(merges_path) : nlohmann::json(nullptr)}});
+    return 0;
+  }
+  for (const FleetMergePairScore& p : m->pairs) {
+    std::string merged = !p.merged ? (merges ? "merge unknown" : "merge unknown (no merges.json)")
+                                   : (*p.merged ? "merged" : "not merged");
+    if (p.merge_data_time_s) {
+      merged += " after " + OptionalText(p.merge_data_time_s, "%.1f") + " s of data (" +
+                OptionalText(p.merge_compute_ms, "%.1f") + " ms per attempt)";
+    }
+    std::printf("%s / %s: %.3f m, %.3f deg; %s\n", p.vehicle_a.c_str(), p.vehicle_b.c_str(), p.translation_error_m,
+                p.orientation_error_deg, merged.c_str());
+  }
+  std::string missing_text;
+  for (const std::string& id : missing) missing_text += (missing_text.empty() ? "" : ", ") + id;
+  std::printf("fleet of %zu vehicles (%zu poses): ATE %.3f m in one frame; all merged: %s%s%s\n", m->vehicles.size(),
+              m->poses_used, m->fleet_ate_rmse_m,
+              all_merged ? "yes" : (merges ? "no" : "no (unknown: no merges.json in the run)"),
+              missing.empty() ? "" : "; no trajectory of ", missing_text.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int EvalMerge(const Global& g, const EvalOptions& o) {
+  if (o.estimate.empty() == o.run_dir.empty()) {
+    return Fail("eval merge", InvalidArgument("give exactly one of --estimate FILE (one relative pose) and --run DIR "
+                                              "(a run's vehicles)")) + 1;
+  }
+  return o.estimate.empty() ? EvalMergeRun(g, o) : EvalMergeRelativePose(g, o);
 }
 
 int EvalBoundaries(const Global& g, const EvalOptions& o) {
