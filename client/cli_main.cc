@@ -268,6 +268,13 @@ int main(int argc, char** argv) {
   dcm->add_option("--scale-error", dc.scale_error,
                   "wheel scale error magnitude, e.g. 0.03 (default: drawn from 0.01-0.02; the seed draws its sign)")
       ->check(CLI::Range(0.0, 0.5));
+  dcm->add_option("--vehicles", dc.vehicles, "split the scans into K overlapping stretches, one vehicle each, all "
+                  "re-timed to start together (docs/datasets.md)")->check(CLI::PositiveNumber)->capture_default_str();
+  dcm->add_option("--overlap", dc.overlap, "with --vehicles: each stretch reaches F/2 of a stretch into its "
+                  "neighbours")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  dcm->add_option("--unknown-frames", dc.unknown_frames_seed, "SEED: each vehicle's ground truth in the log in its "
+                  "own frame, at a random offset from the others (no common frame in the log)")
+      ->check(CLI::Range(int64_t{0}, int64_t{4294967295}));
   dcm->add_flag("--json", g.json, "machine-readable summary");
   dcm->callback([&] { rc = DatasetCarmen(g, dc); });
 

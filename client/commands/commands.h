@@ -155,6 +155,10 @@ struct DatasetCarmenOptions {
   // seed still draws their signs and every noise sample); negative = the model's default range.
   double gyro_bias_degps = -1.0;
   double scale_error = -1.0;
+  // A fleet from one log (client/dataset/carmen_log.h, CarmenFleetOptions): K vehicles on overlapping stretches.
+  int vehicles = 1;
+  double overlap = 0.2;
+  int64_t unknown_frames_seed = -1;  // >= 0: each vehicle in its own frame, drawn from this seed
 };
 int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o);
 

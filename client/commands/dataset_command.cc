@@ -69,6 +69,9 @@ int DatasetNuScenes(const Global& g, const DatasetOptions& o) {
 int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
   const char* what = "dataset carmen";
   if (o.out.empty()) return Fail(what, InvalidArgument("-o/--out LOG is required")) + 1;
+  if (o.vehicles > 1 && !o.reference.empty()) {
+    return Fail(what, InvalidArgument("--reference writes one vehicle's trajectory, and --vehicles makes several")) + 1;
+  }
   StatusOr<CarmenLog> carmen = ReadCarmenLog(o.log);
   if (!carmen.ok()) return Fail(what, carmen.status());
   CarmenOdometryOptions odometry;
@@ -76,40 +79,62 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
   odometry.rate_hz = o.odom_rate_hz;
   if (o.gyro_bias_degps >= 0.0) odometry.gyro_bias_min_degps = odometry.gyro_bias_max_degps = o.gyro_bias_degps;
   if (o.scale_error >= 0.0) odometry.scale_error_min = odometry.scale_error_max = o.scale_error;
-  StatusOr<CarmenConversion> log = CarmenToLog(*carmen, odometry);
+  CarmenFleetOptions fleet;
+  fleet.vehicles = o.vehicles;
+  fleet.overlap = o.overlap;
+  fleet.unknown_frames = o.unknown_frames_seed >= 0;
+  fleet.frames_seed = fleet.unknown_frames ? static_cast<uint32_t>(o.unknown_frames_seed) : 0;
+  StatusOr<CarmenConversion> log = CarmenToLog(*carmen, odometry, fleet);
   if (!log.ok()) return Fail(what, log.status());
   if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out);
       !s.ok()) {
     return Fail(what, s);
   }
   if (!o.reference.empty()) {
-    if (const Status s = WriteFile(o.reference, FormatCarmenTum(log->reference)); !s.ok()) return Fail(what, s);
+    if (const Status s = WriteFile(o.reference, FormatCarmenTum(log->vehicles.front().reference)); !s.ok()) return Fail(what, s);
   }
 
   const double duration_s =
       NanosToSeconds(log->timing.scan_stamps_ns.back() - log->timing.scan_stamps_ns.front());
-  const std::string& vehicle_id = log->header.vehicles(0).vehicle_id();
   const v1::RadarMount& mount = log->header.vehicles(0).rig().radars(0);
+  const CarmenVehicleConversion& first = log->vehicles.front();
   nlohmann::json skipped = nlohmann::json::object();
   std::string skipped_text;
   for (const auto& [type, count] : carmen->skipped) {
     skipped[type] = count;
     skipped_text += (skipped_text.empty() ? "" : ", ") + type + " " + std::to_string(count);
   }
+  constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+  nlohmann::json vehicles = nlohmann::json::array();
+  for (const CarmenVehicleConversion& v : log->vehicles) {
+    nlohmann::json j = {{"id", v.vehicle_id}, {"first_scan", v.stretch.begin}, {"last_scan", v.stretch.end - 1},
+                        {"scans", v.scans},
+                        {"duration_s", NanosToSeconds(v.reference.back().stamp_ns - v.reference.front().stamp_ns)},
+                        {"time_shift_s", NanosToSeconds(v.time_shift_ns)}, {"odom_noise_seed", v.odometry_seed},
+                        {"wheel_scale_error", v.odometry.scale_error},
+                        {"gyro_bias_degps", v.odometry.gyro_bias_radps * kDegPerRad}};
+    if (fleet.unknown_frames) {
+      j["T_carmen_frame"] = {{"x_m", v.T_carmen_frame.x_m()}, {"y_m", v.T_carmen_frame.y_m()},
+                             {"yaw_rad", v.T_carmen_frame.yaw_rad()}};
+    }
+    vehicles.push_back(std::move(j));
+  }
   if (g.json) {
-    PrintJson({{"log", o.out}, {"reference", o.reference}, {"name", carmen->name}, {"vehicle_id", vehicle_id},
+    PrintJson({{"log", o.out}, {"reference", o.reference}, {"name", carmen->name},
+               {"vehicle_id", first.vehicle_id},
                {"laser_message", carmen->laser_message}, {"scans", log->scans},
                {"beams_per_scan", carmen->scans.front().ranges_m.size()},
                {"detections", log->detections}, {"dropped_no_return", log->dropped_no_return},
                {"max_range_m", mount.max_range_m()}, {"skipped_lines", skipped},
                {"reference_from_laser_pose", carmen->reference_from_laser_pose},
-               {"odometry_samples", log->odometry.samples.size()},
-               {"odom_noise_seed", o.odom_noise_seed}, {"wheel_scale_error", log->odometry.scale_error},
-               {"gyro_bias_degps", log->odometry.gyro_bias_radps * 180.0 / 3.14159265358979323846},
+               {"odometry_samples", first.odometry.samples.size()},
+               {"odom_noise_seed", o.odom_noise_seed}, {"wheel_scale_error", first.odometry.scale_error},
+               {"gyro_bias_degps", first.odometry.gyro_bias_radps * kDegPerRad},
                {"stamps_from_logger_time", carmen->logger_time_stamps}, {"scans_without_stamp", log->timing.unstamped},
                {"stamps_raised", log->timing.raised_stamps}, {"stamps_rebuilt", log->timing.rebuilt},
                {"duration_s", duration_s}, {"records", log->records.size()},
-               {"records_failing_validation", log->invalid_records}});
+               {"records_failing_validation", log->invalid_records}, {"overlap", o.overlap},
+               {"unknown_frames", fleet.unknown_frames}, {"vehicles", vehicles}});
   } else {
     std::string stamps;
     if (carmen->logger_time_stamps > 0) {
@@ -121,16 +146,39 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
     } else if (log->timing.raised_stamps > 0) {
       stamps += "; " + std::to_string(log->timing.raised_stamps) + " stamps raised to keep time increasing";
     }
-    std::printf("wrote %zu scans (%s, %zu beams; %zu detections, %zu no-return readings dropped, %.1f s) and %zu "
-                "odometry steps (seed %u: wheel scale error %+.2f %%, gyro bias %+.3f deg/s) of vehicle %s to %s%s%s%s"
-                "%s; lines not used: %s\n",
-                log->scans, carmen->laser_message.c_str(), carmen->scans.front().ranges_m.size(), log->detections,
-                log->dropped_no_return, duration_s, log->odometry.samples.size(), o.odom_noise_seed,
-                100.0 * log->odometry.scale_error, log->odometry.gyro_bias_radps * 180.0 / 3.14159265358979323846,
-                vehicle_id.c_str(), o.out.c_str(), o.reference.empty() ? "" : "; reference trajectory in ",
-                o.reference.c_str(), stamps.c_str(),
-                carmen->reference_from_laser_pose ? "; reference from laser_pose (robot_pose disagrees)" : "",
-                skipped_text.empty() ? "none" : skipped_text.c_str());
+    if (log->vehicles.size() == 1) {
+      std::printf("wrote %zu scans (%s, %zu beams; %zu detections, %zu no-return readings dropped, %.1f s) and %zu "
+                  "odometry steps (seed %u: wheel scale error %+.2f %%, gyro bias %+.3f deg/s) of vehicle %s to %s%s%s%s"
+                  "%s; lines not used: %s\n",
+                  log->scans, carmen->laser_message.c_str(), carmen->scans.front().ranges_m.size(), log->detections,
+                  log->dropped_no_return, duration_s, first.odometry.samples.size(), o.odom_noise_seed,
+                  100.0 * first.odometry.scale_error, first.odometry.gyro_bias_radps * kDegPerRad,
+                  first.vehicle_id.c_str(), o.out.c_str(), o.reference.empty() ? "" : "; reference trajectory in ",
+                  o.reference.c_str(), stamps.c_str(),
+                  carmen->reference_from_laser_pose ? "; reference from laser_pose (robot_pose disagrees)" : "",
+                  skipped_text.empty() ? "none" : skipped_text.c_str());
+    } else {
+      std::printf("wrote %zu scans of %zu (%s, %zu beams; %zu detections, %zu no-return readings dropped) as %zu "
+                  "vehicles on overlapping stretches (overlap %g), all starting at the first scan's stamp, to %s%s"
+                  "%s; lines not used: %s\n",
+                  log->scans, carmen->scans.size(), carmen->laser_message.c_str(),
+                  carmen->scans.front().ranges_m.size(), log->detections, log->dropped_no_return,
+                  log->vehicles.size(), o.overlap, o.out.c_str(), stamps.c_str(), carmen->reference_from_laser_pose ? "; reference from laser_pose (robot_pose disagrees)" : "",
+                  skipped_text.empty() ? "none" : skipped_text.c_str());
+      for (const CarmenVehicleConversion& v : log->vehicles) {
+        std::printf("  %s: scans %zu-%zu (%zu, %.1f s, shifted by %+.1f s), %zu odometry steps (seed %u: wheel scale "
+                    "error %+.2f %%, gyro bias %+.3f deg/s)",
+                    v.vehicle_id.c_str(), v.stretch.begin, v.stretch.end - 1, v.scans,
+                    NanosToSeconds(v.reference.back().stamp_ns - v.reference.front().stamp_ns),
+                    NanosToSeconds(v.time_shift_ns), v.odometry.samples.size(), v.odometry_seed,
+                    100.0 * v.odometry.scale_error, v.odometry.gyro_bias_radps * kDegPerRad);
+        if (fleet.unknown_frames) {
+          std::printf("; own frame at x %.2f m, y %.2f m, yaw %.3f rad in the CARMEN frame", v.T_carmen_frame.x_m(),
+                      v.T_carmen_frame.y_m(), v.T_carmen_frame.yaw_rad());
+        }
+        std::printf("\n");
+      }
+    }
   }
   return log->invalid_records > 0 ? 3 : 0;
 }
