@@ -7,8 +7,9 @@ fleetslam_library(fleetslam_products SOURCES products.cc boundary_geojson.cc DEP
 # fleetslam run --debug-dir: pictures and tables of a pose graph.
 fleetslam_library(fleetslam_debug_products SOURCES debug_products.cc DEPS fleetslam_engine fleetslam_io fleetslam_mapping)
 # Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
-fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc
-                  DEPS fleetslam_log fleetslam_api_translate fleetslam_dataset)
+fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc dataset/carmen_truth.cc
+                  DEPS fleetslam_log fleetslam_api_translate fleetslam_dataset fleetslam_eval fleetslam_io
+                       nlohmann_json::nlohmann_json)
 # merges.json of a run, for `fleetslam eval merge --run` (the metric itself is core/eval/fleet_merge_metrics.h).
 fleetslam_library(fleetslam_merges_file SOURCES merges_file.cc
                   DEPS fleetslam_common fleetslam_transform fleetslam_eval nlohmann_json::nlohmann_json)
@@ -38,7 +39,9 @@ target_link_libraries(fleetslam PRIVATE fleetslam_dataset_log)
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_client_test SOURCES log_file_test.cc DEPS fleetslam_log)
   fleetslam_test(fleetslam_debug_products_test SOURCES debug_products_test.cc DEPS fleetslam_debug_products)
-  fleetslam_test(fleetslam_dataset_log_test SOURCES dataset/nuscenes_log_test.cc dataset/carmen_log_test.cc DEPS fleetslam_dataset_log)
+  fleetslam_test(fleetslam_dataset_log_test
+    SOURCES dataset/nuscenes_log_test.cc dataset/carmen_log_test.cc dataset/carmen_truth_test.cc
+    DEPS fleetslam_dataset_log fleetslam_sim)
   fleetslam_test(fleetslam_merges_file_test SOURCES merges_file_test.cc DEPS fleetslam_merges_file)
   fleetslam_test(fleetslam_map_agreement_test SOURCES map_agreement_maps_test.cc DEPS fleetslam_map_agreement)
 endif()

@@ -275,6 +275,8 @@ int main(int argc, char** argv) {
   dcm->add_option("--unknown-frames", dc.unknown_frames_seed, "SEED: each vehicle's ground truth in the log in its "
                   "own frame, at a random offset from the others (no common frame in the log)")
       ->check(CLI::Range(int64_t{0}, int64_t{4294967295}));
+  dcm->add_option("--truth", dc.truth, "also write the vehicles' reference poses and relative poses as a truth "
+                  "file (fleetslam sim --truth format, for fleetslam eval)");
   dcm->add_flag("--json", g.json, "machine-readable summary");
   dcm->callback([&] { rc = DatasetCarmen(g, dc); });
 

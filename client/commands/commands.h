@@ -159,6 +159,7 @@ struct DatasetCarmenOptions {
   int vehicles = 1;
   double overlap = 0.2;
   int64_t unknown_frames_seed = -1;  // >= 0: each vehicle in its own frame, drawn from this seed
+  std::string truth;                 // the fleet's truth file (client/dataset/carmen_truth.h) to write; empty = none
 };
 int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o);
 

@@ -5,6 +5,7 @@
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/dataset/carmen_log.h"
+#include "client/dataset/carmen_truth.h"
 #include "client/dataset/nuscenes_log.h"
 #include "client/log_file.h"
 #include "core/common/time.h"
@@ -70,7 +71,7 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
   const char* what = "dataset carmen";
   if (o.out.empty()) return Fail(what, InvalidArgument("-o/--out LOG is required")) + 1;
   if (o.vehicles > 1 && !o.reference.empty()) {
-    return Fail(what, InvalidArgument("--reference writes one vehicle's trajectory, and --vehicles makes several")) + 1;
+    return Fail(what, InvalidArgument("--reference writes one vehicle's trajectory; with --vehicles use --truth")) + 1;
   }
   StatusOr<CarmenLog> carmen = ReadCarmenLog(o.log);
   if (!carmen.ok()) return Fail(what, carmen.status());
@@ -92,6 +93,10 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
   }
   if (!o.reference.empty()) {
     if (const Status s = WriteFile(o.reference, FormatCarmenTum(log->vehicles.front().reference)); !s.ok()) return Fail(what, s);
+  }
+  if (!o.truth.empty()) {
+    const std::string scenario = CarmenVehicleId(carmen->name);
+    if (const Status s = WriteFile(o.truth, FormatCarmenTruth(*log, scenario, o.odom_noise_seed)); !s.ok()) return Fail(what, s);
   }
 
   const double duration_s =
@@ -120,7 +125,7 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
     vehicles.push_back(std::move(j));
   }
   if (g.json) {
-    PrintJson({{"log", o.out}, {"reference", o.reference}, {"name", carmen->name},
+    PrintJson({{"log", o.out}, {"reference", o.reference}, {"truth", o.truth}, {"name", carmen->name},
                {"vehicle_id", first.vehicle_id},
                {"laser_message", carmen->laser_message}, {"scans", log->scans},
                {"beams_per_scan", carmen->scans.front().ranges_m.size()},
@@ -159,11 +164,12 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
                   skipped_text.empty() ? "none" : skipped_text.c_str());
     } else {
       std::printf("wrote %zu scans of %zu (%s, %zu beams; %zu detections, %zu no-return readings dropped) as %zu "
-                  "vehicles on overlapping stretches (overlap %g), all starting at the first scan's stamp, to %s%s"
+                  "vehicles on overlapping stretches (overlap %g), all starting at the first scan's stamp, to %s%s%s%s"
                   "%s; lines not used: %s\n",
                   log->scans, carmen->scans.size(), carmen->laser_message.c_str(),
                   carmen->scans.front().ranges_m.size(), log->detections, log->dropped_no_return,
-                  log->vehicles.size(), o.overlap, o.out.c_str(), stamps.c_str(), carmen->reference_from_laser_pose ? "; reference from laser_pose (robot_pose disagrees)" : "",
+                  log->vehicles.size(), o.overlap, o.out.c_str(), o.truth.empty() ? "" : "; truth in ", o.truth.c_str(),
+                  stamps.c_str(), carmen->reference_from_laser_pose ? "; reference from laser_pose (robot_pose disagrees)" : "",
                   skipped_text.empty() ? "none" : skipped_text.c_str());
       for (const CarmenVehicleConversion& v : log->vehicles) {
         std::printf("  %s: scans %zu-%zu (%zu, %.1f s, shifted by %+.1f s), %zu odometry steps (seed %u: wheel scale "
