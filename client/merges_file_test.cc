@@ -56,7 +56,8 @@ TEST(MergesFileTest, MalformedFilesNameWhatIsWrong) {
             "run/merges.json: vehicles[0] (a): covariance must be a list of 9 numbers");
   EXPECT_EQ(error("{\"vehicles\": [{\"vehicle_id\": \"a\", \"merged\": true, \"T_map_vehicle_frame\": {\"x_m\": 1}}]}"),
             "run/merges.json: vehicles[0] (a): T_map_vehicle_frame must be {\"x_m\", \"y_m\", \"yaw_rad\"} numbers");
-  EXPECT_EQ(error("{\"vehicles\": [{\"vehicle_id\": \"a\", \"merged\": true}, {\"vehicle_id\": \"a\", \"merged\": false}]}"),
+  EXPECT_EQ(error("{\"vehicles\": [{\"vehicle_id\": \"a\", \"merged\": true},"
+                  " {\"vehicle_id\": \"a\", \"merged\": false}]}"),
             "run/merges.json: vehicles[1] (a) is listed twice");
   EXPECT_EQ(ReadMergesFile("/nonexistent/merges.json").status().code(), StatusCode::kNotFound);
 }

@@ -92,11 +92,13 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
     return Fail(what, s);
   }
   if (!o.reference.empty()) {
-    if (const Status s = WriteFile(o.reference, FormatCarmenTum(log->vehicles.front().reference)); !s.ok()) return Fail(what, s);
+    const Status s = WriteFile(o.reference, FormatCarmenTum(log->vehicles.front().reference));
+    if (!s.ok()) return Fail(what, s);
   }
   if (!o.truth.empty()) {
     const std::string scenario = CarmenVehicleId(carmen->name);
-    if (const Status s = WriteFile(o.truth, FormatCarmenTruth(*log, scenario, o.odom_noise_seed)); !s.ok()) return Fail(what, s);
+    const Status s = WriteFile(o.truth, FormatCarmenTruth(*log, scenario, o.odom_noise_seed));
+    if (!s.ok()) return Fail(what, s);
   }
 
   const double duration_s =
@@ -169,7 +171,8 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
                   log->scans, carmen->scans.size(), carmen->laser_message.c_str(),
                   carmen->scans.front().ranges_m.size(), log->detections, log->dropped_no_return,
                   log->vehicles.size(), o.overlap, o.out.c_str(), o.truth.empty() ? "" : "; truth in ", o.truth.c_str(),
-                  stamps.c_str(), carmen->reference_from_laser_pose ? "; reference from laser_pose (robot_pose disagrees)" : "",
+                  stamps.c_str(),
+                  carmen->reference_from_laser_pose ? "; reference from laser_pose (robot_pose disagrees)" : "",
                   skipped_text.empty() ? "none" : skipped_text.c_str());
       for (const CarmenVehicleConversion& v : log->vehicles) {
         std::printf("  %s: scans %zu-%zu (%zu, %.1f s, shifted by %+.1f s), %zu odometry steps (seed %u: wheel scale "

@@ -252,7 +252,9 @@ int EvalMergeRun(const Global& g, const EvalOptions& o) {
   // Every vehicle of the truth: one without a trajectory has not merged into the run's map either.
   const bool all_merged = m->all_merged && missing.empty();
 
-  const auto merged_json = [](const std::optional<bool>& b) { return b ? nlohmann::json(*b) : nlohmann::json(nullptr); };
+  const auto merged_json = [](const std::optional<bool>& b) {
+    return b ? nlohmann::json(*b) : nlohmann::json(nullptr);
+  };
   nlohmann::json pairs = nlohmann::json::array(), scored = nlohmann::json::array();
   for (const FleetMergePairScore& p : m->pairs) {
     pairs.push_back({{"vehicle_a", p.vehicle_a}, {"vehicle_b", p.vehicle_b}, {"merged", merged_json(p.merged)},
@@ -265,7 +267,8 @@ int EvalMergeRun(const Global& g, const EvalOptions& o) {
                       {"T_reference_estimate", PoseJson(v.T_reference_estimate)},
                       {"merged", v.merge ? nlohmann::json(v.merge->merged) : nlohmann::json(nullptr)},
                       {"method", v.merge ? nlohmann::json(v.merge->method) : nlohmann::json(nullptr)},
-                      {"merged_at_data_s", v.merge ? OptionalJson(v.merge->merged_at_data_s) : nlohmann::json(nullptr)}});
+                      {"merged_at_data_s",
+                       v.merge ? OptionalJson(v.merge->merged_at_data_s) : nlohmann::json(nullptr)}});
   }
   if (g.json) {
     PrintJson({{"pairs", pairs}, {"all_merged", all_merged}, {"fleet_ate_rmse_m", m->fleet_ate_rmse_m},

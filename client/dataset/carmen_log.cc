@@ -71,7 +71,8 @@ std::vector<CarmenStretch> CarmenStretches(size_t scans, int vehicles, double ov
   std::vector<CarmenStretch> out;
   if (vehicles < 1) return out;
   const size_t k_count = static_cast<size_t>(vehicles);
-  const auto o = static_cast<long long>(std::llround(overlap * static_cast<double>(scans) / static_cast<double>(k_count) / 2.0));
+  const auto o =
+      static_cast<long long>(std::llround(overlap * static_cast<double>(scans) / static_cast<double>(k_count) / 2.0));
   const auto n = static_cast<long long>(scans);
   for (size_t k = 0; k < k_count; ++k) {
     const auto begin = static_cast<long long>(k * scans / k_count) - o;
@@ -112,7 +113,8 @@ StatusOr<CarmenConversion> CarmenToLog(const CarmenLog& log, const CarmenOdometr
   if (!split) {
     header.set_description("CARMEN log " + log.name + ": " + std::to_string(log.scans.size()) + " laser scans (" +
                            log.laser_message + ") as a generic range sensor; odometry from the reference poses (seed " +
-                           std::to_string(odometry_options.seed) + "); reference poses for evaluation only");
+                           std::to_string(odometry_options.seed) + "); reference poses for evaluation only" +
+                           (fleet.unknown_frames ? ", in a frame of the vehicle's own" : ""));
   } else {
     char overlap[32];
     std::snprintf(overlap, sizeof(overlap), "%g", fleet.overlap);
@@ -157,7 +159,8 @@ StatusOr<CarmenConversion> CarmenToLog(const CarmenLog& log, const CarmenOdometr
                                    out.timing.scan_stamps_ns.begin() + static_cast<std::ptrdiff_t>(v.stretch.end));
     for (int64_t& t : stamps_ns) t += v.time_shift_ns;
     CarmenOdometryOptions vehicle_odometry = odometry_options;
-    vehicle_odometry.seed = split ? CarmenVehicleOdometrySeed(odometry_options.seed, static_cast<int>(k)) : odometry_options.seed;
+    vehicle_odometry.seed =
+        split ? CarmenVehicleOdometrySeed(odometry_options.seed, static_cast<int>(k)) : odometry_options.seed;
     v.odometry_seed = vehicle_odometry.seed;
     v.odometry = MakeCarmenOdometry(scans, stamps_ns, vehicle_odometry);
 

@@ -22,13 +22,17 @@ json PoseRow(const StampedPose2d& p) {
 std::vector<StampedPose2d> CarmenReferenceTrajectory(const CarmenVehicleConversion& vehicle) {
   std::vector<StampedPose2d> out;
   out.reserve(vehicle.reference.size());
-  for (const CarmenReferencePose& p : vehicle.reference) out.push_back({p.stamp_ns, Rigid2d({p.x_m, p.y_m}, p.theta_rad)});
+  for (const CarmenReferencePose& p : vehicle.reference) {
+    out.push_back({p.stamp_ns, Rigid2d({p.x_m, p.y_m}, p.theta_rad)});
+  }
   return out;
 }
 
 std::vector<CarmenRelativePoses> CarmenRelativePoseTracks(const CarmenConversion& conversion) {
   std::map<std::string, std::vector<StampedPose2d>> trajectories;  // in vehicle-id order
-  for (const CarmenVehicleConversion& v : conversion.vehicles) trajectories[v.vehicle_id] = CarmenReferenceTrajectory(v);
+  for (const CarmenVehicleConversion& v : conversion.vehicles) {
+    trajectories[v.vehicle_id] = CarmenReferenceTrajectory(v);
+  }
   std::vector<CarmenRelativePoses> out;
   // Scans are seconds apart: b is interpolated between its scans whatever the gap.
   const double any_gap_s = std::numeric_limits<double>::infinity();

@@ -83,7 +83,8 @@ TEST(CarmenTruthTest, WritesATruthFileThatTheSimulatorsReaderReads) {
   size_t j = 1;
   while (b[j].stamp_ns < t) ++j;
   const double f = static_cast<double>(t - b[j - 1].stamp_ns) / static_cast<double>(b[j].stamp_ns - b[j - 1].stamp_ns);
-  const Eigen::Vector2d b_at = (1.0 - f) * Eigen::Vector2d(b[j - 1].x_m, b[j - 1].y_m) + f * Eigen::Vector2d(b[j].x_m, b[j].y_m);
+  const Eigen::Vector2d b_at =
+      (1.0 - f) * Eigen::Vector2d(b[j - 1].x_m, b[j - 1].y_m) + f * Eigen::Vector2d(b[j].x_m, b[j].y_m);
   const double yaw_at = b[j - 1].theta_rad + f * NormalizeAngle(b[j].theta_rad - b[j - 1].theta_rad);
   const Rigid2d expected = Rigid2d({a[i].x_m, a[i].y_m}, a[i].theta_rad).inverse() * Rigid2d(b_at, yaw_at);
   EXPECT_EQ(r.T_a_b[i].stamp_ns, t);

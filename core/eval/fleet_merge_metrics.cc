@@ -28,7 +28,8 @@ Associated Associate(const FleetMergeVehicle& v, double max_gap_s) {
   return out;
 }
 
-double Rmse(const Rigid2d& T, const std::vector<Eigen::Vector2d>& reference, const std::vector<Eigen::Vector2d>& estimate) {
+double Rmse(const Rigid2d& T, const std::vector<Eigen::Vector2d>& reference,
+            const std::vector<Eigen::Vector2d>& estimate) {
   double sum_sq = 0.0;
   for (std::size_t i = 0; i < reference.size(); ++i) sum_sq += (reference[i] - T * estimate[i]).squaredNorm();
   return std::sqrt(sum_sq / static_cast<double>(reference.size()));
@@ -39,7 +40,8 @@ bool KnownNotMerged(const std::optional<VehicleMergeState>& m) { return m && !m-
 
 }  // namespace
 
-StatusOr<FleetMergeMetrics> EvaluateFleetMerge(std::vector<FleetMergeVehicle> vehicles, const FleetMergeOptions& options) {
+StatusOr<FleetMergeMetrics> EvaluateFleetMerge(std::vector<FleetMergeVehicle> vehicles,
+                                               const FleetMergeOptions& options) {
   if (vehicles.empty()) return InvalidArgument("no vehicle to score");
   std::sort(vehicles.begin(), vehicles.end(), [](const auto& a, const auto& b) { return a.vehicle_id < b.vehicle_id; });
   for (std::size_t i = 1; i < vehicles.size(); ++i) {
@@ -55,7 +57,8 @@ StatusOr<FleetMergeMetrics> EvaluateFleetMerge(std::vector<FleetMergeVehicle> ve
     Associated a = Associate(v, options.max_association_gap_s);
     if (a.reference.size() < options.min_poses) {
       return InvalidArgument("vehicle " + v.vehicle_id + ": only " + std::to_string(a.reference.size()) + " of its " +
-                             std::to_string(v.estimate.size()) + " estimated poses fall within its truth's time span (" +
+                             std::to_string(v.estimate.size()) +
+                             " estimated poses fall within its truth's time span (" +
                              std::to_string(options.min_poses) + " needed)");
     }
     FleetMergeVehicleScore& s = m.vehicles.emplace_back();

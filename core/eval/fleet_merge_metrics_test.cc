@@ -37,7 +37,8 @@ std::vector<StampedPose2d> Moved(const Rigid2d& T, std::vector<StampedPose2d> tr
 }
 
 std::vector<FleetMergeVehicle> Fleet(const Rigid2d& T_a, const Rigid2d& T_b) {
-  return {{"veh-a", DriveA(), Moved(T_a, DriveA()), std::nullopt}, {"veh-b", DriveB(), Moved(T_b, DriveB()), std::nullopt}};
+  return {{"veh-a", DriveA(), Moved(T_a, DriveA()), std::nullopt},
+          {"veh-b", DriveB(), Moved(T_b, DriveB()), std::nullopt}};
 }
 
 Eigen::Vector2d Centroid(const std::vector<StampedPose2d>& a, const std::vector<StampedPose2d>& b) {
