@@ -213,9 +213,12 @@ int main(int argc, char** argv) {
   em->add_option("--tolerance", ev.tolerance_m, "match tolerance, metres")->capture_default_str();
   em->add_flag("--json", g.json, "machine-readable output");
   em->callback([&] { rc = EvalMap(g, ev); });
-  auto* eg = eval->add_subcommand("merge", "error of an estimated inter-vehicle relative pose (seed 001 Table 1)");
+  auto* eg = eval->add_subcommand("merge", "map merging: the error of an estimated inter-vehicle relative pose (seed "
+                                  "001 Table 1, --estimate), or of a whole run's vehicles in one frame (--run)");
   eg->add_option("--reference", ev.reference, "truth file")->required()->check(CLI::ExistingFile);
-  eg->add_option("--estimate", ev.estimate, "relative pose JSON {vehicle_a, vehicle_b, stamp_ns, T_a_b}")->required()->check(CLI::ExistingFile);
+  eg->add_option("--estimate", ev.estimate, "relative pose JSON {vehicle_a, vehicle_b, stamp_ns, T_a_b}")->check(CLI::ExistingFile);
+  eg->add_option("--run", ev.run_dir, "directory of fleetslam run --out or fleetslam export: trajectory_<vehicle>.tum "
+                 "per vehicle, merges.json when the run wrote one");
   eg->add_flag("--json", g.json, "machine-readable output");
   eg->callback([&] { rc = EvalMerge(g, ev); });
   auto* eb = eval->add_subcommand("boundaries", "road boundaries: P / R / F within 30 m, seed 002 detection rates");
@@ -272,6 +275,15 @@ int main(int argc, char** argv) {
   dcm->add_option("--scale-error", dc.scale_error,
                   "wheel scale error magnitude, e.g. 0.03 (default: drawn from 0.01-0.02; the seed draws its sign)")
       ->check(CLI::Range(0.0, 0.5));
+  dcm->add_option("--vehicles", dc.vehicles, "split the scans into K overlapping stretches, one vehicle each, all "
+                  "re-timed to start together (docs/datasets.md)")->check(CLI::PositiveNumber)->capture_default_str();
+  dcm->add_option("--overlap", dc.overlap, "with --vehicles: each stretch reaches F/2 of a stretch into its "
+                  "neighbours")->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  dcm->add_option("--unknown-frames", dc.unknown_frames_seed, "SEED: each vehicle's ground truth in the log in its "
+                  "own frame, at a random offset from the others (no common frame in the log)")
+      ->check(CLI::Range(int64_t{0}, int64_t{4294967295}));
+  dcm->add_option("--truth", dc.truth, "also write the vehicles' reference poses and relative poses as a truth "
+                  "file (fleetslam sim --truth format, for fleetslam eval)");
   dcm->add_flag("--json", g.json, "machine-readable summary");
   dcm->callback([&] { rc = DatasetCarmen(g, dc); });
 
