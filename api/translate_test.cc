@@ -22,7 +22,16 @@ void ExpectEveryFieldSetOnce(const Message& message, const std::string& path, st
   for (int i = 0; i < descriptor->field_count(); ++i) {
     const FieldDescriptor* field = descriptor->field(i);
     const std::string name = path + field->name();
-    ASSERT_FALSE(field->is_repeated()) << name << ": a repeated status field needs its own check";
+    if (field->is_repeated()) {
+      // The one repeated status field: a merge's 3x3 covariance, every value a leaf of its own.
+      ASSERT_EQ(name, "merge.covariance") << name << ": a repeated status field needs its own check";
+      ASSERT_EQ(reflection->FieldSize(message, field), 9) << name;
+      for (int k = 0; k < 9; ++k) {
+        const auto [seen, inserted] = values->emplace(reflection->GetRepeatedDouble(message, field, k), name);
+        EXPECT_TRUE(inserted) << name << "[" << k << "] has the value of " << seen->second;
+      }
+      continue;
+    }
     EXPECT_TRUE(reflection->HasField(message, field)) << name << " is not set";
     double value = 0.0;
     switch (field->cpp_type()) {
@@ -76,6 +85,29 @@ VehicleStatusInfo FullVehicleStatus() {
   l.mean_match_probability = next++ + 0.125;
   l.min_match_probability = next++ + 0.125;
   info.point_cloud_map = {n(), n(), n(), n()};
+  MergeStatusInfo& m = info.merge;
+  m.frame = "map";
+  m.method = "place_recognition";
+  m.merged_at_data_s = next++ + 0.5;
+  auto pose = [&next] {
+    const double x = next++ + 0.5, y = next++ + 0.5, yaw = (next++) * 1e-3;
+    return Rigid2d({x, y}, yaw);
+  };
+  m.T_map_frame = pose();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m.covariance(r, c) = next++ + 0.75;
+  }
+  m.attempts = 1000;  // the mean is total / attempts: both distinct from every other value
+  m.total_attempt_ms = 1000.0 * (next++ + 0.375);
+  m.candidates = n();
+  m.max_attempt_ms = next++ + 0.625;
+  m.last_rejection = "none";
+  m.matched_vehicle_id = "car-1";
+  m.search_score = (next++) * 1e-3 + 0.0001;
+  m.icp_inlier_fraction = (next++) * 1e-3 + 0.0002;
+  m.T_map_frame_search = pose();
+  m.T_map_frame_icp = pose();
+  m.agreeing_matches = n();
   return info;
 }
 
@@ -84,8 +116,10 @@ TEST(TranslateTest, VehicleStatusCarriesEveryCounterOnce) {
   const v1::VehicleStatus v = ToProto(info);
   std::map<double, std::string> values;
   ExpectEveryFieldSetOnce(v, "", &values);
-  // numbers: 5 session + 4 vehicle + 16 front end + 7 local SLAM + 5 boundary + 18 graph + 4 clouds
-  EXPECT_EQ(values.size(), 59u);
+  // numbers: 5 session + 4 vehicle + 16 front end + 7 local SLAM + 5 boundary + 18 graph + 4 clouds + 26 merge
+  EXPECT_EQ(values.size(), 85u);
+  EXPECT_DOUBLE_EQ(v.merge().mean_attempt_ms(), info.merge.total_attempt_ms / 1000.0);
+  EXPECT_EQ(v.merge().method(), "place_recognition");
   EXPECT_EQ(v.mode(), v1::SESSION_MODE_LOCALIZATION);
   EXPECT_EQ(v.world_alignment(), "gnss");
   EXPECT_EQ(v.frontend().radar_cycles(), info.builder.cycles);

@@ -39,3 +39,9 @@ fleetslam_test(fleetslam_e2e_carmen_test
   DEPS fleetslam_test_support fleetslam_common nlohmann_json::nlohmann_json
   LABELS slow)
 add_dependencies(fleetslam_e2e_carmen_test fleetslam)
+# Merging vehicles without a shared frame on the Intel log split in two (docs/fleet.md); slow, as above.
+fleetslam_test(fleetslam_e2e_fleet_merge_test
+  SOURCES e2e_fleet_merge_test.cc
+  DEPS fleetslam_test_support fleetslam_common nlohmann_json::nlohmann_json
+  LABELS slow)
+add_dependencies(fleetslam_e2e_fleet_merge_test fleetslam)
