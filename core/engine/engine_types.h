@@ -68,7 +68,6 @@ struct MergeStatusInfo {
   // How it came into the map frame: "root" (the map's first vehicle), "gnss", "odometry" (merging disabled:
   // the odometry frame is taken as the map's), "place_recognition", "saved" (restored). Empty until then.
   std::string method;
-  bool in_map_frame() const { return frame == "map"; }
   std::optional<double> merged_at_data_s;  // from the vehicle's first pose-graph node to its joining the map frame
   Rigid2d T_map_frame;                     // the vehicle's own frame in the map frame (identity unless merged)
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of T_map_frame [x_m, y_m, yaw_rad]; 0 unless merged

@@ -105,8 +105,8 @@ FleetMap::FrameDecision FleetMap::ResolveFrame(const std::string& vehicle_id, bo
     *method = gnss ? "gnss" : "root";
     return FrameDecision::kMapFrame;
   }
-  const bool map_is_enu = saved_frame_ || root_gnss_.value_or(false);
   if (!saved_frame_ && !root_gnss_) return FrameDecision::kPending;
+  const bool map_is_enu = saved_frame_ || *root_gnss_;
   if (gnss && map_is_enu) {
     *method = "gnss";
     return FrameDecision::kMapFrame;

@@ -61,9 +61,10 @@ bool VehicleMerge::AfterStep(const TrajectoryOptimizer::Step& step, TrajectoryOp
   }
   // In its own frame: try each new finished submap once the graph has a solution to place it (they come with
   // the node that finished them, or at the end of the trajectory on their own).
-  std::vector<std::shared_ptr<const Submap2d>> finished = step.finished;
-  for (const TrajectoryGraphNodeInput& n : step.nodes) finished.insert(finished.end(), n.node.finished.begin(), n.node.finished.end());
-  pending_queries_.insert(pending_queries_.end(), finished.begin(), finished.end());
+  for (const TrajectoryGraphNodeInput& n : step.nodes) {
+    pending_queries_.insert(pending_queries_.end(), n.node.finished.begin(), n.node.finished.end());
+  }
+  pending_queries_.insert(pending_queries_.end(), step.finished.begin(), step.finished.end());
   if (pending_queries_.empty() || step.snapshot.optimizations == 0) return false;
   Attempt(step, map);
   if (!search_->decision()) return false;

@@ -65,7 +65,7 @@ EngineEvents VehicleSession::Process(const SensorMessage& message) {
     if (auto inserted = map_->InsertRays(step.rays_world)) events.maps.push_back(std::move(*inserted));
   }
   if (auto rebuilt = AdvanceGraph(/*full=*/false)) events.maps.push_back(std::move(*rebuilt));
-  if (step.map_cloud && (localization() || merge_.in_map_frame())) {
+  if (step.map_cloud && merge_.in_map_frame()) {  // a localising vehicle is in the map frame
     // The vehicle's pose at the cloud's stamp (the newest message): CurrentPose() after the message.
     pipeline_.CountCloudInserted(InsertIntoOctoMap(std::get<PointCloud>(message.payload), step.pose.T_world_vehicle));
   }
