@@ -416,7 +416,7 @@ v1::DynamicObject ToProto(const WorldObject& object) {
 static_assert(sizeof(SessionCounters) == 5 * 8, "SessionCounters changed: update VehicleStatus and ToProto");
 static_assert(sizeof(TrajectoryBuilderCounters) == 16 * 8,
               "TrajectoryBuilderCounters changed: update RadarFrontendCounters and ToProto");
-static_assert(sizeof(TrajectoryGraphCounters) == 18 * 8,
+static_assert(sizeof(TrajectoryGraphCounters) == 21 * 8,
               "TrajectoryGraphCounters changed: update PoseGraphCounters and ToProto");
 static_assert(sizeof(LocalSlamCounters) == 7 * 8, "LocalSlamCounters changed: update its message and ToProto");
 static_assert(sizeof(RoadBoundaryCounters) == 5 * 8, "RoadBoundaryCounters changed: update its message and ToProto");
@@ -534,6 +534,9 @@ v1::PoseGraphCounters ToProto(const TrajectoryGraphCounters& c) {
   o.set_loop_closures_added(c.loop_closures_added);
   o.set_map_searches(c.map_searches);
   o.set_map_matches_added(c.map_matches_added);
+  o.set_peer_submaps(c.peer_submaps);
+  o.set_fleet_searches(c.fleet_searches);
+  o.set_fleet_closures_added(c.fleet_closures_added);
   o.set_matchers_built(c.matchers_built);
   o.set_gnss_priors(c.gnss_priors);
   o.set_odometry_fallbacks(c.odometry_fallbacks);

@@ -77,6 +77,7 @@ VehicleStatusInfo FullVehicleStatus() {
   g.last_loop_search_wall_s = next++ + 0.25;
   g.loop_closures_inconsistent = n();
   g.loop_closures_downweighted = n();
+  g.peer_submaps = n(); g.fleet_searches = n(); g.fleet_closures_added = n();
   g.max_closure_correction_m = next++ + 0.25;
   g.max_closure_correction_rad = next++ + 0.25;
   info.pose_graph = g;
@@ -117,7 +118,7 @@ TEST(TranslateTest, VehicleStatusCarriesEveryCounterOnce) {
   std::map<double, std::string> values;
   ExpectEveryFieldSetOnce(v, "", &values);
   // numbers: 5 session + 4 vehicle + 16 front end + 7 local SLAM + 5 boundary + 18 graph + 4 clouds + 26 merge
-  EXPECT_EQ(values.size(), 85u);
+  EXPECT_EQ(values.size(), 88u);
   EXPECT_DOUBLE_EQ(v.merge().mean_attempt_ms(), info.merge.total_attempt_ms / 1000.0);
   EXPECT_EQ(v.merge().method(), "place_recognition");
   EXPECT_EQ(v.mode(), v1::SESSION_MODE_LOCALIZATION);

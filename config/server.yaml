@@ -353,6 +353,15 @@ engine:
     # matches. false: every vehicle is in the map frame once its alignment is decided (without GNSS, its
     # odometry frame is taken as the map's).
     enabled: true
+    # Fleet closures: every map-frame vehicle's pose graph also matches its nodes against the other map-frame
+    # vehicles' finished submaps (the same search, gates and consistency check as its own loop closures) and
+    # holds an accepted match with the other vehicle's submap constant at that vehicle's latest solution.
+    # final: only in the final optimisation (deterministic: `fleetslam run` and a server agree, and a recovered
+    # server replays to the same result); live: also before every solve, so the vehicles correct each other
+    # while they drive (the result then depends on how far each has got when another solves: server timing);
+    # off. Needs enabled: true (without merging, a vehicle without GNSS sits at its odometry frame). A vehicle
+    # placed by GNSS takes no fleet closures (the others' constant submaps would override its GNSS priors).
+    fleet_closures: final
     # Global search: the least correlation score of a match (mean cell probability; 0.1 = unknown) and the
     # branch-and-bound depth (the coarsest level pools 2^depth cells).
     min_search_score: 0.6

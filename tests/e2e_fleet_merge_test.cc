@@ -1,13 +1,15 @@
 // Merging vehicles without a shared frame on real data (docs/fleet.md): the Intel CARMEN log split into two
 // vehicles, each in its own randomly offset frame (`dataset carmen --vehicles 2 --unknown-frames`), through
 // `run` with the laser profile, then `eval merge --run`. The second vehicle must merge into the root's frame by
-// place recognition, with the relative pose within 0.15 m and 1 degree of the truth (measured 0.072-0.081 m
-// and 0.14-0.71 degrees on seeds 1-3, docs/fleet.md). Label `slow`: needs ../shared/data, skips without it
-// (fails under CI=true); about a minute.
+// place recognition, and after the final optimisation's fleet closures the relative pose is within 0.10 m and
+// 0.5 degrees of the truth (measured 0.012-0.140 m and 0.01-0.19 degrees on seeds 1-3, 0.072-0.082 m and
+// 0.13-0.72 degrees without fleet closures; docs/fleet.md). Label `slow`: needs ../shared/data, skips without
+// it (fails under CI=true); about a minute.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -34,8 +36,15 @@ TEST(FleetMergeE2eTest, IntelSplitInTwoMergesByPlaceRecognition) {
   EXPECT_TRUE(e["all_merged"].get<bool>()) << e.dump(2);
   ASSERT_EQ(e["pairs"].size(), 1u);
   const auto& pair = e["pairs"][0];
-  EXPECT_LT(pair["translation_error_m"].get<double>(), 0.15) << pair.dump();
-  EXPECT_LT(pair["orientation_error_deg"].get<double>(), 1.0) << pair.dump();
+  EXPECT_LT(pair["translation_error_m"].get<double>(), 0.10) << pair.dump();
+  EXPECT_LT(pair["orientation_error_deg"].get<double>(), 0.5) << pair.dump();
+  // Each vehicle's graph holds closures to the other's submaps.
+  std::ifstream summary_file(dir + "/run/summary.json");
+  const auto summary = nlohmann::json::parse(summary_file);
+  for (const std::string vehicle : {"carmen-intel-0", "carmen-intel-1"}) {
+    const auto& graph = summary["pose_graph"][vehicle];
+    EXPECT_GT(std::stoull(graph["fleet_closures_added"].get<std::string>()), 10u) << graph.dump();
+  }
 
   std::ifstream f(dir + "/run/merges.json");
   const auto merges = nlohmann::json::parse(f);

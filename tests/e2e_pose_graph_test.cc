@@ -27,7 +27,8 @@ TEST(PoseGraphE2eTest, RunAndServerGiveTheSameOptimisedResult) {
   const auto sim = RunCli({"sim", "--scenario", "demo-loop", "--seed", "4", "--duration", "30", "-o", log});
   ASSERT_EQ(sim.exit_code, 0) << sim.out;
 
-  // Offline.
+  // Offline (the shipped defaults: fleet closures in the final optimisation only, engine.merge.fleet_closures;
+  // live ones depend on how far each vehicle has got when another solves, which a server's timing decides).
   const auto run = RunCli({"run", log, "--out", dir + "/run", "--threads", "2", "--json"});
   ASSERT_EQ(run.exit_code, 0) << run.out;
   const auto summary = nlohmann::json::parse(run.out);
@@ -37,6 +38,13 @@ TEST(PoseGraphE2eTest, RunAndServerGiveTheSameOptimisedResult) {
   EXPECT_GT(graph.nodes(), 50u);
   EXPECT_GT(graph.gnss_priors(), 10u);
   EXPECT_EQ(graph.nodes_rejected(), 0u);
+  // Both cars are placed by GNSS, so neither takes fleet closures (docs/fleet.md: they would override its GNSS
+  // priors by the other car's GNSS error).
+  for (const std::string vehicle : {"demo-car", "demo-car-2"}) {
+    const auto g = testing::ParseMessageJson<v1::PoseGraphCounters>(summary["pose_graph"][vehicle]);
+    EXPECT_EQ(g.peer_submaps(), 0u) << vehicle;
+    EXPECT_EQ(g.fleet_closures_added(), 0u) << vehicle;
+  }
   const auto map_status = testing::ParseMessageJson<v1::MapStatus>(summary["maps"][kDefaultMapId]);
   EXPECT_GT(map_status.rebuilds(), 0u);
 
@@ -81,9 +89,9 @@ TEST(PoseGraphE2eTest, RunAndServerGiveTheSameOptimisedResult) {
   const auto e = nlohmann::json::parse(exported.out);
   EXPECT_GT(e["vertices"].get<int>(), 100);
   EXPECT_GT(e["edges"].get<int>(), e["vertices"].get<int>());  // odometry + one or two scan matches per node
-  // Each vehicle's graph is one block, named in a comment line. The two cars share no factor yet (inter-
-  // vehicle factors come later; GNSS priors are not in g2o), so the file's graph has two components, which
-  // optimize-g2o reads and refuses as not connected.
+  // Each vehicle's graph is one block, named in a comment line. A fleet closure enters a vehicle's graph with a
+  // fixed copy of the other car's submap, not the other car's own node (and GNSS priors are not in g2o), so the
+  // file's graph has two components, which optimize-g2o reads and refuses as not connected.
   const std::string text = ReadFile(g2o);
   EXPECT_NE(text.find("# vehicle demo-car: trajectory nodes 0.."), std::string::npos);
   EXPECT_NE(text.find("# vehicle demo-car-2: trajectory nodes "), std::string::npos);

@@ -123,6 +123,7 @@ Status ReadOctoMap(YamlSection s, EngineOptions* e) {
 Status ReadMerge(YamlSection s, MergeOptions* o) {
   MapMergeSearchOptions* m = &o->search;
   FLEETSLAM_RETURN_IF_ERROR(s.Get("enabled", &o->enabled));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("fleet_closures", &o->fleet_closures));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_search_score", &m->search.min_score, 0.0, 1.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("branch_and_bound_depth", &m->search.branch_and_bound_depth, 1, 12));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_query_points", &m->max_query_points, std::size_t{3}, std::size_t{100000}));

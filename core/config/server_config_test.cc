@@ -68,6 +68,10 @@ TEST(ServerConfigTest, TypeAndRangeErrorsNameTheKey) {
   EXPECT_FALSE(c.ok());
   c = ParseServerConfig("server:\n  durability: sometimes\n", "t.yaml");
   EXPECT_NE(c.status().message().find("server.durability: \"sometimes\" is not one of log, none"), std::string::npos);
+  c = ParseServerConfig("engine:\n  merge:\n    fleet_closures: sometimes\n", "t.yaml");
+  EXPECT_NE(c.status().message().find("engine.merge.fleet_closures: \"sometimes\" is not one of off, final, live"),
+            std::string::npos)
+      << c.status().message();
   c = ParseServerConfig("server:\n  log_level: loud\n", "t.yaml");
   EXPECT_NE(c.status().message().find("log_level"), std::string::npos);
   c = ParseServerConfig("server: {listen: [\n", "t.yaml");
@@ -119,6 +123,7 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   const MergeOptions merge;
   const MapMergeSearchOptions& m = shipped->engine.merge.search;
   EXPECT_EQ(shipped->engine.merge.enabled, merge.enabled);
+  EXPECT_EQ(shipped->engine.merge.fleet_closures, merge.fleet_closures);
   EXPECT_EQ(m.search.min_score, merge.search.search.min_score);
   EXPECT_EQ(m.search.branch_and_bound_depth, merge.search.search.branch_and_bound_depth);
   EXPECT_EQ(m.max_query_points, merge.search.max_query_points);

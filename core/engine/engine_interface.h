@@ -72,7 +72,8 @@ class EngineInterface {
   // Closes the vehicle for further data and waits (up to `timeout`) until its queue is processed.
   virtual StatusOr<SessionCounters> FinishTrajectory(const std::string& vehicle_id, std::chrono::milliseconds timeout) = 0;
   // Loop-closure search and a pose-graph solve to convergence for every vehicle of the map (in vehicle-id
-  // order), then the map's grid is assembled from the submaps at the solution. Waits (up to `timeout` per
+  // order; two rounds with engine.merge.fleet_closures and several vehicles, so that each answers the others'
+  // final solutions), then the map's grid is assembled from the submaps at the solution. Waits (up to `timeout` per
   // vehicle) for what was accepted before. NOT_FOUND for an unknown map, FAILED_PRECONDITION when the pose
   // graph is disabled.
   virtual Status RunFinalOptimization(const std::string& map_id, std::chrono::milliseconds timeout) = 0;

@@ -25,9 +25,26 @@ using GeodeticOrigin = GeodeticPoint;
 // Merging vehicles that have no frame in common with their map (section `engine.merge`; vehicle_merge.h).
 struct MergeOptions {
   bool enabled = true;
+  // Fleet closures: each map-frame vehicle's pose graph also searches the other map-frame vehicles' finished
+  // submaps and holds a consistent match with the peer's submap constant (TrajectoryGraph::UpdatePeerSubmaps).
+  // "final": only in RunFinalOptimization, each node searched once (deterministic: `run` and a server agree,
+  // and a recovered server replays to the same bits); "live": also before every solve, so the vehicles correct
+  // each other as they drive (the result then depends on how far each vehicle has got when another solves,
+  // which a server's timing decides); "off". Only with `enabled`: without merging, a vehicle without GNSS is
+  // placed at its odometry frame, not the map's. A vehicle placed by GNSS takes none (its peers' constant
+  // submaps would override its GNSS priors); its submaps are still the others' peers.
+  std::string fleet_closures = "final";
   MapMergeSearchOptions search;
 
-  bool IsValid(std::string* error) const { return search.IsValid(error); }
+  bool live_fleet_closures() const { return enabled && fleet_closures == "live"; }
+  bool final_fleet_closures() const { return enabled && fleet_closures != "off"; }
+  bool IsValid(std::string* error) const {
+    if (fleet_closures != "off" && fleet_closures != "final" && fleet_closures != "live") {
+      *error = "fleet_closures: \"" + fleet_closures + "\" is not one of off, final, live";
+      return false;
+    }
+    return search.IsValid(error);
+  }
 };
 
 struct EngineOptions {

@@ -268,9 +268,13 @@ StatusOr<std::vector<WorldSubmap>> FleetEngine::LocalizationSubmaps(const std::s
 
 Status FleetEngine::RunFinalOptimization(const std::string& map_id, std::chrono::milliseconds timeout) {
   FLEETSLAM_ASSIGN_OR_RETURN(const auto sessions, PoseGraphSessions(map_id));
-  for (const auto& s : sessions) {
-    FLEETSLAM_RETURN_IF_ERROR(s->queue().WaitProcessed(timeout).status());
-    s->AdvanceGraph(/*full=*/true);
+  for (const auto& s : sessions) FLEETSLAM_RETURN_IF_ERROR(s->queue().WaitProcessed(timeout).status());
+  // With fleet closures each vehicle's solve holds the others' submaps where their latest solution put them
+  // (TrajectoryGraph::UpdatePeerSubmaps): a second round lets the vehicles solved first answer the later ones'
+  // final solutions (block coordinate descent over the map's graph).
+  const int rounds = options_.merge.final_fleet_closures() && sessions.size() > 1 ? 2 : 1;
+  for (int round = 0; round < rounds; ++round) {
+    for (const auto& s : sessions) s->AdvanceGraph(/*full=*/true);
   }
   // One assembly once every vehicle's final solution is in.
   FLEETSLAM_ASSIGN_OR_RETURN(const auto m, FindMap(map_id));

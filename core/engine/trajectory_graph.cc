@@ -139,6 +139,28 @@ void TrajectoryGraph::AddPriorSubmaps(const std::vector<WorldSubmap>& submaps) {
   }
 }
 
+void TrajectoryGraph::UpdatePeerSubmaps(const std::vector<PeerSubmap>& peers) {
+  for (const PeerSubmap& peer : peers) {
+    const auto key = std::make_pair(peer.vehicle_id, peer.submap->index());
+    const auto known = peer_positions_.find(key);
+    if (known == peer_positions_.end()) {
+      peer_positions_.emplace(key, prior_submaps_.size());
+      AddPriorSubmaps({{peer.submap, peer.T_world_submap}});
+      prior_submaps_.back().peer_vehicle_id = peer.vehicle_id;
+      continue;
+    }
+    PriorSubmap& prior = prior_submaps_[known->second];
+    prior.world.T_world_submap = peer.T_world_submap;
+    const PoseGraphNodeId id = kPriorSubmapIdOffset + static_cast<PoseGraphNodeId>(known->second);
+    if (prior.in_graph && !graph_->SetNodePose(id, peer.T_world_submap).ok()) ++counters_.nodes_rejected;
+  }
+  counters_.peer_submaps = peer_positions_.size();
+}
+
+bool TrajectoryGraph::IsPeerSubmap(PoseGraphNodeId id) const {
+  return IsPriorSubmap(id) && !prior_submaps_.at(static_cast<std::size_t>(id - kPriorSubmapIdOffset)).peer_vehicle_id.empty();
+}
+
 Status TrajectoryGraph::Start(const Rigid2d& T_world_local) {
   if (started_) return Status::Ok();
   started_ = true;
@@ -252,7 +274,8 @@ LoopClosureMatcher::Window TrajectoryGraph::SearchWindow(int node_index) const {
 }
 
 std::vector<PoseGraphNodeId> TrajectoryGraph::SearchCandidates(const LocalSlamNode& node, const Rigid2d& T_world_node,
-                                                              double extra_radius_m) const {
+                                                              double extra_radius_m, bool own_and_map,
+                                                              bool peers) const {
   // The nearest within the radius, at most max_loop_candidates_per_node own submaps and as many of the map's.
   const auto nearest = [&](std::vector<std::pair<double, PoseGraphNodeId>> in_radius) {
     std::sort(in_radius.begin(), in_radius.end());
@@ -268,7 +291,7 @@ std::vector<PoseGraphNodeId> TrajectoryGraph::SearchCandidates(const LocalSlamNo
     return (p - p.cwiseMax(entry.min_submap_m).cwiseMin(entry.max_submap_m)).norm();
   };
   std::vector<std::pair<double, PoseGraphNodeId>> own;
-  if (options_.loop_closure) {
+  if (options_.loop_closure && own_and_map) {
     int own_submap = 0;
     for (const auto& i : node.insertions) own_submap = std::max(own_submap, i.submap_index);
     for (const auto& [index, entry] : submaps_) {
@@ -286,6 +309,7 @@ std::vector<PoseGraphNodeId> TrajectoryGraph::SearchCandidates(const LocalSlamNo
   std::vector<std::pair<double, PoseGraphNodeId>> prior;
   for (std::size_t k = 0; k < prior_submaps_.size(); ++k) {
     const PriorSubmap& p = prior_submaps_[k];
+    if (!(p.peer_vehicle_id.empty() ? own_and_map : peers)) continue;
     const Eigen::Vector2d node_submap_m = p.world.T_world_submap.inverse() * T_world_node.translation();
     if ((node_submap_m.array() < p.min_submap_m.array()).any() || (node_submap_m.array() > p.max_submap_m.array()).any()) {
       continue;
@@ -306,17 +330,23 @@ Status TrajectoryGraph::SearchLoopClosures() {
   }
   const auto start = std::chrono::steady_clock::now();
   std::map<PoseGraphNodeId, bool> touched;  // submaps with new candidates
-  for (; nodes_searched_ < nodes_in_graph_; ++nodes_searched_) {
-    const LocalSlamNode& node = nodes_[nodes_searched_].node;
+  // Each node is searched once against its own and a localisation map's submaps, and once against the peers'
+  // known when it is searched; the first peers (after a merge) are searched from the whole history.
+  const bool have_peers = !peer_positions_.empty();
+  for (std::size_t k = have_peers ? std::min(nodes_searched_, nodes_peer_searched_) : nodes_searched_;
+       k < nodes_in_graph_; ++k) {
+    const LocalSlamNode& node = nodes_[k].node;
+    const bool own_and_map = k >= nodes_searched_;
+    const bool peers = have_peers && k >= nodes_peer_searched_;
     if (node.index % options_.loop_closure_every_n_nodes != 0 || node.scan_node.points_scan_m.size() < 3) continue;
     const Rigid2d T_world_node = WorldPoseOfNode(node.index);
     const LoopClosureMatcher::Window window = SearchWindow(node.index);
     const double extra_radius_m = window.linear_m - options_.matcher.search.linear_search_window_m;
-    for (const PoseGraphNodeId id : SearchCandidates(node, T_world_node, extra_radius_m)) {
+    for (const PoseGraphNodeId id : SearchCandidates(node, T_world_node, extra_radius_m, own_and_map, peers)) {
       const LoopClosureMatcher* matcher = MatcherFor(id);
       if (!matcher) continue;
-      ++(IsPriorSubmap(id) ? counters_.map_searches : counters_.loop_searches);
-      // The map's submaps are placed by the map, not by this trajectory's drift: the fixed window.
+      ++(IsPeerSubmap(id) ? counters_.fleet_searches : IsPriorSubmap(id) ? counters_.map_searches : counters_.loop_searches);
+      // The map's (and the peers') submaps are placed by the map, not by this trajectory's drift: the fixed window.
       const auto match = IsPriorSubmap(id)
                              ? matcher->Match(node.scan_node, WorldPoseOfSubmap(id).inverse() * T_world_node)
                              : matcher->Match(node.scan_node, WorldPoseOfSubmap(id).inverse() * T_world_node, window);
@@ -326,6 +356,8 @@ Status TrajectoryGraph::SearchLoopClosures() {
       touched[id] = true;
     }
   }
+  nodes_searched_ = nodes_in_graph_;
+  if (have_peers) nodes_peer_searched_ = nodes_in_graph_;
   for (const auto& [id, unused] : touched) {
     std::vector<PendingClosure>& pending = pending_closures_[id];
     std::vector<LoopClosureHypothesis> hypotheses;
@@ -352,12 +384,15 @@ Status TrajectoryGraph::SearchLoopClosures() {
       if (!information.ok()) continue;
       FLEETSLAM_RETURN_IF_ERROR(graph_->AddRelativePose(RelativePoseKind::kLoopClosure, id, p.node_index,
                                                         p.closure.T_grid_scan, *information, p.closure.loss));
-      ++(IsPriorSubmap(id) ? counters_.map_matches_added : counters_.loop_closures_added);
+      ++(IsPeerSubmap(id)    ? counters_.fleet_closures_added
+         : IsPriorSubmap(id) ? counters_.map_matches_added
+                             : counters_.loop_closures_added);
       // How far the closure moves its node from the estimate it was searched at.
       const Rigid2d correction = p.T_world_node_at_search.inverse() * (WorldPoseOfSubmap(id) * p.closure.T_grid_scan);
       LoopClosureRecord record;
       record.node_index = p.node_index;
       record.submap_index = IsPriorSubmap(id) ? -1 : static_cast<int>(id - kSubmapIdOffset);
+      if (IsPeerSubmap(id)) record.peer_vehicle_id = prior_submaps_.at(static_cast<std::size_t>(id - kPriorSubmapIdOffset)).peer_vehicle_id;
       record.T_submap_node = p.closure.T_grid_scan;
       record.search_score = p.closure.search_score;
       record.correction_m = correction.translation().norm();
@@ -408,10 +443,12 @@ Status TrajectoryGraph::Solve(bool full) {
   return Status::Ok();
 }
 
+bool TrajectoryGraph::SolveDue() const {
+  return started_ && nodes_in_graph_ >= nodes_at_last_solve_ + static_cast<std::size_t>(options_.optimize_every_n_nodes);
+}
+
 StatusOr<bool> TrajectoryGraph::OptimizeIfDue() {
-  if (!started_ || nodes_in_graph_ < nodes_at_last_solve_ + static_cast<std::size_t>(options_.optimize_every_n_nodes)) {
-    return false;
-  }
+  if (!SolveDue()) return false;
   FLEETSLAM_RETURN_IF_ERROR(SearchLoopClosures());
   FLEETSLAM_RETURN_IF_ERROR(Solve(false));
   return true;

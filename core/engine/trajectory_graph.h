@@ -22,6 +22,13 @@
 // gates and consistency check); an accepted match enters the graph with the map's submap held constant, so
 // the map places the trajectory and is never moved by it.
 //
+// Fleet closures (the vehicles of one map constrain each other; docs/fleet.md): UpdatePeerSubmaps gives the
+// graph the other vehicles' finished submaps at their owners' latest solution. Nodes are matched against them
+// as against a localisation map's (same search, gates and consistency check); an accepted match enters the graph
+// with the peer's submap held constant at its owner's pose, which the next update moves. Each vehicle's solve
+// thus stays the size of its own graph, while the vehicles pull each other into agreement (block coordinate
+// descent over the fleet's graph: every vehicle solves its block with the others' held).
+//
 // World frame: nodes are buffered in the local SLAM frame until Start(T_world_local) (the GNSS alignment is
 // decided, gnss_alignment.h); from then on the graph holds them at T_world_local * T_local_node initially.
 //
@@ -35,6 +42,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/status.h"
@@ -62,12 +70,17 @@ class TrajectoryGraph {
   // Localisation: the map's finished submaps, at fixed world poses (see the header comment).
   void AddPriorSubmaps(const std::vector<WorldSubmap>& submaps);
   std::size_t num_prior_submaps() const { return prior_submaps_.size(); }
+  // Fleet: the other vehicles' finished submaps, in this graph's world frame (see the header comment). New ones
+  // are added; a known one (same vehicle and index) moves to its new pose.
+  void UpdatePeerSubmaps(const std::vector<PeerSubmap>& peers);
   // Places the buffered nodes in the world frame and starts optimising. Later calls are ignored.
   Status Start(const Rigid2d& T_world_local);
   bool started() const { return started_; }
 
-  // Loop-closure search and an incremental solve when optimize_every_n_nodes nodes arrived since the last one.
-  // Returns true when it solved (Snapshot() changed).
+  // Whether OptimizeIfDue would solve now: optimize_every_n_nodes nodes arrived since the last solve.
+  bool SolveDue() const;
+  // Loop-closure search and an incremental solve when SolveDue(). Returns true when it solved (Snapshot()
+  // changed).
   StatusOr<bool> OptimizeIfDue();
   // Loop-closure search for every node not yet searched, then a solve to convergence.
   Status OptimizeFull();
@@ -82,7 +95,8 @@ class TrajectoryGraph {
   TrajectoryGraphDiagnostics Diagnostics() const;
 
   static constexpr PoseGraphNodeId kSubmapIdOffset = 1000000000;
-  static constexpr PoseGraphNodeId kPriorSubmapIdOffset = 2000000000;  // + position in AddPriorSubmaps
+  // + position among the map's (AddPriorSubmaps) and the peers' (UpdatePeerSubmaps) submaps, in arrival order.
+  static constexpr PoseGraphNodeId kPriorSubmapIdOffset = 2000000000;
 
  private:
   TrajectoryGraph(const TrajectoryGraphOptions& options, std::unique_ptr<PoseGraph2d> graph);
@@ -96,8 +110,9 @@ class TrajectoryGraph {
   Rigid2d WorldPoseOfSubmap(PoseGraphNodeId submap_id) const;
   // The nearest finished submaps to search for a node: own ones (not the recent ones) and the map's.
   // `extra_radius_m`: the search window's growth beyond the base window (SearchWindow).
+  // `own_and_map`: the trajectory's own and a localisation map's submaps; `peers`: the other vehicles'.
   std::vector<PoseGraphNodeId> SearchCandidates(const LocalSlamNode& node, const Rigid2d& T_world_node,
-                                                double extra_radius_m) const;
+                                                double extra_radius_m, bool own_and_map, bool peers) const;
   // The branch-and-bound window for a node: the base window grown with the path since the last closure.
   LoopClosureMatcher::Window SearchWindow(int node_index) const;
   Status Solve(bool full);
@@ -115,7 +130,9 @@ class TrajectoryGraph {
     Eigen::Vector2d max_submap_m = Eigen::Vector2d::Zero();
     Eigen::Vector2d center_submap_m = Eigen::Vector2d::Zero();
     bool in_graph = false;  // added (held constant) with its first accepted match
+    std::string peer_vehicle_id;  // a peer's submap (UpdatePeerSubmaps); empty for a localisation map's
   };
+  bool IsPeerSubmap(PoseGraphNodeId id) const;
   struct PendingClosure {
     int node_index = 0;
     LoopClosure closure;
@@ -132,9 +149,11 @@ class TrajectoryGraph {
   double last_closure_path_m_ = 0.0;             // path_m_ of the newest node with a closure to its own submaps
   std::vector<LoopClosureRecord> closures_;      // in the order added (= the graph's loop-closure factors)
   std::map<int, SubmapEntry> submaps_;            // every submap seen
-  std::vector<PriorSubmap> prior_submaps_;        // localisation: the map's
+  std::vector<PriorSubmap> prior_submaps_;        // localisation: the map's; fleet: the peers'
+  std::map<std::pair<std::string, int>, std::size_t> peer_positions_;  // (vehicle, submap index) -> prior_submaps_
   std::size_t nodes_in_graph_ = 0;
   std::size_t nodes_searched_ = 0;
+  std::size_t nodes_peer_searched_ = 0;  // against the peers' submaps; stays 0 until there are any
   std::size_t nodes_at_last_solve_ = 0;
   std::map<PoseGraphNodeId, std::vector<PendingClosure>> pending_closures_;  // by submap id, not yet consistent
   std::list<std::pair<PoseGraphNodeId, std::unique_ptr<LoopClosureMatcher>>> matchers_;  // most recently used first

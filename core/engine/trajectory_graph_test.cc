@@ -216,6 +216,67 @@ TEST(TrajectoryGraphTest, PriorSubmapsPlaceALocalizingTrajectoryInTheMap) {
   }
 }
 
+// Fleet closures: another vehicle's finished submaps of the same room (a drift-free lap), given to the graph only
+// after half the drive (as after a merge), place the drifting trajectory: the nodes before the peers arrived are
+// searched too. When the other vehicle's solution moves its submaps, the trajectory follows them.
+TEST(TrajectoryGraphTest, PeerSubmapsPullTheTrajectoryAndMoveWithTheirOwner) {
+  std::mt19937 rng(11);
+  std::vector<PeerSubmap> peers;
+  const std::vector<Rigid2d> lap = CircleLaps(60);
+  for (const auto& input : MakeNodes(lap, lap, &rng)) {
+    for (const auto& f : input.node.finished) peers.push_back({"b", f, f->T_local_submap()});
+  }
+  ASSERT_GE(peers.size(), 4u);
+  const int n = 90;
+  const std::vector<Rigid2d> truth = CircleLaps(n);
+  TrajectoryGraphOptions options = RoomOptions();
+  options.loop_closure = false;  // only the peers correct
+  auto graph = TrajectoryGraph::Create(options);
+  ASSERT_TRUE(graph.ok());
+  std::mt19937 drive_rng(13);
+  std::vector<TrajectoryGraphNodeInput> inputs = MakeNodes(truth, Drifted(truth), &drive_rng);
+  for (int k = 0; k < n; ++k) {
+    (*graph)->AddNode(std::move(inputs[static_cast<std::size_t>(k)]));
+    if (k == 0) {
+      ASSERT_TRUE((*graph)->Start(Rigid2d({1.2, -0.8}, 4.0 * kPi / 180.0)).ok());
+    }
+    if (k == n / 2) (*graph)->UpdatePeerSubmaps(peers);
+    ASSERT_TRUE((*graph)->OptimizeIfDue().ok());
+  }
+  ASSERT_TRUE((*graph)->OptimizeFull().ok());
+  const auto worst_error_m = [&](const Rigid2d& T_truth_offset) {
+    const TrajectoryGraphSnapshot snapshot = (*graph)->Snapshot();
+    double worst_m = 0.0;
+    for (std::size_t k = 0; k < snapshot.T_world_node.size(); ++k) {
+      worst_m = std::max(worst_m, (snapshot.T_world_node[k].translation() - (T_truth_offset * truth[k]).translation()).norm());
+    }
+    return worst_m;
+  };
+  const TrajectoryGraphCounters c = (*graph)->counters();
+  EXPECT_LT(worst_error_m(Rigid2d()), 0.2) << "fleet searches " << c.fleet_searches << ", matched "
+                                           << c.loop_candidates_matched << ", added " << c.fleet_closures_added;
+  EXPECT_EQ(c.peer_submaps, peers.size());
+  EXPECT_GT(c.fleet_closures_added, 5u);
+  EXPECT_EQ(c.map_searches, 0u);
+  EXPECT_EQ(c.map_matches_added, 0u);
+  bool history_closed = false;  // a node from before the peers arrived has a closure to them
+  for (const LoopClosureRecord& r : (*graph)->loop_closures()) {
+    EXPECT_EQ(r.peer_vehicle_id, "b");
+    EXPECT_EQ(r.submap_index, -1);
+    history_closed = history_closed || r.node_index < n / 2 - options.optimize_every_n_nodes;
+  }
+  EXPECT_TRUE(history_closed);
+  // The other vehicle re-solved: its submaps are 0.5 m east and 2 deg turned. The same submaps at their new
+  // poses carry the trajectory with them (no new search: the closures are in the graph).
+  const Rigid2d T_moved({0.5, 0.0}, 2.0 * kPi / 180.0);
+  for (PeerSubmap& p : peers) p.T_world_submap = T_moved * p.T_world_submap;
+  (*graph)->UpdatePeerSubmaps(peers);
+  EXPECT_EQ((*graph)->counters().peer_submaps, peers.size());
+  ASSERT_TRUE((*graph)->OptimizeFull().ok());
+  EXPECT_LT(worst_error_m(T_moved), 0.2);
+  EXPECT_GT(worst_error_m(Rigid2d()), 0.3);
+}
+
 TEST(TrajectoryGraphTest, AnIndefiniteOdometryCovarianceStillGivesTheFactor) {
   auto graph = TrajectoryGraph::Create(TrajectoryGraphOptions{});
   ASSERT_TRUE(graph.ok());

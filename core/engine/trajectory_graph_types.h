@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -117,6 +118,9 @@ struct TrajectoryGraphCounters {
   double max_closure_correction_rad = 0.0;
   uint64_t map_searches = 0;             // localisation: node-to-map-submap searches run
   uint64_t map_matches_added = 0;        // localisation: consistent matches to the map's submaps, in the graph
+  uint64_t peer_submaps = 0;             // fleet: other vehicles' finished submaps known to the graph
+  uint64_t fleet_searches = 0;           // fleet: node-to-peer-submap searches run
+  uint64_t fleet_closures_added = 0;     // fleet: consistent matches to peer submaps, in the graph
   uint64_t matchers_built = 0;           // branch-and-bound grids precomputed (cache misses of max_cached_matchers)
   uint64_t gnss_priors = 0;
   uint64_t odometry_fallbacks = 0;   // node pairs without an EKF relative motion (local poses, loosely)
@@ -127,10 +131,19 @@ struct TrajectoryGraphCounters {
   double last_loop_search_wall_s = 0.0;
 };
 
+// Another vehicle's finished submap of the same map (a fleet closure's target): where that vehicle's latest
+// solution puts it, in the receiving graph's world frame.
+struct PeerSubmap {
+  std::string vehicle_id;
+  std::shared_ptr<const Submap2d> submap;
+  Rigid2d T_world_submap;
+};
+
 // One loop closure in the graph, for diagnostics (fleetslam run --debug-dir).
 struct LoopClosureRecord {
   int node_index = 0;
-  int submap_index = -1;        // the trajectory's own submap; -1 for a map's submap (localisation)
+  int submap_index = -1;        // the trajectory's own submap; -1 for a map's or another vehicle's submap
+  std::string peer_vehicle_id;  // a fleet closure: the vehicle whose submap it is (empty otherwise)
   Rigid2d T_submap_node;        // the measurement
   double search_score = 0.0;    // branch-and-bound
   double correction_m = 0.0;    // the gap to the node's estimate when added

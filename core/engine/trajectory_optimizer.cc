@@ -23,7 +23,8 @@ TrajectoryOptimizer::TrajectoryOptimizer(std::unique_ptr<TrajectoryGraph> graph)
 }
 
 std::optional<TrajectoryOptimizer::Step> TrajectoryOptimizer::Advance(VehiclePipeline* pipeline, FleetMap* map,
-                                                                      const std::string& vehicle_id, bool full) {
+                                                                      const std::string& vehicle_id, bool full,
+                                                                      const PeerSource& peers) {
   MutexLock lock(&mu_);
   GraphInput input = pipeline->TakeGraphInput();
   if (input.nodes.empty() && input.finished.empty() && !full && (graph_->started() || !input.T_world_local)) {
@@ -39,6 +40,12 @@ std::optional<TrajectoryOptimizer::Step> TrajectoryOptimizer::Advance(VehiclePip
       PublishCounters();
       return std::nullopt;
     }
+  }
+  if (peers && graph_->started() && (full || graph_->SolveDue())) {
+    std::vector<PeerSubmap> in_own_frame = peers();
+    const Rigid2d T_frame_map = T_map_frame_.inverse();
+    for (PeerSubmap& peer : in_own_frame) peer.T_world_submap = T_frame_map * peer.T_world_submap;
+    graph_->UpdatePeerSubmaps(in_own_frame);
   }
   if (full) {
     step.solved = graph_->OptimizeFull().ok() && graph_->started();
@@ -93,7 +100,9 @@ TrajectoryGraphDiagnostics TrajectoryOptimizer::Diagnostics() const {
 PoseGraphData TrajectoryOptimizer::ToPoseGraphData() const {
   MutexLock lock(&mu_);
   if (!graph_->started()) return {};
-  return graph_->ToPoseGraphData();
+  PoseGraphData data = graph_->ToPoseGraphData();
+  for (auto& [id, T] : data.poses_2d) T = T_map_frame_ * T;  // the factors are relative: frame-free
+  return data;
 }
 
 }  // namespace fleetslam

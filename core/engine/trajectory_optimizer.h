@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -35,13 +36,17 @@ class TrajectoryOptimizer {
     bool solved = false;
     int64_t newest_node_ns = 0;  // 0 without nodes
   };
+  // The other vehicles' finished submaps in the map frame (fleet closures), asked for only before a solve.
+  using PeerSource = std::function<std::vector<PeerSubmap>()>;
+
   // Takes the pipeline's new graph input, adds it to the graph (starting it at input.T_world_local once known)
   // and solves when due, or to convergence with `full`; a solution goes back to the pipeline, and the input and
-  // the solution to the vehicle's share of `map` (null: the vehicle has no share, localisation). All under the
-  // graph's lock, so that concurrent steps (the worker's and RunFinalOptimization's) apply in order. nullopt
-  // when there was nothing to do.
-  std::optional<Step> Advance(VehiclePipeline* pipeline, FleetMap* map, const std::string& vehicle_id, bool full)
-      FLEETSLAM_EXCLUDES(mu_, counters_mu_);
+  // the solution to the vehicle's share of `map` (null: the vehicle has no share, localisation). Before a solve,
+  // `peers` (when set) updates the graph's peer submaps (TrajectoryGraph::UpdatePeerSubmaps), brought from the
+  // map frame into the graph's own. All under the graph's lock, so that concurrent steps (the worker's and
+  // RunFinalOptimization's) apply in order. nullopt when there was nothing to do.
+  std::optional<Step> Advance(VehiclePipeline* pipeline, FleetMap* map, const std::string& vehicle_id, bool full,
+                              const PeerSource& peers = nullptr) FLEETSLAM_EXCLUDES(mu_, counters_mu_);
 
   // Places the vehicle's own frame in the map frame (a merge, vehicle_merge.h): from now on every solution the
   // pipeline and the map's share receive is T_map_frame * (the graph's own-frame solution); the latest one is
@@ -55,7 +60,8 @@ class TrajectoryOptimizer {
   void RecordAssembly(const Step& step) FLEETSLAM_EXCLUDES(mu_);
 
   TrajectoryGraphCounters counters() const FLEETSLAM_EXCLUDES(counters_mu_);
-  // Nodes, submaps and factors (empty before the graph started); waits for a running solve.
+  // Nodes, submaps and factors (empty before the graph started), in the map frame (poses placed by PlaceInMap's
+  // T_map_frame; the peers' submaps the graph holds constant are in it too); waits for a running solve.
   PoseGraphData ToPoseGraphData() const FLEETSLAM_EXCLUDES(mu_);
   // Nodes, submaps and closures for pictures (TrajectoryGraph::Diagnostics); waits for a running solve.
   TrajectoryGraphDiagnostics Diagnostics() const FLEETSLAM_EXCLUDES(mu_);

@@ -83,7 +83,7 @@ void VehicleMerge::Attempt(const TrajectoryOptimizer::Step& step, FleetMap* map)
       pending_queries_.push_back(submap);  // not in the solution yet: the next step's
       continue;
     }
-    const auto attempt = search_->Attempt({submap, pose->second}, targets);
+    const auto attempt = search_->Attempt({submap, pose->second}, targets, step.snapshot.T_world_submap);
     MutexLock lock(&mu_);
     if (!attempt.ok()) {
       status_.last_rejection = attempt.status().message();

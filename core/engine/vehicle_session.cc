@@ -93,7 +93,21 @@ std::optional<MapEvent> VehicleSession::AdvanceGraph(bool full) {
     return std::nullopt;
   }
   FleetMap* share = localization() ? nullptr : map_.get();  // a localising vehicle has no share in the map
-  const auto step = optimizer_->Advance(&pipeline_, share, id(), full);
+  TrajectoryOptimizer::PeerSource peers;
+  // Only in a frame the map decided (root, GNSS, a merge): with merging disabled a vehicle without GNSS is
+  // placed at its odometry frame, where another vehicle's submaps are not where they look.
+  const bool fleet_closures = full ? options_.merge.final_fleet_closures() : options_.merge.live_fleet_closures();
+  if (share != nullptr && fleet_closures && merge_.in_map_frame()) {
+    peers = [this] {
+      std::vector<PeerSubmap> out;
+      // A vehicle placed by GNSS takes none: each solve holds the other vehicle's submaps constant, which would
+      // override its own GNSS priors by the other's GNSS error (docs/fleet.md); that needs the joint solve.
+      if (pipeline_.alignment_state() == AlignmentState::kAligned) return out;
+      for (MergeTargetSubmap& t : map_->MergeTargets(id())) out.push_back({t.vehicle_id, std::move(t.submap), t.T_map_submap});
+      return out;
+    };
+  }
+  const auto step = optimizer_->Advance(&pipeline_, share, id(), full, peers);
   if (step && share != nullptr && merge_.AfterStep(*step, optimizer_.get(), &pipeline_, share)) {
     // Merged: the share's history joins the map at once.
     pipeline_.Publish(std::nullopt);

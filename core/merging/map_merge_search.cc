@@ -95,7 +95,8 @@ const MapMergeSearch::Target* MapMergeSearch::TargetFor(const MergeTargetSubmap&
 }
 
 StatusOr<MergeAttempt> MapMergeSearch::Attempt(const MergeQuerySubmap& query,
-                                               const std::vector<MergeTargetSubmap>& targets) {
+                                               const std::vector<MergeTargetSubmap>& targets,
+                                               const std::map<int, Rigid2d>& T_frame_submaps) {
   if (!query.submap) return InvalidArgument("map merge search: the query has no submap");
   const auto start = std::chrono::steady_clock::now();
   MergeAttempt attempt;
@@ -173,6 +174,7 @@ StatusOr<MergeAttempt> MapMergeSearch::Attempt(const MergeQuerySubmap& query,
   }
   if (attempt.candidate) {
     attempt.rejection.clear();
+    Refresh(targets, T_frame_submaps);
     candidates_.push_back(*attempt.candidate);
     if (!decision_) Decide();
   } else if (attempt.rejection.empty()) {
@@ -180,6 +182,20 @@ StatusOr<MergeAttempt> MapMergeSearch::Attempt(const MergeQuerySubmap& query,
                                                       : "no target scored >= " + std::to_string(options_.search.min_score);
   }
   return finish();
+}
+
+void MapMergeSearch::Refresh(const std::vector<MergeTargetSubmap>& targets,
+                             const std::map<int, Rigid2d>& T_frame_submaps) {
+  std::map<std::pair<std::string, int>, Rigid2d> T_map_target_now;
+  for (const MergeTargetSubmap& t : targets) T_map_target_now[{t.vehicle_id, t.submap->index()}] = t.T_map_submap;
+  for (MergeCandidate& c : candidates_) {
+    const auto target = T_map_target_now.find({c.target_vehicle_id, c.target_submap_index});
+    if (target != T_map_target_now.end()) c.T_map_target = target->second;
+    const auto query = T_frame_submaps.find(c.query_submap_index);
+    if (query != T_frame_submaps.end()) c.T_frame_query = query->second;
+    // The covariance stays the one propagated at the match: the poses move by small corrections.
+    c.T_map_frame = c.ImpliedFrame(c.T_target_query_csm);
+  }
 }
 
 void MapMergeSearch::Decide() {

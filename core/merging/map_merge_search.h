@@ -29,6 +29,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <list>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -130,8 +131,12 @@ class MapMergeSearch {
   static StatusOr<std::unique_ptr<MapMergeSearch>> Create(const MapMergeSearchOptions& options);
 
   // Matches `query` against every target. A candidate joins the hypotheses; decision() is set once enough of
-  // them agree (and then never changes). INVALID_ARGUMENT for a query without a submap.
-  StatusOr<MergeAttempt> Attempt(const MergeQuerySubmap& query, const std::vector<MergeTargetSubmap>& targets);
+  // them agree (and then never changes). Before they are compared, every earlier hypothesis is brought to the
+  // present: its target's pose from `targets`, its query submap's from `T_frame_submaps` (the vehicle's latest
+  // solution, own frame), when they hold it; both graphs keep optimising between attempts, and a hypothesis
+  // is a relative pose between two submaps, not a frame. INVALID_ARGUMENT for a query without a submap.
+  StatusOr<MergeAttempt> Attempt(const MergeQuerySubmap& query, const std::vector<MergeTargetSubmap>& targets,
+                                 const std::map<int, Rigid2d>& T_frame_submaps = {});
 
   const std::optional<MergeDecision>& decision() const { return decision_; }
   const std::vector<MergeCandidate>& candidates() const { return candidates_; }
@@ -146,6 +151,8 @@ class MapMergeSearch {
   // The cached precomputation for a target submap (null when its grid cannot be matched).
   const Target* TargetFor(const MergeTargetSubmap& target);
   void Decide();
+  // The earlier candidates at their submaps' present poses (Attempt).
+  void Refresh(const std::vector<MergeTargetSubmap>& targets, const std::map<int, Rigid2d>& T_frame_submaps);
 
   MapMergeSearchOptions options_;
   std::unique_ptr<CeresScanMatcher> refinement_;

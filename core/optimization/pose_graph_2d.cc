@@ -144,6 +144,18 @@ Status PoseGraph2d::SetNodeConstant(PoseGraphNodeId id, bool constant) {
   return Status::Ok();
 }
 
+Status PoseGraph2d::SetNodePose(PoseGraphNodeId id, const Rigid2d& T_world_node) {
+  const auto node = nodes_.find(id);
+  if (node == nodes_.end()) return NotFound("pose graph node " + std::to_string(id) + " does not exist");
+  if (!T_world_node.translation().allFinite() || !std::isfinite(T_world_node.yaw_rad())) {
+    return InvalidArgument("pose graph node " + std::to_string(id) + ": pose is not finite");
+  }
+  node->second.pose[0] = T_world_node.x_m();
+  node->second.pose[1] = T_world_node.y_m();
+  node->second.pose[2] = T_world_node.yaw_rad();
+  return Status::Ok();
+}
+
 StatusOr<PoseGraphSolveReport> PoseGraph2d::OptimizeIncremental() {
   return Solve(options_.incremental_max_iterations, options_.incremental_window_nodes);
 }

@@ -51,6 +51,9 @@ class PoseGraph2d {
                           const RobustLossOptions& loss = RobustLossOptions::Huber(3.0));
   // Holds a node at its current pose (e.g. a frozen trajectory) or releases it.
   Status SetNodeConstant(PoseGraphNodeId id, bool constant);
+  // Moves a node (e.g. a constant one whose owner re-solved it elsewhere); the next solve starts there.
+  // NOT_FOUND for an unknown node, INVALID_ARGUMENT for a non-finite pose.
+  Status SetNodePose(PoseGraphNodeId id, const Rigid2d& T_world_node);
 
   // Every relative-pose factor of `kind`, present and future, uses `loss` instead of the loss it was added
   // with; nullopt restores each factor's own. For loss schedules (a convex start, then a redescending loss).

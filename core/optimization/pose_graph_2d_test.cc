@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
+#include "core/common/math.h"
 #include "core/common/testing/invalid_options.h"
 #include "core/optimization/test_graphs_test_util.h"
 
@@ -239,6 +241,28 @@ TEST(PoseGraph2dTest, RejectsBadInputWithoutCrashing) {
   EXPECT_EQ(PoseGraph2d::Create(bad).status().code(), StatusCode::kInvalidArgument);
   auto empty = MakeGraph();
   EXPECT_EQ(empty->OptimizeFull().status().code(), StatusCode::kFailedPrecondition);
+}
+
+// A constant node moved between solves (a peer's submap re-solved by its own vehicle): the next solve holds it
+// at the new pose and the free node follows it.
+TEST(PoseGraph2dTest, AMovedConstantNodeCarriesItsNeighbour) {
+  auto graph = MakeGraph();
+  ASSERT_TRUE(graph->AddNode(1, Rigid2d({0.0, 0.0}, 0.0)).ok());
+  ASSERT_TRUE(graph->AddNode(2, Rigid2d({0.5, 0.5}, 0.0)).ok());
+  ASSERT_TRUE(graph->SetNodeConstant(1, true).ok());
+  ASSERT_TRUE(graph
+                  ->AddRelativePose(RelativePoseKind::kLoopClosure, 1, 2, Rigid2d({1.0, 0.0}, 0.0),
+                                    Eigen::Matrix3d::Identity())
+                  .ok());
+  ASSERT_TRUE(graph->OptimizeFull().ok());
+  EXPECT_NEAR(graph->Pose(2)->x_m(), 1.0, 1e-6);
+  ASSERT_TRUE(graph->SetNodePose(1, Rigid2d({3.0, 4.0}, 0.5 * kPi)).ok());
+  ASSERT_TRUE(graph->OptimizeFull().ok());
+  EXPECT_NEAR(graph->Pose(1)->x_m(), 3.0, 1e-12);
+  EXPECT_NEAR(graph->Pose(2)->x_m(), 3.0, 1e-6);
+  EXPECT_NEAR(graph->Pose(2)->y_m(), 5.0, 1e-6);
+  EXPECT_EQ(graph->SetNodePose(9, Rigid2d()).code(), StatusCode::kNotFound);
+  EXPECT_EQ(graph->SetNodePose(1, Rigid2d({std::nan(""), 0.0}, 0.0)).code(), StatusCode::kInvalidArgument);
 }
 
 TEST(PoseGraph2dTest, ExportsItsGraph) {
