@@ -117,4 +117,24 @@ GridRaster LiveGrid::Raster() const {
   return r;
 }
 
+LiveGridWindow LiveGrid::Window() const {
+  LiveGridWindow w;
+  w.resolution_m = options_.resolution_m;
+  w.stamp_ns = stamp_ns_;
+  if (!placed_) return w;
+  w.min = min_;
+  w.size_cells = size_;
+  const auto n = static_cast<std::size_t>(size_);
+  w.log_odds.resize(n * n);
+  // A row of the torus starts at the slot of column min_.x and wraps once.
+  const auto first_col = static_cast<std::size_t>(Mod(min_.x, size_));
+  for (int row = 0; row < size_; ++row) {
+    const float* slots = log_odds_.data() + static_cast<std::size_t>(Mod(min_.y + row, size_)) * n;
+    float* out = w.log_odds.data() + static_cast<std::size_t>(row) * n;
+    std::copy(slots + first_col, slots + n, out);
+    std::copy(slots, slots + first_col, out + (n - first_col));
+  }
+  return w;
+}
+
 }  // namespace fleetslam

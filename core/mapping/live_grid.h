@@ -35,6 +35,20 @@ struct LiveGridOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The window's log-odds copied out, for a reader that resamples them (core/engine/merged_view.h): cell (i, j)
+// of the window is the grid's cell (min.x + i, min.y + j), in the frame the grid is kept in.
+struct LiveGridWindow {
+  double resolution_m = 0.0;
+  CellIndex min{0, 0};
+  int size_cells = 0;       // cells a side; 0 before the first update
+  int64_t stamp_ns = 0;     // of the latest update
+  std::vector<float> log_odds;  // size_cells * size_cells, row-major from the window's bottom row (min y)
+
+  float at(int i, int j) const {
+    return log_odds[static_cast<std::size_t>(j) * static_cast<std::size_t>(size_cells) + static_cast<std::size_t>(i)];
+  }
+};
+
 class LiveGrid {
  public:
   explicit LiveGrid(const LiveGridOptions& options);  // options must be valid
@@ -59,6 +73,8 @@ class LiveGrid {
 
   // The window as a raster (cells with |log-odds| below 0.05, i.e. within ~1 % of 0.5, are unknown).
   GridRaster Raster() const;
+  // The raw log-odds of the window (a copy: two memcpy per row, no exp); empty before the first update.
+  LiveGridWindow Window() const;
 
  private:
   std::size_t Slot(const CellIndex& cell) const;

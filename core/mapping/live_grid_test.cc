@@ -90,5 +90,30 @@ TEST(LiveGridTest, RasterMatchesTheCells) {
   EXPECT_EQ(r.at(0, 0), kUnknownCell);
 }
 
+// After scrolling the window wraps round its torus buffer: the copy must still put every cell where it is.
+TEST(LiveGridTest, WindowHoldsEveryCellOfTheScrolledWindow) {
+  LiveGridOptions o;
+  o.size_m = 20.0;
+  o.half_life_s = 1e9;
+  LiveGrid grid(o);
+  EXPECT_EQ(grid.Window().size_cells, 0);  // nothing yet
+  grid.Update(kSecond, {0.0, 0.0}, {RayTo({8.0, 3.0})});
+  grid.Update(2 * kSecond, {3.3, -2.7}, {{{3.3, -2.7}, {-5.0, -9.0}, 0.1}});
+  const LiveGridWindow w = grid.Window();
+  ASSERT_EQ(w.size_cells, grid.size_cells());
+  EXPECT_EQ(w.min, grid.window().min);
+  EXPECT_EQ(w.stamp_ns, 2 * kSecond);
+  EXPECT_DOUBLE_EQ(w.resolution_m, grid.resolution_m());
+  int nonzero = 0;
+  for (int j = 0; j < w.size_cells; ++j) {
+    for (int i = 0; i < w.size_cells; ++i) {
+      const float expected = grid.LogOdds({w.min.x + i, w.min.y + j});
+      ASSERT_FLOAT_EQ(w.at(i, j), expected) << i << ", " << j;
+      nonzero += expected != 0.0f ? 1 : 0;
+    }
+  }
+  EXPECT_GT(nonzero, 20);  // both rays are in it
+}
+
 }  // namespace
 }  // namespace fleetslam
