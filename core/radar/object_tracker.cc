@@ -152,6 +152,9 @@ std::vector<DynamicObject> ObjectTracker::Update(int64_t stamp_ns, const Rigid2d
     o.position_vehicle_m = T_vehicle_odom * t.x.head<2>();
     o.velocity_vehicle_mps = R_vehicle_odom * t.x.tail<2>();
     o.velocity_covariance = R_vehicle_odom * t.P.bottomRightCorner<2, 2>() * R_vehicle_odom.transpose();
+    Eigen::Matrix4d R4 = Eigen::Matrix4d::Zero();
+    R4.topLeftCorner<2, 2>() = R4.bottomRightCorner<2, 2>() = R_vehicle_odom;
+    o.covariance = R4 * t.P * R4.transpose();
     o.extent_m = measurements[j].extent_m;
     o.heading_vehicle_rad = o.velocity_vehicle_mps.norm() > 1.0
                                 ? std::atan2(o.velocity_vehicle_mps.y(), o.velocity_vehicle_mps.x())

@@ -39,6 +39,9 @@ struct DynamicObject {
   Eigen::Vector2d extent_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d velocity_vehicle_mps = Eigen::Vector2d::Zero();  // over ground, in vehicle axes
   Eigen::Matrix2d velocity_covariance = Eigen::Matrix2d::Zero();
+  // The track's whole state covariance, of (p_x, p_y, v_x, v_y) in vehicle axes (velocity_covariance is its
+  // lower right block).
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
   int num_detections = 0;
   int num_updates = 0;  // cycles in which the track was seen
 };
