@@ -9,6 +9,16 @@
 #include "core/common/time.h"
 
 namespace fleetslam {
+namespace {
+
+// The covariance of (x, y, v_x, v_y) in axes rotated by R: blockdiag(R, R) P blockdiag(R, R)^T.
+Eigen::Matrix4d RotateStateCovariance(const Eigen::Matrix2d& R, const Eigen::Matrix4d& P) {
+  Eigen::Matrix4d R4 = Eigen::Matrix4d::Zero();
+  R4.topLeftCorner<2, 2>() = R4.bottomRightCorner<2, 2>() = R;
+  return R4 * P * R4.transpose();
+}
+
+}  // namespace
 
 bool TrajectoryBuilderOptions::IsValid(std::string* error) const {
   std::string e;
@@ -343,12 +353,23 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
     w.length_m = o.extent_m.x();
     w.width_m = o.extent_m.y();
     w.velocity_world_mps = T_odom_vehicle.rotation() * o.velocity_vehicle_mps;
+    w.covariance_world = RotateStateCovariance(T_odom_vehicle.rotation(), o.covariance);
     w.num_detections = o.num_detections;
     objects_odom_.push_back(w);
   }
   open_cycle_.clear();
   open_cycle_stamps_ns_.clear();
   return rays_world;
+}
+
+VehicleMotion TrajectoryBuilder::CurrentMotion() const {
+  VehicleMotion m;
+  const auto estimate = ekf_.EstimateAt(EkfPoseAt(latest_stamp_ns_).stamp_ns);
+  if (!estimate.ok()) return m;
+  m.velocity_vehicle_mps = Eigen::Vector2d(estimate->x(ctra::kVx), estimate->x(ctra::kVy));
+  m.velocity_covariance = estimate->P.block<2, 2>(ctra::kVx, ctra::kVx);
+  m.yaw_rate_radps = estimate->x(ctra::kW);
+  return m;
 }
 
 StampedPose2d TrajectoryBuilder::CurrentPose() const {
@@ -401,6 +422,7 @@ std::vector<WorldObject> TrajectoryBuilder::objects() const {
   for (WorldObject& o : out) {
     o.T_world_object = T * o.T_world_object;
     o.velocity_world_mps = T.rotation() * o.velocity_world_mps;
+    o.covariance_world = RotateStateCovariance(T.rotation(), o.covariance_world);
   }
   return out;
 }

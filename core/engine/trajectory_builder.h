@@ -93,7 +93,16 @@ struct WorldObject {
   Rigid2d T_world_object;  // heading = direction of motion (or principal axis when slow)
   double length_m = 0.0, width_m = 0.0;
   Eigen::Vector2d velocity_world_mps = Eigen::Vector2d::Zero();
+  // The tracker's state covariance (object_tracker.h) of (x, y, v_x, v_y) in world axes, at stamp_ns.
+  Eigen::Matrix4d covariance_world = Eigen::Matrix4d::Zero();
   int num_detections = 0;
+};
+
+// The vehicle's own motion at CurrentPose()'s stamp: the EKF's velocity over ground and its covariance.
+struct VehicleMotion {
+  Eigen::Vector2d velocity_vehicle_mps = Eigen::Vector2d::Zero();  // vehicle axes
+  Eigen::Matrix2d velocity_covariance = Eigen::Matrix2d::Zero();
+  double yaw_rate_radps = 0.0;
 };
 
 class TrajectoryBuilder {
@@ -137,6 +146,8 @@ class TrajectoryBuilder {
   // The latest pose: the EKF at the newest message time seen, or at its own latest time when that is beyond
   // its extrapolation limit (identity before any motion message).
   StampedPose2d CurrentPose() const;
+  // The EKF's motion at CurrentPose()'s stamp (zero before any motion message).
+  VehicleMotion CurrentMotion() const;
   std::vector<WorldObject> objects() const;
   const TrajectoryBuilderCounters& counters() const { return counters_; }
   double distance_travelled_m() const { return distance_travelled_m_; }
