@@ -105,6 +105,17 @@ TEST(TrajectoryBuilderTest, MapsOnlyStaticDetectionsAtTheFusedPoseAndTracksTheMo
   const WorldObject& car = builder.objects().front();
   EXPECT_GT(car.velocity_world_mps.y(), 5.0);
   EXPECT_GT(car.num_detections, 1);
+  // Its covariance (x, y, v_x, v_y) in world axes: symmetric, positive, the velocity below the tracker's prior.
+  const Eigen::Matrix4d& P = car.covariance_world;
+  EXPECT_TRUE(P.isApprox(P.transpose(), 1e-9));
+  EXPECT_GT(P.diagonal().minCoeff(), 0.0);
+  EXPECT_LT(P(2, 2), 100.0);  // the tracker's prior: 10 m/s
+  // The vehicle's own motion at its latest pose: the EKF's 8 m/s straight ahead.
+  const VehicleMotion motion = builder.CurrentMotion();
+  EXPECT_NEAR(motion.velocity_vehicle_mps.x(), 8.0, 0.2);
+  EXPECT_NEAR(motion.velocity_vehicle_mps.y(), 0.0, 0.2);
+  EXPECT_GT(motion.velocity_covariance(0, 0), 0.0);
+  EXPECT_LT(motion.velocity_covariance(0, 0), 1.0);
 }
 
 // With the map's geodetic origin, GNSS fixes place the odometry frame in the world: rays are held back until
