@@ -16,6 +16,9 @@ fleetslam_library(fleetslam_engine
     vehicle_session.cc
     vehicle_registry.cc
     pose_graph_export.cc
+    collision_warning.cc
+    merged_view_grid.cc
+    merged_view.cc
     fleet_engine.cc
     fleet_engine_state.cc
   DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_mapping fleetslam_io fleetslam_runtime fleetslam_geo
@@ -36,5 +39,8 @@ if(FLEETSLAM_BUILD_TESTS)
       fleet_map_test.cc
       vehicle_registry_test.cc
       fleet_engine_test.cc
+      collision_warning_test.cc
+      merged_view_grid_test.cc
+      merged_view_test.cc
     DEPS fleetslam_engine octomap)
 endif()

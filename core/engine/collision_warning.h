@@ -1,0 +1,46 @@
+// See-through forward collision warning (seed 001 section 5.1): for every object of a merged view ahead of the
+// ego in its corridor, whoever sees it (also objects only other vehicles see), the time-based and the
+// distance-based criteria of the seed.
+//
+// Geometry, in the ego vehicle frame at the view's stamp: the corridor is the straight band |y| <= half width
+// ahead of the ego (the lane the ego drives if it keeps its heading; bends are not followed). An object is in
+// it when its box (centre, heading, length x width) overlaps the band and its centre is ahead of the ego's
+// front bumper (ego_front_m ahead of the rear axle). Its gap g_ij is the distance along x from the ego's
+// front bumper to the box's nearest corner (0 when they overlap), and v_j its velocity along the ego's x axis.
+//
+//   TTC_ij = g_ij / (v_i - v_j)                          (eq. 13; only while closing, v_i > v_j)
+//   r_ij   = (v_i - v_j)^2 / (2 |gamma|) + (v_i - v_j) T_rs   (eq. 15; 0 while not closing)
+//
+// Eq. 15 as the seed prints it, (v_i - v_j) / 2 gamma^2, is not a length (m/s over m^2/s^4); the braking distance
+// v^2 / (2 |gamma|) of its reference [40] is, and is what the seed's example values (gamma = -0.2 g,
+// T_rs = 0.5-1.5 s) make sense with, so that is implemented.
+//
+// Levels: WARNING when TTC < ttc_warning_s or g_ij < r_ij (eq. 14): either criterion of the seed activates the
+// warning; CAUTION when TTC < ttc_caution_s (the upper end of the seed's 2-3 s threshold range); NONE
+// otherwise (reported too: the TTC of the car ahead is useful while nothing is due).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/engine/merged_view_types.h"
+
+namespace fleetslam {
+
+struct CollisionWarningOptions {
+  double corridor_half_width_m = 1.5;
+  double deceleration_mps2 = 2.0;       // |gamma|: seed 001 section 5.1, -0.2 g ~ -2 m/s^2
+  double driver_response_time_s = 1.0;  // T_rs: seed 001 section 5.1, 0.5-1.5 s
+  double ttc_warning_s = 2.0;           // seed 001 section 5.1: "typically 2-3 s"
+  double ttc_caution_s = 3.0;           // >= ttc_warning_s
+
+  bool IsValid(std::string* error) const;
+};
+
+// The objects of `objects` ahead in the corridor, soonest first (by TTC, then gap; not closing last).
+// `ego_speed_mps`: v_i, the ego's velocity along its x axis; `ego_front_m`: rear axle to front bumper.
+std::vector<CollisionWarning> AssessCollisions(double ego_speed_mps, double ego_front_m,
+                                               const std::vector<MergedObject>& objects,
+                                               const CollisionWarningOptions& options);
+
+}  // namespace fleetslam

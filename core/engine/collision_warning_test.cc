@@ -1,0 +1,117 @@
+#include "core/engine/collision_warning.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/common/math.h"
+#include "core/common/testing/invalid_options.h"
+
+namespace fleetslam {
+namespace {
+
+constexpr double kFrontM = 3.7;  // rear axle to front bumper
+
+// An object whose box (length along its heading) has its nearest point `gap_m` beyond the ego's front bumper,
+// centred `y_m` to the left, moving at `speed_mps` along the ego's x axis.
+MergedObject Ahead(double gap_m, double y_m, double speed_mps, double length_m = 4.6, double width_m = 1.8) {
+  MergedObject o;
+  o.source_vehicle_id = "b";
+  o.object_id = 7;
+  o.T_ego_object = Rigid2d({kFrontM + gap_m + 0.5 * length_m, y_m}, 0.0);
+  o.velocity_ego_mps = {speed_mps, 0.0};
+  o.length_m = length_m;
+  o.width_m = width_m;
+  return o;
+}
+
+TEST(CollisionWarningTest, OptionsNameTheirKeys) {
+  testing::ExpectErrorsNameTheirKeys<CollisionWarningOptions>({
+      FLEETSLAM_SPOIL(corridor_half_width_m, 0.0), FLEETSLAM_SPOIL(deceleration_mps2, -2.0),
+      FLEETSLAM_SPOIL(driver_response_time_s, -0.1), FLEETSLAM_SPOIL(ttc_warning_s, 0.0),
+      FLEETSLAM_SPOIL(ttc_caution_s, 1.5),  // below ttc_warning_s (2)
+  });
+}
+
+// Seed 001 eq. 13 and 15 by hand: a stopped car 30 m ahead of an ego at 15 m/s: TTC = 30 / 15 = 2 s (not below
+// the 2 s threshold), r = 15^2 / (2 * 2) + 15 * 1.0 = 71.25 m > 30 m: the distance criterion (eq. 14) warns.
+TEST(CollisionWarningTest, AStoppedCarThirtyMetresAheadAtFifteenMetresPerSecond) {
+  const auto w = AssessCollisions(15.0, kFrontM, {Ahead(30.0, 0.0, 0.0)}, CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_DOUBLE_EQ(w[0].gap_m, 30.0);
+  EXPECT_DOUBLE_EQ(w[0].closing_speed_mps, 15.0);
+  ASSERT_TRUE(w[0].time_to_collision_s.has_value());
+  EXPECT_DOUBLE_EQ(*w[0].time_to_collision_s, 2.0);
+  EXPECT_DOUBLE_EQ(w[0].safe_gap_m, 71.25);
+  EXPECT_EQ(w[0].level, WarningLevel::kWarning);
+  EXPECT_EQ(w[0].source_vehicle_id, "b");
+  EXPECT_EQ(w[0].object_id, 7u);
+  EXPECT_TRUE(w[0].occluded_from_ego);  // not seen by the ego's own radars
+}
+
+// Closing at 4 m/s from 10 m: TTC 2.5 s (caution: between 2 and 3 s); r = 16 / 4 + 4 T_rs. With T_rs = 1 s,
+// r = 8 m < 10 m: caution only; with T_rs = 1.6 s, r = 10.4 m > 10 m: the gap criterion warns.
+TEST(CollisionWarningTest, CautionBetweenTheThresholdsUntilTheSafeGapIsShort) {
+  CollisionWarningOptions options;
+  auto w = AssessCollisions(10.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_DOUBLE_EQ(*w[0].time_to_collision_s, 2.5);
+  EXPECT_DOUBLE_EQ(w[0].safe_gap_m, 8.0);
+  EXPECT_EQ(w[0].level, WarningLevel::kCaution);
+  options.driver_response_time_s = 1.6;
+  w = AssessCollisions(10.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
+  EXPECT_NEAR(w[0].safe_gap_m, 10.4, 1e-12);
+  EXPECT_EQ(w[0].level, WarningLevel::kWarning);
+  // gamma enters squared speed over twice the deceleration: at 4 m/s^2, r = 16 / 8 + 4 * 1.6 = 8.4 m.
+  options.deceleration_mps2 = 4.0;
+  w = AssessCollisions(10.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
+  EXPECT_NEAR(w[0].safe_gap_m, 8.4, 1e-12);
+  EXPECT_EQ(w[0].level, WarningLevel::kCaution);
+}
+
+TEST(CollisionWarningTest, SlowClosingFarAheadIsNoneAndRecedingHasNoTimeToCollision) {
+  auto w = AssessCollisions(12.0, kFrontM, {Ahead(40.0, 0.0, 10.0)}, CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_DOUBLE_EQ(*w[0].time_to_collision_s, 20.0);
+  EXPECT_DOUBLE_EQ(w[0].safe_gap_m, 3.0);  // 4 / 4 + 2
+  EXPECT_EQ(w[0].level, WarningLevel::kNone);
+  w = AssessCollisions(10.0, kFrontM, {Ahead(5.0, 0.0, 15.0)}, CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_FALSE(w[0].time_to_collision_s.has_value());
+  EXPECT_DOUBLE_EQ(w[0].closing_speed_mps, -5.0);
+  EXPECT_DOUBLE_EQ(w[0].safe_gap_m, 0.0);
+  EXPECT_EQ(w[0].level, WarningLevel::kNone);
+}
+
+// The box must overlap |y| <= 1.5 m: a car 2.5 m left (its right side at 1.6 m) is outside, 2.3 m left (1.4 m)
+// inside; a car across the road (heading 90 deg) 2.5 m left reaches to 0.2 m; behind the bumper never counts.
+TEST(CollisionWarningTest, TheCorridorIsTheBandAheadOverlappedByTheBox) {
+  MergedObject across = Ahead(20.0, 2.5, 0.0);
+  across.T_ego_object = Rigid2d({kFrontM + 20.0 + 0.9, 2.5}, 0.5 * kPi);
+  MergedObject behind = Ahead(0.0, 0.0, 0.0);
+  behind.T_ego_object = Rigid2d({-8.0, 0.0}, 0.0);
+  const auto w = AssessCollisions(10.0, kFrontM, {Ahead(20.0, 2.5, 0.0), Ahead(21.0, 2.3, 0.0), across, behind},
+                                  CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0].object_index, 2u);  // the crossing car: gap 20 m (its side at 20.0), sooner than 21 m
+  EXPECT_NEAR(w[0].gap_m, 20.0, 1e-9);
+  EXPECT_EQ(w[1].object_index, 1u);
+  EXPECT_NEAR(w[1].gap_m, 21.0, 1e-9);
+}
+
+TEST(CollisionWarningTest, SoonestFirstNotClosingLastAndTheEgosOwnSightIsNotOccluded) {
+  MergedObject seen = Ahead(50.0, 0.0, 0.0);
+  seen.seen_by_ego = true;
+  const auto w =
+      AssessCollisions(10.0, kFrontM, {Ahead(5.0, 0.5, 20.0), seen, Ahead(12.0, -0.5, 5.0)}, CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_EQ(w[0].object_index, 2u);  // 12 m at 5 m/s: 2.4 s
+  EXPECT_EQ(w[1].object_index, 1u);  // 50 m at 10 m/s: 5 s
+  EXPECT_FALSE(w[1].occluded_from_ego);
+  EXPECT_EQ(w[2].object_index, 0u);  // receding
+  // 2.4 s is above the warning threshold and r = 25 / 4 + 5 = 11.25 m is under the 12 m gap: caution.
+  EXPECT_EQ(WarningLevelName(w[0].level), std::string("caution"));
+}
+
+}  // namespace
+}  // namespace fleetslam
