@@ -52,6 +52,34 @@ TEST(ObjectTrackerTest, IdIsStableAndVelocityConverges) {
   EXPECT_EQ(tracker.num_tracks(), 1u);
 }
 
+// The state covariance comes out in vehicle axes (the vehicle is turned by 90 degrees in the odometry frame): the
+// Doppler along the line of sight (vehicle x) pins v_x, not v_y; the position variance starts below the
+// measurement's and shrinks.
+TEST(ObjectTrackerTest, CovarianceIsTheTracksInVehicleAxes) {
+  ObjectTrackerOptions options;
+  ObjectTracker tracker{options};
+  const Rigid2d T_odom_vehicle({0.0, 0.0}, 0.5 * kPi);
+  const Eigen::Vector2d v_odom(0.0, 6.0);  // along the vehicle's x axis
+  DynamicObject first, last;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector2d c_odom = Eigen::Vector2d(0.0, 30.0) + v_odom * (0.1 * k);
+    const Eigen::Vector2d c_vehicle = T_odom_vehicle.inverse() * c_odom;
+    const auto objects =
+        tracker.Update(SecondsToNanos(0.1 * k), T_odom_vehicle, {Car(c_vehicle, Eigen::Vector2d(6.0, 0.0))});
+    ASSERT_EQ(objects.size(), 1u);
+    (k == 0 ? first : last) = objects[0];
+  }
+  const Eigen::Matrix4d& P = last.covariance;
+  EXPECT_TRUE(P.isApprox(P.transpose(), 1e-12));
+  const Eigen::Matrix2d P_vv = P.bottomRightCorner<2, 2>();
+  EXPECT_TRUE(P_vv.isApprox(last.velocity_covariance, 1e-12));
+  const double r_pos = options.position_stddev_m * options.position_stddev_m;
+  EXPECT_LT(first.covariance(0, 0), r_pos + 1e-9);  // one measurement: at most its variance
+  EXPECT_LT(P(0, 0), first.covariance(0, 0));
+  // Along the line of sight (vehicle x) the Doppler pins the velocity; across it stays vaguer.
+  EXPECT_LT(P(2, 2), P(3, 3));
+}
+
 TEST(ObjectTrackerTest, TwoObjectsKeepTheirIdsWhileTheVehicleMoves) {
   ObjectTracker tracker{ObjectTrackerOptions{}};
   const Eigen::Vector2d va(10.0, 0.0), vb(-10.0, 0.0);  // over ground, world frame
