@@ -384,6 +384,35 @@ engine:
     # Target submaps whose precomputed search grids are kept per merging vehicle.
     max_cached_targets: 48
 
+  merged_view:
+    # GetMergedView (docs/fleet.md "Merged views"; seed 001 sections 4.1, 5.1-5.2): the ego's live grid and
+    # objects fused with those of the other vehicles in its map's frame, in the ego's vehicle frame at its latest
+    # stamp. Data further than stale_horizon_s from that stamp is left out (a vehicle whose pose is, or a grid or
+    # an object alone); the rest is predicted to it at constant velocity.
+    stale_horizon_s: 1.0
+    # The largest radius a request may ask for (the half side of the view's square), metres.
+    max_radius_m: 200.0
+    # Objects of two vehicles whose predicted centres are this close are one object (a vehicle's own pose wins,
+    # else the freshest observation).
+    association_gate_m: 3.0
+    # White-noise acceleration of the prediction's covariance, and the position uncertainty of a vehicle seen as
+    # an object (its map pose publishes none).
+    acceleration_stddev_mps2: 3.0
+    vehicle_position_stddev_m: 0.5
+    # The body every vehicle is taken to have: a box, its centre this far ahead of the rear axle. The ego's front
+    # bumper (center_offset + length / 2 ahead of the rear axle) is where collision gaps start.
+    vehicle_length_m: 4.6
+    vehicle_width_m: 1.8
+    vehicle_center_offset_m: 1.4
+    # Forward collision warnings (seed 001 eq. 13-15) for objects ahead within the corridor |y| <= half width:
+    # WARNING when TTC < ttc_warning_s or the gap is under the safe gap r = dv^2 / (2 deceleration) + dv *
+    # driver_response_time_s; CAUTION when TTC < ttc_caution_s.
+    corridor_half_width_m: 1.5
+    deceleration_mps2: 2.0
+    driver_response_time_s: 1.0
+    ttc_warning_s: 2.0
+    ttc_caution_s: 3.0
+
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.
     geodetic_origin:

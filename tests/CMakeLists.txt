@@ -45,3 +45,7 @@ fleetslam_test(fleetslam_e2e_fleet_merge_test
   DEPS fleetslam_test_support fleetslam_common nlohmann_json::nlohmann_json
   LABELS slow)
 add_dependencies(fleetslam_e2e_fleet_merge_test fleetslam)
+
+# GetMergedView on the real engine with simulated vehicles (no server): a car hidden behind a truck, seen by
+# the follower through the truck (core/engine/merged_view.h).
+fleetslam_test(fleetslam_merged_view_fleet_test SOURCES merged_view_fleet_test.cc DEPS fleetslam_engine fleetslam_sim)

@@ -139,6 +139,26 @@ Status ReadMerge(YamlSection s, MergeOptions* o) {
   return s.CheckNoUnknownKeys();
 }
 
+// `engine.merged_view` (core/engine/merged_view.h, collision_warning.h; docs/fleet.md "Merged views"). Ranges
+// here are the keys' own; MergedViewOptions::IsValid (through EngineOptions::IsValid) checks how they relate.
+Status ReadMergedView(YamlSection s, MergedViewOptions* o) {
+  CollisionWarningOptions* w = &o->warnings;
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("stale_horizon_s", &o->stale_horizon_s, 0.001, 3600.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_radius_m", &o->max_radius_m, 1.0, 2000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("association_gate_m", &o->association_gate_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("acceleration_stddev_mps2", &o->acceleration_stddev_mps2, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("vehicle_position_stddev_m", &o->vehicle_position_stddev_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("vehicle_length_m", &o->vehicle_length_m, 0.1, 50.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("vehicle_width_m", &o->vehicle_width_m, 0.1, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("vehicle_center_offset_m", &o->vehicle_center_offset_m, -50.0, 50.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("corridor_half_width_m", &w->corridor_half_width_m, 0.01, 50.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("deceleration_mps2", &w->deceleration_mps2, 0.01, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("driver_response_time_s", &w->driver_response_time_s, 0.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("ttc_warning_s", &w->ttc_warning_s, 0.01, 60.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("ttc_caution_s", &w->ttc_caution_s, 0.01, 60.0));
+  return s.CheckNoUnknownKeys();
+}
+
 Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("worker_threads", &o->worker_threads, 1, 256));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("queue_capacity_per_vehicle", &o->queue_capacity_per_vehicle, std::size_t{1},
@@ -201,6 +221,9 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   auto merge = s.Child("merge");
   FLEETSLAM_RETURN_IF_ERROR(merge.status());
   FLEETSLAM_RETURN_IF_ERROR(ReadMerge(*merge, &o->merge));
+  auto merged_view = s.Child("merged_view");
+  FLEETSLAM_RETURN_IF_ERROR(merged_view.status());
+  FLEETSLAM_RETURN_IF_ERROR(ReadMergedView(*merged_view, &o->merged_view));
   FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));
   FLEETSLAM_RETURN_IF_ERROR(s.CheckNoUnknownKeys());
   // Every option, including those the file does not hold, in its valid range; the error names the key.

@@ -233,6 +233,50 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(shipped->engine.octomap.p_miss, e.octomap.p_miss);
   EXPECT_EQ(shipped->engine.octomap.clamp_min_probability, e.octomap.clamp_min_probability);
   EXPECT_EQ(shipped->engine.octomap.clamp_max_probability, e.octomap.clamp_max_probability);
+  const MergedViewOptions& mv = shipped->engine.merged_view;
+  EXPECT_EQ(mv.stale_horizon_s, e.merged_view.stale_horizon_s);
+  EXPECT_EQ(mv.max_radius_m, e.merged_view.max_radius_m);
+  EXPECT_EQ(mv.association_gate_m, e.merged_view.association_gate_m);
+  EXPECT_EQ(mv.acceleration_stddev_mps2, e.merged_view.acceleration_stddev_mps2);
+  EXPECT_EQ(mv.vehicle_position_stddev_m, e.merged_view.vehicle_position_stddev_m);
+  EXPECT_EQ(mv.vehicle_length_m, e.merged_view.vehicle_length_m);
+  EXPECT_EQ(mv.vehicle_width_m, e.merged_view.vehicle_width_m);
+  EXPECT_EQ(mv.vehicle_center_offset_m, e.merged_view.vehicle_center_offset_m);
+  EXPECT_EQ(mv.warnings.corridor_half_width_m, e.merged_view.warnings.corridor_half_width_m);
+  EXPECT_EQ(mv.warnings.deceleration_mps2, e.merged_view.warnings.deceleration_mps2);
+  EXPECT_EQ(mv.warnings.driver_response_time_s, e.merged_view.warnings.driver_response_time_s);
+  EXPECT_EQ(mv.warnings.ttc_warning_s, e.merged_view.warnings.ttc_warning_s);
+  EXPECT_EQ(mv.warnings.ttc_caution_s, e.merged_view.warnings.ttc_caution_s);
+}
+
+TEST(ServerConfigTest, MergedViewSectionIsReadAndChecked) {
+  const auto config = ParseServerConfig(
+      "engine:\n  merged_view:\n    stale_horizon_s: 0.5\n    max_radius_m: 150\n    corridor_half_width_m: 1.2\n"
+      "    deceleration_mps2: 3.0\n    driver_response_time_s: 0.7\n    ttc_warning_s: 2.5\n    ttc_caution_s: 4\n"
+      "    vehicle_length_m: 5.0\n",
+      "m.yaml");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  const MergedViewOptions& m = config->engine.merged_view;
+  EXPECT_DOUBLE_EQ(m.stale_horizon_s, 0.5);
+  EXPECT_DOUBLE_EQ(m.max_radius_m, 150.0);
+  EXPECT_DOUBLE_EQ(m.vehicle_length_m, 5.0);
+  EXPECT_DOUBLE_EQ(m.warnings.corridor_half_width_m, 1.2);
+  EXPECT_DOUBLE_EQ(m.warnings.deceleration_mps2, 3.0);
+  EXPECT_DOUBLE_EQ(m.warnings.driver_response_time_s, 0.7);
+  EXPECT_DOUBLE_EQ(m.warnings.ttc_warning_s, 2.5);
+  EXPECT_DOUBLE_EQ(m.warnings.ttc_caution_s, 4.0);
+
+  auto c = ParseServerConfig("engine:\n  merged_view:\n    stale_s: 0.5\n", "u.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("u.yaml:3: engine.merged_view.stale_s: unknown key"), std::string::npos)
+      << c.status().message();
+  // A bound between two keys: the error names the key below `merged_view`, not its place in the structs.
+  c = ParseServerConfig("engine:\n  merged_view: {ttc_warning_s: 3.0, ttc_caution_s: 2.0}\n", "v.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find(
+                "v.yaml:2: engine.merged_view.ttc_caution_s: must be >= ttc_warning_s (3), got 2"),
+            std::string::npos)
+      << c.status().message();
 }
 
 TEST(ServerConfigTest, OctoMapSectionIsReadAndChecked) {

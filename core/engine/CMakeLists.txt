@@ -21,6 +21,7 @@ fleetslam_library(fleetslam_engine
     merged_view.cc
     fleet_engine.cc
     fleet_engine_state.cc
+    fleet_engine_merged_view.cc
   DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_mapping fleetslam_io fleetslam_runtime fleetslam_geo
        fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_merging fleetslam_boundaries)
 

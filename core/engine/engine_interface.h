@@ -16,6 +16,7 @@
 #include "core/engine/engine_options.h"
 #include "core/engine/engine_state.h"
 #include "core/engine/engine_types.h"
+#include "core/engine/merged_view_types.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/grid_raster.h"
@@ -59,6 +60,12 @@ class EngineInterface {
                                       double resolution_m) const = 0;
   // The vehicle's live grid (seed 000 eq. 6): the window around it, at the live grid's resolution.
   virtual StatusOr<GridRaster> GetLiveMap(const std::string& vehicle_id) const = 0;
+  // What the vehicles of the ego's map see around it, merged into the ego's vehicle frame at its latest stamp,
+  // with forward collision warnings (merged_view.h, collision_warning.h; engine.merged_view). Reads each
+  // vehicle's latest processed state; never waits for a solve. NOT_FOUND for an unknown vehicle,
+  // INVALID_ARGUMENT for a radius not in (0, engine.merged_view.max_radius_m], FAILED_PRECONDITION when the ego
+  // is not in its map's frame or has no pose yet.
+  virtual StatusOr<MergedView> GetMergedView(const std::string& ego_vehicle_id, double radius_m) const = 0;
   // The road boundaries around the vehicle from its latest boundary frame (world frame).
   virtual StatusOr<BoundaryFrameResult> GetRoadBoundaries(const std::string& vehicle_id) const = 0;
   // A map's boundaries fused over its vehicles, in `region` (everything when nullopt).

@@ -25,6 +25,11 @@ constexpr std::pair<const char*, const char*> kKeyOfPath[] = {
     {"pose_graph.loop_closure.search.angular_search_window_rad", "pose_graph.loop_angular_search_window_rad"},
     {"pose_graph.loop_closure.search.min_score", "pose_graph.loop_min_score"},
     {"pose_graph.loop_closure_consistency.min_consistent", "pose_graph.loop_min_consistent"},
+    {"merged_view.warnings.corridor_half_width_m", "merged_view.corridor_half_width_m"},
+    {"merged_view.warnings.deceleration_mps2", "merged_view.deceleration_mps2"},
+    {"merged_view.warnings.driver_response_time_s", "merged_view.driver_response_time_s"},
+    {"merged_view.warnings.ttc_warning_s", "merged_view.ttc_warning_s"},
+    {"merged_view.warnings.ttc_caution_s", "merged_view.ttc_caution_s"},
 };
 
 // "<path>: <message>" with the path replaced by its key.
@@ -63,7 +68,8 @@ bool EngineOptions::IsValid(std::string* error) const {
       .Member("pose_graph", pose_graph)
       .Member("pose_graph.gnss_loss", pose_graph.gnss_loss)  // not checked by TrajectoryGraphOptions::IsValid
       .Member("octomap", octomap)
-      .Member("merge", merge);
+      .Member("merge", merge)
+      .Member("merged_view", merged_view);
   if (!checks.ok() && error != nullptr) *error = WithYamlKey(e);
   return checks.ok();
 }

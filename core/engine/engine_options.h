@@ -6,6 +6,7 @@
 
 #include "core/boundaries/boundary_map.h"
 #include "core/boundaries/road_boundary_tracker.h"
+#include "core/engine/merged_view.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/engine/trajectory_graph.h"
 #include "core/geo/local_enu.h"
@@ -66,6 +67,7 @@ struct EngineOptions {
   bool octomap_enabled = true;                    // section `engine.octomap`: point clouds into each map's OctoMap
   OctoMap3dOptions octomap;
   MergeOptions merge;                             // section `engine.merge`
+  MergedViewOptions merged_view;                  // section `engine.merged_view` (GetMergedView)
 
   // Every option in its valid range. The error names the option by its key in config/server.yaml below
   // `engine` ("road_boundaries.challenge_after_m: must be > 0, got -1"); options the file does not hold, by

@@ -52,6 +52,14 @@ TEST(EngineOptionsTest, ErrorsNameTheConfigKey) {
       {"pose_graph.loop_min_consistent", [](EngineOptions* o) { o->pose_graph.consistency.min_consistent = 0; }},
       {"pose_graph.gnss_loss.scale_sigma", [](EngineOptions* o) { o->pose_graph.gnss_loss = RobustLossOptions::Huber(0.0); }},
       FLEETSLAM_SPOIL(octomap.p_miss, 0.6),
+      FLEETSLAM_SPOIL(merged_view.stale_horizon_s, 0.0),
+      {"merged_view.corridor_half_width_m",
+       [](EngineOptions* o) { o->merged_view.warnings.corridor_half_width_m = 0.0; }},
+      {"merged_view.deceleration_mps2", [](EngineOptions* o) { o->merged_view.warnings.deceleration_mps2 = 0.0; }},
+      {"merged_view.driver_response_time_s",
+       [](EngineOptions* o) { o->merged_view.warnings.driver_response_time_s = -1.0; }},
+      {"merged_view.ttc_warning_s", [](EngineOptions* o) { o->merged_view.warnings.ttc_warning_s = 0.0; }},
+      {"merged_view.ttc_caution_s", [](EngineOptions* o) { o->merged_view.warnings.ttc_caution_s = 1.0; }},
   });
 }
 

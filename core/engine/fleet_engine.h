@@ -54,6 +54,8 @@ class FleetEngine final : public EngineInterface {
   StatusOr<GridRaster> GetMap(const std::string& map_id, const std::optional<WorldRegion>& region,
                               double resolution_m) const override;
   StatusOr<GridRaster> GetLiveMap(const std::string& vehicle_id) const override;
+  // In fleet_engine_merged_view.cc.
+  StatusOr<MergedView> GetMergedView(const std::string& ego_vehicle_id, double radius_m) const override;
   StatusOr<BoundaryFrameResult> GetRoadBoundaries(const std::string& vehicle_id) const override;
   StatusOr<std::vector<FusedBoundary>> GetMapBoundaries(const std::string& map_id,
                                                         const std::optional<WorldRegion>& region) const override;

@@ -103,6 +103,20 @@ TEST_F(FleetEngineTest, StreamsAreExclusiveAndFinishedTrajectoriesClosed) {
   EXPECT_EQ(engine_.Accept("car-1", Msg(1, 1.0, WheelSpeed{1.0})).kind, Kind::kStreamError);
 }
 
+TEST_F(FleetEngineTest, MergedViewErrorsSayWhatIsWrong) {
+  const auto unknown = engine_.GetMergedView("nobody", 50.0);
+  EXPECT_EQ(unknown.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(unknown.status().message().find("\"nobody\""), std::string::npos);
+  EXPECT_EQ(engine_.GetMergedView("car-1", 0.0).status().code(), StatusCode::kInvalidArgument);
+  const auto too_far = engine_.GetMergedView("car-1", 1000.0);
+  EXPECT_EQ(too_far.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(too_far.status().message().find("engine.merged_view.max_radius_m"), std::string::npos);
+  // Before its world alignment is decided the vehicle is nowhere in its map.
+  const auto pending = engine_.GetMergedView("car-1", 50.0);
+  EXPECT_EQ(pending.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(pending.status().message().find("not in its map's frame"), std::string::npos) << pending.status().message();
+}
+
 // One worker and a 4-message queue that is never waited for.
 class FleetEngineQueueTest : public ::testing::Test {
  protected:

@@ -121,6 +121,18 @@ std::vector<WorldObject> VehiclePipeline::Objects() const {
   return builder_.objects();
 }
 
+std::optional<VehicleSurroundings> VehiclePipeline::Surroundings() const {
+  MutexLock lock(&mu_);
+  if (last_processed_seq_ == 0) return std::nullopt;
+  VehicleSurroundings s;
+  s.pose = builder_.CurrentPose();
+  s.motion = builder_.CurrentMotion();
+  s.live_grid = live_grid_.Window();
+  s.T_world_grid = builder_.T_world_continuous();  // the live grid is kept in the continuous frame
+  s.objects = builder_.objects();
+  return s;
+}
+
 StatusOr<GridRaster> VehiclePipeline::LiveRaster() const {
   MutexLock lock(&mu_);
   if (live_grid_.stamp_ns() == 0) {

@@ -19,6 +19,7 @@
 #include "core/engine/engine_options.h"
 #include "core/engine/engine_state.h"
 #include "core/engine/engine_types.h"
+#include "core/engine/merged_view_types.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/mapping/live_grid.h"
 
@@ -75,6 +76,9 @@ class VehiclePipeline {
 
   std::vector<StampedPose2d> Trajectory(bool* optimized) const FLEETSLAM_EXCLUDES(mu_);
   std::vector<WorldObject> Objects() const FLEETSLAM_EXCLUDES(mu_);
+  // Pose, motion, live grid and objects read together, for a merged view (merged_view.h); nullopt before the
+  // first processed message. A copy of the live grid's window (about 1 MB at the defaults) under the lock.
+  std::optional<VehicleSurroundings> Surroundings() const FLEETSLAM_EXCLUDES(mu_);
   // FAILED_PRECONDITION before the live grid has data.
   StatusOr<GridRaster> LiveRaster() const FLEETSLAM_EXCLUDES(mu_);
   std::optional<BoundaryFrameResult> LatestBoundaries() const FLEETSLAM_EXCLUDES(mu_);

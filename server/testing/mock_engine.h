@@ -25,6 +25,7 @@ class MockEngine : public EngineInterface {
   MOCK_METHOD(StatusOr<GridRaster>, GetMap, (const std::string&, const std::optional<WorldRegion>&, double),
               (const, override));
   MOCK_METHOD(StatusOr<GridRaster>, GetLiveMap, (const std::string&), (const, override));
+  MOCK_METHOD(StatusOr<MergedView>, GetMergedView, (const std::string&, double), (const, override));
   MOCK_METHOD(StatusOr<BoundaryFrameResult>, GetRoadBoundaries, (const std::string&), (const, override));
   MOCK_METHOD(StatusOr<std::vector<FusedBoundary>>, GetMapBoundaries,
               (const std::string&, const std::optional<WorldRegion>&), (const, override));
