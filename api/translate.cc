@@ -411,6 +411,84 @@ v1::DynamicObject ToProto(const WorldObject& object) {
   return o;
 }
 
+v1::MergedObject ToProto(const MergedObject& object) {
+  v1::MergedObject o;
+  o.set_source_vehicle_id(object.source_vehicle_id);
+  o.set_object_id(object.object_id);
+  o.set_is_vehicle(object.is_vehicle);
+  o.set_observed_stamp_ns(object.observed_stamp_ns);
+  o.set_age_s(object.age_s);
+  *o.mutable_t_ego_object() = ToProto(object.T_ego_object);
+  o.set_velocity_x_mps(object.velocity_ego_mps.x());
+  o.set_velocity_y_mps(object.velocity_ego_mps.y());
+  o.set_length_m(object.length_m);
+  o.set_width_m(object.width_m);
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) o.add_covariance(object.covariance_ego(r, c));
+  }
+  for (const std::string& id : object.also_seen_by) o.add_also_seen_by(id);
+  o.set_seen_by_ego(object.seen_by_ego);
+  return o;
+}
+
+v1::CollisionWarning ToProto(const CollisionWarning& warning) {
+  v1::CollisionWarning w;
+  w.set_object_id(warning.object_id);
+  w.set_seen_by_vehicle_id(warning.source_vehicle_id);
+  if (warning.time_to_collision_s) w.set_time_to_collision_s(*warning.time_to_collision_s);
+  w.set_distance_m(warning.gap_m);
+  w.set_occluded_from_ego(warning.occluded_from_ego);
+  switch (warning.level) {
+    case WarningLevel::kNone: w.set_level(v1::WARNING_LEVEL_NONE); break;
+    case WarningLevel::kCaution: w.set_level(v1::WARNING_LEVEL_CAUTION); break;
+    case WarningLevel::kWarning: w.set_level(v1::WARNING_LEVEL_WARNING); break;
+  }
+  w.set_safe_gap_m(warning.safe_gap_m);
+  w.set_closing_speed_mps(warning.closing_speed_mps);
+  w.set_object_index(static_cast<uint32_t>(warning.object_index));
+  return w;
+}
+
+v1::LeftOutVehicle ToProto(const LeftOutVehicle& vehicle) {
+  v1::LeftOutVehicle v;
+  v.set_vehicle_id(vehicle.vehicle_id);
+  switch (vehicle.reason) {
+    case LeftOutReason::kNotInMapFrame: v.set_reason(v1::LEFT_OUT_REASON_NOT_IN_MAP_FRAME); break;
+    case LeftOutReason::kNoData: v.set_reason(v1::LEFT_OUT_REASON_NO_DATA); break;
+    case LeftOutReason::kStale: v.set_reason(v1::LEFT_OUT_REASON_STALE); break;
+    case LeftOutReason::kOutsideRadius: v.set_reason(v1::LEFT_OUT_REASON_OUTSIDE_RADIUS); break;
+  }
+  v.set_detail(vehicle.detail);
+  return v;
+}
+
+v1::MergedVehicle ToProto(const MergedVehicle& vehicle) {
+  v1::MergedVehicle v;
+  v.set_vehicle_id(vehicle.vehicle_id);
+  v.set_stamp_ns(vehicle.stamp_ns);
+  v.set_age_s(vehicle.age_s);
+  v.set_grid_fused(vehicle.grid_fused);
+  v.set_objects(static_cast<uint32_t>(vehicle.objects));
+  return v;
+}
+
+v1::GetMergedViewResponse ToProto(const MergedView& view) {
+  v1::GetMergedViewResponse r;
+  *r.mutable_grid() = ToProto(view.grid, /*with_cells=*/true);
+  for (const CollisionWarning& w : view.warnings) *r.add_warnings() = ToProto(w);
+  r.set_map_id(view.map_id);
+  r.set_stamp_ns(view.stamp_ns);
+  *r.mutable_t_world_ego() = ToProto(view.T_world_ego);
+  r.set_ego_velocity_x_mps(view.ego_velocity_mps.x());
+  r.set_ego_velocity_y_mps(view.ego_velocity_mps.y());
+  r.set_radius_m(view.radius_m);
+  for (const MergedObject& o : view.objects) *r.add_merged_objects() = ToProto(o);
+  for (const MergedVehicle& v : view.vehicles) *r.add_vehicles() = ToProto(v);
+  for (const LeftOutVehicle& l : view.left_out) *r.add_left_out() = ToProto(l);
+  r.set_stale_objects(static_cast<uint32_t>(view.stale_objects));
+  return r;
+}
+
 // The status counters are plain uint64 / double fields, so their size counts them: a counter added in core stops
 // the build here until it has a field in service.proto and a line in its ToProto below.
 static_assert(sizeof(SessionCounters) == 5 * 8, "SessionCounters changed: update VehicleStatus and ToProto");

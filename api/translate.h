@@ -11,6 +11,7 @@
 #include "core/common/status.h"
 #include "core/engine/engine_options.h"
 #include "core/engine/engine_types.h"
+#include "core/engine/merged_view_types.h"
 #include "core/engine/trajectory_builder.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/grid_raster.h"
@@ -55,6 +56,13 @@ v1::OccupancyGrid ToProto(const GridRaster& raster, bool with_cells);
 GridRaster FromProto(const v1::OccupancyGrid& grid);
 
 v1::DynamicObject ToProto(const WorldObject& object);
+
+// Merged views (map.proto MergedObject, CollisionWarning; service.proto GetMergedViewResponse document the fields).
+v1::MergedObject ToProto(const MergedObject& object);
+v1::CollisionWarning ToProto(const CollisionWarning& warning);
+v1::LeftOutVehicle ToProto(const LeftOutVehicle& vehicle);
+v1::MergedVehicle ToProto(const MergedVehicle& vehicle);
+v1::GetMergedViewResponse ToProto(const MergedView& view);  // the grid with its cells
 
 // Status: every field of the engine's status structs, translated here and nowhere else (service.proto's
 // VehicleStatus and MapStatus document them; `fleetslam status --json` prints these messages).

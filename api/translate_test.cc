@@ -15,18 +15,21 @@ using google::protobuf::Message;
 
 // Every field of `message`, recursively, differs from its default: a proto field that ToProto forgets to set
 // fails here. Numeric leaves go into `values` (value -> field), where a value seen twice fails too: with
-// distinct inputs, one counter translated into two fields (or two into one) shows.
-void ExpectEveryFieldSetOnce(const Message& message, const std::string& path, std::map<double, std::string>* values) {
+// distinct inputs, one counter translated into two fields (or two into one) shows. Repeated fields must be
+// named in `repeated` with their expected size; repeated doubles are leaves of their own.
+void ExpectEveryFieldSetOnce(const Message& message, const std::string& path, std::map<double, std::string>* values,
+                             const std::map<std::string, int>& repeated = {{"merge.covariance", 9}}) {
   const auto* descriptor = message.GetDescriptor();
   const auto* reflection = message.GetReflection();
   for (int i = 0; i < descriptor->field_count(); ++i) {
     const FieldDescriptor* field = descriptor->field(i);
     const std::string name = path + field->name();
     if (field->is_repeated()) {
-      // The one repeated status field: a merge's 3x3 covariance, every value a leaf of its own.
-      ASSERT_EQ(name, "merge.covariance") << name << ": a repeated status field needs its own check";
-      ASSERT_EQ(reflection->FieldSize(message, field), 9) << name;
-      for (int k = 0; k < 9; ++k) {
+      const auto expected = repeated.find(name);
+      ASSERT_NE(expected, repeated.end()) << name << ": a repeated field needs its own check";
+      ASSERT_EQ(reflection->FieldSize(message, field), expected->second) << name;
+      if (field->cpp_type() != FieldDescriptor::CPPTYPE_DOUBLE) continue;
+      for (int k = 0; k < expected->second; ++k) {
         const auto [seen, inserted] = values->emplace(reflection->GetRepeatedDouble(message, field, k), name);
         EXPECT_TRUE(inserted) << name << "[" << k << "] has the value of " << seen->second;
       }
@@ -254,6 +257,110 @@ TEST(TranslateTest, FusedBoundarySegmentConfidenceIsTheWeakerVertexMean) {
   ASSERT_EQ(b.vehicle_ids_size(), 2);
   EXPECT_EQ(b.vehicle_ids(0), "car-a");
   EXPECT_DOUBLE_EQ(b.lateral_distance_m(), 0.0);
+}
+
+MergedObject FullMergedObject() {
+  MergedObject o;
+  o.source_vehicle_id = "car-2";
+  o.object_id = 3;
+  o.is_vehicle = true;
+  o.observed_stamp_ns = 4;
+  o.age_s = 5.5;
+  o.T_ego_object = Rigid2d({6.5, 7.5}, 0.008);
+  o.velocity_ego_mps = {9.5, 10.5};
+  o.length_m = 11.5;
+  o.width_m = 12.5;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) o.covariance_ego(r, c) = 100.0 + 4 * r + c;
+  }
+  o.also_seen_by = {"car-1", "car-3"};
+  o.seen_by_ego = true;
+  return o;
+}
+
+TEST(TranslateTest, MergedObjectCarriesEveryFieldWithItsCovarianceRowMajor) {
+  const v1::MergedObject o = ToProto(FullMergedObject());
+  std::map<double, std::string> values;
+  ExpectEveryFieldSetOnce(o, "", &values, {{"covariance", 16}, {"also_seen_by", 2}});
+  EXPECT_EQ(values.size(), 25u);  // 9 numbers (the int64 stamp is checked as set only) and the 16 of the covariance
+  EXPECT_DOUBLE_EQ(o.covariance(1 * 4 + 2), 106.0);  // row 1, column 2
+  EXPECT_EQ(o.also_seen_by(1), "car-3");
+}
+
+TEST(TranslateTest, CollisionWarningCarriesEveryFieldAndNoTimeToCollisionWhenNotClosing) {
+  CollisionWarning w;
+  w.object_index = 21;
+  w.source_vehicle_id = "car-2";
+  w.object_id = 22;
+  w.gap_m = 23.5;
+  w.closing_speed_mps = 24.5;
+  w.time_to_collision_s = 25.5;
+  w.safe_gap_m = 26.5;
+  w.level = WarningLevel::kCaution;
+  w.occluded_from_ego = true;
+  v1::CollisionWarning p = ToProto(w);
+  std::map<double, std::string> values;
+  ExpectEveryFieldSetOnce(p, "", &values);
+  EXPECT_EQ(values.size(), 6u);
+  EXPECT_EQ(p.level(), v1::WARNING_LEVEL_CAUTION);
+  EXPECT_DOUBLE_EQ(p.distance_m(), 23.5);
+  EXPECT_EQ(p.seen_by_vehicle_id(), "car-2");
+  w.time_to_collision_s.reset();
+  w.level = WarningLevel::kNone;
+  p = ToProto(w);
+  EXPECT_FALSE(p.has_time_to_collision_s());
+  EXPECT_EQ(p.level(), v1::WARNING_LEVEL_NONE);
+}
+
+TEST(TranslateTest, MergedViewCarriesItsPartsInOrder) {
+  MergedView view;
+  view.ego_vehicle_id = "car-1";
+  view.map_id = "city";
+  view.stamp_ns = 31;
+  view.T_world_ego = Rigid2d({32.5, 33.5}, 0.034);
+  view.ego_velocity_mps = {35.5, 36.5};
+  view.radius_m = 37.5;
+  view.grid.resolution_m = 0.25;
+  view.grid.origin_x_m = view.grid.origin_y_m = -0.5;
+  view.grid.width = view.grid.height = 2;
+  view.grid.cells = {0, 100, kUnknownCell, 50};
+  view.objects = {FullMergedObject(), FullMergedObject()};
+  view.objects[1].object_id = 9;
+  view.warnings.resize(1);
+  view.warnings[0].object_index = 1;
+  view.warnings[0].level = WarningLevel::kWarning;
+  view.vehicles = {{"car-1", 41, 0.0, true, 1}, {"car-2", 42, 0.25, false, 2}};
+  view.left_out = {{"car-3", LeftOutReason::kStale, "stale: 3.2 s old (horizon 1.0 s)"},
+                   {"car-4", LeftOutReason::kNotInMapFrame, "x"}, {"car-5", LeftOutReason::kNoData, "y"},
+                   {"car-6", LeftOutReason::kOutsideRadius, "z"}};
+  view.stale_objects = 43;
+  const v1::GetMergedViewResponse r = ToProto(view);
+  EXPECT_EQ(r.map_id(), "city");
+  EXPECT_EQ(r.stamp_ns(), 31);
+  EXPECT_DOUBLE_EQ(r.t_world_ego().y_m(), 33.5);
+  EXPECT_DOUBLE_EQ(r.ego_velocity_x_mps(), 35.5);
+  EXPECT_DOUBLE_EQ(r.ego_velocity_y_mps(), 36.5);
+  EXPECT_DOUBLE_EQ(r.radius_m(), 37.5);
+  EXPECT_EQ(r.grid().cells(), std::string("\x00\x64\xff\x32", 4));
+  EXPECT_DOUBLE_EQ(r.grid().origin_x_m(), -0.5);
+  ASSERT_EQ(r.merged_objects_size(), 2);
+  EXPECT_EQ(r.merged_objects(1).object_id(), 9u);
+  ASSERT_EQ(r.warnings_size(), 1);
+  EXPECT_EQ(r.warnings(0).object_index(), 1u);
+  EXPECT_EQ(r.warnings(0).level(), v1::WARNING_LEVEL_WARNING);
+  ASSERT_EQ(r.vehicles_size(), 2);
+  EXPECT_EQ(r.vehicles(1).vehicle_id(), "car-2");
+  EXPECT_EQ(r.vehicles(1).stamp_ns(), 42);
+  EXPECT_DOUBLE_EQ(r.vehicles(1).age_s(), 0.25);
+  EXPECT_TRUE(r.vehicles(0).grid_fused());
+  EXPECT_EQ(r.vehicles(1).objects(), 2u);
+  ASSERT_EQ(r.left_out_size(), 4);
+  EXPECT_EQ(r.left_out(0).reason(), v1::LEFT_OUT_REASON_STALE);
+  EXPECT_EQ(r.left_out(0).detail(), "stale: 3.2 s old (horizon 1.0 s)");
+  EXPECT_EQ(r.left_out(1).reason(), v1::LEFT_OUT_REASON_NOT_IN_MAP_FRAME);
+  EXPECT_EQ(r.left_out(2).reason(), v1::LEFT_OUT_REASON_NO_DATA);
+  EXPECT_EQ(r.left_out(3).reason(), v1::LEFT_OUT_REASON_OUTSIDE_RADIUS);
+  EXPECT_EQ(r.stale_objects(), 43u);
 }
 
 }  // namespace

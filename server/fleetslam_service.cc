@@ -8,14 +8,6 @@
 #include "server/grpc_status.h"
 
 namespace fleetslam {
-namespace {
-
-grpc::Status NotYet(const char* rpc, const char* capability) {
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
-                      std::string(rpc) + " is not available in this server version: it arrives with " + capability);
-}
-
-}  // namespace
 
 FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable,
                                    v1::RecoveryReport recovery)
@@ -192,9 +184,21 @@ grpc::Status FleetSlamService::GetDynamicObjects(grpc::ServerContext*, const v1:
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetMergedView(grpc::ServerContext*, const v1::GetMergedViewRequest*,
-                                             v1::GetMergedViewResponse*) {
-  return NotYet("GetMergedView", "multi-vehicle map merging");
+grpc::Status FleetSlamService::GetMergedView(grpc::ServerContext*, const v1::GetMergedViewRequest* request,
+                                             v1::GetMergedViewResponse* response) {
+  if (request->ego_vehicle_id().empty()) return ToGrpcStatus(InvalidArgument("ego_vehicle_id: required"));
+  const auto view = engine_->GetMergedView(request->ego_vehicle_id(), request->radius_m());
+  if (!view.ok()) return ToGrpcStatus(view.status());
+  *response = ToProto(*view);
+  const std::size_t bytes = response->ByteSizeLong();
+  if (bytes + 1024 > static_cast<std::size_t>(options_.max_message_bytes)) {
+    response->Clear();
+    return ToGrpcStatus(ResourceExhausted("merged view of \"" + request->ego_vehicle_id() + "\" at radius_m " +
+                                          std::to_string(request->radius_m()) + ": " + std::to_string(bytes) +
+                                          " bytes, above server.max_message_bytes (" +
+                                          std::to_string(options_.max_message_bytes) + "); ask for a smaller radius"));
+  }
+  return grpc::Status::OK;
 }
 
 grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStatusRequest*,

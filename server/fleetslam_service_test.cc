@@ -105,12 +105,87 @@ TEST_F(FleetSlamServiceTest, GetRoadBoundariesNeedsExactlyOneOfVehicleAndMap) {
   EXPECT_NE(s.error_message().find("both are set"), std::string::npos);
 }
 
-TEST_F(FleetSlamServiceTest, MergedViewsAreUnimplementedAndSaySo) {
+TEST_F(FleetSlamServiceTest, GetMergedViewAsksTheEngineForTheEgoAndRadiusAndTranslatesTheView) {
+  MergedView view;
+  view.ego_vehicle_id = "car-1";
+  view.map_id = "default";
+  view.stamp_ns = 77;
+  view.radius_m = 30.0;
+  view.grid.resolution_m = 0.2;
+  view.grid.origin_x_m = view.grid.origin_y_m = -0.2;
+  view.grid.width = view.grid.height = 2;
+  view.grid.cells = {0, 100, kUnknownCell, 50};
+  MergedObject hidden;
+  hidden.source_vehicle_id = "car-2";
+  hidden.object_id = 4;
+  hidden.T_ego_object = Rigid2d({25.0, 0.5}, 0.0);
+  view.objects = {hidden};
+  CollisionWarning warning;
+  warning.source_vehicle_id = "car-2";
+  warning.object_id = 4;
+  warning.time_to_collision_s = 1.5;
+  warning.level = WarningLevel::kWarning;
+  warning.occluded_from_ego = true;
+  view.warnings = {warning};
+  view.left_out = {{"car-3", LeftOutReason::kNotInMapFrame, "not in the map frame: in its own frame, not merged yet"}};
+  EXPECT_CALL(engine_, GetMergedView("car-1", 30.0)).WillOnce(Return(view));
+  v1::GetMergedViewRequest request;
+  request.set_ego_vehicle_id("car-1");
+  request.set_radius_m(30.0);
+  v1::GetMergedViewResponse response;
+  ASSERT_TRUE(service_.GetMergedView(&context_, &request, &response).ok());
+  EXPECT_EQ(response.stamp_ns(), 77);
+  EXPECT_EQ(response.grid().cells().size(), 4u);
+  ASSERT_EQ(response.merged_objects_size(), 1);
+  EXPECT_EQ(response.merged_objects(0).source_vehicle_id(), "car-2");
+  EXPECT_DOUBLE_EQ(response.merged_objects(0).t_ego_object().x_m(), 25.0);
+  ASSERT_EQ(response.warnings_size(), 1);
+  EXPECT_EQ(response.warnings(0).level(), v1::WARNING_LEVEL_WARNING);
+  EXPECT_DOUBLE_EQ(response.warnings(0).time_to_collision_s(), 1.5);
+  EXPECT_TRUE(response.warnings(0).occluded_from_ego());
+  ASSERT_EQ(response.left_out_size(), 1);
+  EXPECT_EQ(response.left_out(0).reason(), v1::LEFT_OUT_REASON_NOT_IN_MAP_FRAME);
+}
+
+TEST_F(FleetSlamServiceTest, GetMergedViewNeedsAnEgoAndKeepsTheEnginesErrors) {
   v1::GetMergedViewRequest request;
   v1::GetMergedViewResponse response;
-  const grpc::Status s = service_.GetMergedView(&context_, &request, &response);
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  EXPECT_NE(s.error_message().find("GetMergedView"), std::string::npos);
+  grpc::Status s = service_.GetMergedView(&context_, &request, &response);  // the strict mock: no engine call
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(s.error_message(), "ego_vehicle_id: required");
+  request.set_ego_vehicle_id("car-1");
+  request.set_radius_m(-1.0);
+  EXPECT_CALL(engine_, GetMergedView("car-1", -1.0)).WillOnce(Return(InvalidArgument("radius_m: must be > 0, got -1")));
+  s = service_.GetMergedView(&context_, &request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(s.error_message(), "radius_m: must be > 0, got -1");
+  request.set_radius_m(50.0);
+  EXPECT_CALL(engine_, GetMergedView("car-1", 50.0))
+      .WillOnce(Return(FailedPrecondition("vehicle \"car-1\" has no pose yet (nothing processed)")));
+  s = service_.GetMergedView(&context_, &request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(s.error_message().find("no pose yet"), std::string::npos);
+}
+
+// A view larger than the server's message limit is refused with what to do about it.
+TEST(FleetSlamServiceLimitTest, AMergedViewAboveTheMessageLimitIsResourceExhausted) {
+  StrictMock<testing::MockEngine> engine;
+  ServerOptions options;
+  options.max_message_bytes = 4096;
+  FleetSlamService service{&engine, options};
+  MergedView view;
+  view.grid.resolution_m = 0.2;
+  view.grid.width = view.grid.height = 100;
+  view.grid.cells.assign(100 * 100, kUnknownCell);
+  EXPECT_CALL(engine, GetMergedView("car-1", 10.0)).WillOnce(Return(view));
+  v1::GetMergedViewRequest request;
+  request.set_ego_vehicle_id("car-1");
+  request.set_radius_m(10.0);
+  v1::GetMergedViewResponse response;
+  grpc::ServerContext context;
+  const grpc::Status s = service.GetMergedView(&context, &request, &response);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(s.error_message().find("ask for a smaller radius"), std::string::npos) << s.error_message();
 }
 
 TEST_F(FleetSlamServiceTest, EngineErrorsKeepTheirCodeAndMessage) {

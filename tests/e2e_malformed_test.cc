@@ -263,10 +263,16 @@ TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {
   v1::LoadStateRequest missing;
   missing.set_path("never-saved.fsstate");
   EXPECT_EQ(client_->stub()->LoadState(&c8, missing, &loaded).error_code(), grpc::StatusCode::NOT_FOUND);
+  // A merged view needs an ego that is registered, and a radius in range.
   v1::GetMergedViewResponse merged;
   const auto s = client_->stub()->GetMergedView(&c3, v1::GetMergedViewRequest(), &merged);
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  EXPECT_NE(s.error_message().find("not available in this server version"), std::string::npos);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(s.error_message(), "ego_vehicle_id: required");
+  v1::GetMergedViewRequest ghost;
+  ghost.set_ego_vehicle_id("ghost");
+  ghost.set_radius_m(50.0);
+  grpc::ClientContext c9;
+  EXPECT_EQ(client_->stub()->GetMergedView(&c9, ghost, &merged).error_code(), grpc::StatusCode::NOT_FOUND);
 }
 
 }  // namespace
