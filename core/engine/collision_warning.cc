@@ -1,6 +1,7 @@
 #include "core/engine/collision_warning.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "core/common/option_checks.h"
@@ -9,20 +10,24 @@ namespace fleetslam {
 namespace {
 
 struct Footprint {
-  double min_x = std::numeric_limits<double>::infinity(), max_x = -std::numeric_limits<double>::infinity();
-  double min_y = std::numeric_limits<double>::infinity(), max_y = -std::numeric_limits<double>::infinity();
+  double min_s = std::numeric_limits<double>::infinity(), max_s = -std::numeric_limits<double>::infinity();
+  double min_l = std::numeric_limits<double>::infinity(), max_l = -std::numeric_limits<double>::infinity();
 };
 
-// The box's extent in the ego frame: its four corners.
-Footprint FootprintOf(const MergedObject& o) {
+constexpr double kStraightCurvature1pm = 1e-4;  // a 10 km radius
+constexpr double kMinTurningSpeedMps = 1.0;
+
+// The box's extent in path coordinates: its four corners'.
+Footprint FootprintOf(const MergedObject& o, double kappa_1pm) {
   Footprint f;
   for (const double a : {-0.5, 0.5}) {
     for (const double b : {-0.5, 0.5}) {
-      const Eigen::Vector2d c = o.T_ego_object * Eigen::Vector2d(a * o.length_m, b * o.width_m);
-      f.min_x = std::min(f.min_x, c.x());
-      f.max_x = std::max(f.max_x, c.x());
-      f.min_y = std::min(f.min_y, c.y());
-      f.max_y = std::max(f.max_y, c.y());
+      const Eigen::Vector2d c =
+          PathCoordinates(o.T_ego_object * Eigen::Vector2d(a * o.length_m, b * o.width_m), kappa_1pm);
+      f.min_s = std::min(f.min_s, c.x());
+      f.max_s = std::max(f.max_s, c.x());
+      f.min_l = std::min(f.min_l, c.y());
+      f.max_l = std::max(f.max_l, c.y());
     }
   }
   return f;
@@ -39,6 +44,16 @@ const char* WarningLevelName(WarningLevel level) {
   return "none";
 }
 
+// On the arc the point at length s is (sin(k s), 1 - cos(k s)) / k, centred at (0, 1 / k): a point's offset from
+// the centre, times k, is (sin(k s), -cos(k s)) scaled by k |v|; its distance from the arc is |1 / k| - |v| inward.
+Eigen::Vector2d PathCoordinates(const Eigen::Vector2d& p_ego_m, double kappa_1pm) {
+  if (std::abs(kappa_1pm) < kStraightCurvature1pm) return p_ego_m;
+  const Eigen::Vector2d v = p_ego_m - Eigen::Vector2d(0.0, 1.0 / kappa_1pm);
+  const double s_m = std::atan2(kappa_1pm * v.x(), -kappa_1pm * v.y()) / kappa_1pm;
+  const double l_m = 1.0 / kappa_1pm - std::copysign(v.norm(), kappa_1pm);
+  return {s_m, l_m};
+}
+
 bool CollisionWarningOptions::IsValid(std::string* error) const {
   return OptionChecks(error)
       .Positive("corridor_half_width_m", corridor_half_width_m)
@@ -49,22 +64,26 @@ bool CollisionWarningOptions::IsValid(std::string* error) const {
       .ok();
 }
 
-std::vector<CollisionWarning> AssessCollisions(double ego_speed_mps, double ego_front_m,
+std::vector<CollisionWarning> AssessCollisions(double ego_speed_mps, double ego_yaw_rate_radps, double ego_front_m,
                                                const std::vector<MergedObject>& objects,
                                                const CollisionWarningOptions& options) {
+  const double kappa_1pm = ego_speed_mps > kMinTurningSpeedMps ? ego_yaw_rate_radps / ego_speed_mps : 0.0;
   std::vector<CollisionWarning> out;
   for (std::size_t k = 0; k < objects.size(); ++k) {
     const MergedObject& o = objects[k];
-    if (o.T_ego_object.x_m() <= ego_front_m) continue;  // beside or behind the ego
-    const Footprint f = FootprintOf(o);
-    if (f.max_y < -options.corridor_half_width_m || f.min_y > options.corridor_half_width_m) continue;
+    const Eigen::Vector2d center = PathCoordinates(o.T_ego_object.translation(), kappa_1pm);
+    if (center.x() <= ego_front_m) continue;  // beside or behind the ego
+    const Footprint f = FootprintOf(o, kappa_1pm);
+    if (f.max_l < -options.corridor_half_width_m || f.min_l > options.corridor_half_width_m) continue;
     CollisionWarning w;
     w.object_index = k;
     w.source_vehicle_id = o.source_vehicle_id;
     w.object_id = o.object_id;
     w.occluded_from_ego = !o.seen_by_ego;
-    w.gap_m = std::max(0.0, f.min_x - ego_front_m);
-    w.closing_speed_mps = ego_speed_mps - o.velocity_ego_mps.x();
+    w.gap_m = std::max(0.0, f.min_s - ego_front_m);
+    const double heading_rad = kappa_1pm * center.x();  // the path's tangent at the object
+    w.closing_speed_mps =
+        ego_speed_mps - o.velocity_ego_mps.dot(Eigen::Vector2d(std::cos(heading_rad), std::sin(heading_rad)));
     if (w.closing_speed_mps > 0.0) {
       const double dv = w.closing_speed_mps;
       w.time_to_collision_s = w.gap_m / dv;                                                              // eq. 13

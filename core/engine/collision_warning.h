@@ -2,11 +2,13 @@
 // ego in its corridor, whoever sees it (also objects only other vehicles see), the time-based and the
 // distance-based criteria of the seed.
 //
-// Geometry, in the ego vehicle frame at the view's stamp: the corridor is the straight band |y| <= half width
-// ahead of the ego (the lane the ego drives if it keeps its heading; bends are not followed). An object is in
-// it when its box (centre, heading, length x width) overlaps the band and its centre is ahead of the ego's
-// front bumper (ego_front_m ahead of the rear axle). Its gap g_ij is the distance along x from the ego's
-// front bumper to the box's nearest corner (0 when they overlap), and v_j its velocity along the ego's x axis.
+// Geometry, in the ego vehicle frame at the view's stamp: the corridor is the band of half width w about the
+// path the ego drives if it keeps its current turn, an arc of curvature kappa = yaw rate / speed from its rear
+// axle (straight below 1 m/s or for |kappa| < 1e-4 1/m). Points are taken to path coordinates (s along the arc,
+// l to its left). An object is in the corridor when its box (centre, heading, length x width; its corners'
+// path coordinates) overlaps |l| <= w and its centre is ahead of the ego's front bumper (s > ego_front_m, the
+// rear axle to the bumper). Its gap g_ij is the arc length from the front bumper to the box's nearest corner (0
+// when they overlap), and v_j its velocity along the path's tangent at its centre.
 //
 //   TTC_ij = g_ij / (v_i - v_j)                          (eq. 13; only while closing, v_i > v_j)
 //   r_ij   = (v_i - v_j)^2 / (2 |gamma|) + (v_i - v_j) T_rs   (eq. 15; 0 while not closing)
@@ -37,9 +39,12 @@ struct CollisionWarningOptions {
   bool IsValid(std::string* error) const;
 };
 
+// Path coordinates (s, l) of an ego-frame point for the arc of curvature `kappa_1pm` from the origin along x.
+Eigen::Vector2d PathCoordinates(const Eigen::Vector2d& p_ego_m, double kappa_1pm);
+
 // The objects of `objects` ahead in the corridor, soonest first (by TTC, then gap; not closing last).
 // `ego_speed_mps`: v_i, the ego's velocity along its x axis; `ego_front_m`: rear axle to front bumper.
-std::vector<CollisionWarning> AssessCollisions(double ego_speed_mps, double ego_front_m,
+std::vector<CollisionWarning> AssessCollisions(double ego_speed_mps, double ego_yaw_rate_radps, double ego_front_m,
                                                const std::vector<MergedObject>& objects,
                                                const CollisionWarningOptions& options);
 

@@ -36,7 +36,7 @@ TEST(CollisionWarningTest, OptionsNameTheirKeys) {
 // Seed 001 eq. 13 and 15 by hand: a stopped car 30 m ahead of an ego at 15 m/s: TTC = 30 / 15 = 2 s (not below
 // the 2 s threshold), r = 15^2 / (2 * 2) + 15 * 1.0 = 71.25 m > 30 m: the distance criterion (eq. 14) warns.
 TEST(CollisionWarningTest, AStoppedCarThirtyMetresAheadAtFifteenMetresPerSecond) {
-  const auto w = AssessCollisions(15.0, kFrontM, {Ahead(30.0, 0.0, 0.0)}, CollisionWarningOptions{});
+  const auto w = AssessCollisions(15.0, 0.0, kFrontM, {Ahead(30.0, 0.0, 0.0)}, CollisionWarningOptions{});
   ASSERT_EQ(w.size(), 1u);
   EXPECT_DOUBLE_EQ(w[0].gap_m, 30.0);
   EXPECT_DOUBLE_EQ(w[0].closing_speed_mps, 15.0);
@@ -53,29 +53,29 @@ TEST(CollisionWarningTest, AStoppedCarThirtyMetresAheadAtFifteenMetresPerSecond)
 // r = 8 m < 10 m: caution only; with T_rs = 1.6 s, r = 10.4 m > 10 m: the gap criterion warns.
 TEST(CollisionWarningTest, CautionBetweenTheThresholdsUntilTheSafeGapIsShort) {
   CollisionWarningOptions options;
-  auto w = AssessCollisions(10.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
+  auto w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_DOUBLE_EQ(*w[0].time_to_collision_s, 2.5);
   EXPECT_DOUBLE_EQ(w[0].safe_gap_m, 8.0);
   EXPECT_EQ(w[0].level, WarningLevel::kCaution);
   options.driver_response_time_s = 1.6;
-  w = AssessCollisions(10.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
+  w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
   EXPECT_NEAR(w[0].safe_gap_m, 10.4, 1e-12);
   EXPECT_EQ(w[0].level, WarningLevel::kWarning);
   // gamma enters squared speed over twice the deceleration: at 4 m/s^2, r = 16 / 8 + 4 * 1.6 = 8.4 m.
   options.deceleration_mps2 = 4.0;
-  w = AssessCollisions(10.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
+  w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(10.0, 0.0, 6.0)}, options);
   EXPECT_NEAR(w[0].safe_gap_m, 8.4, 1e-12);
   EXPECT_EQ(w[0].level, WarningLevel::kCaution);
 }
 
 TEST(CollisionWarningTest, SlowClosingFarAheadIsNoneAndRecedingHasNoTimeToCollision) {
-  auto w = AssessCollisions(12.0, kFrontM, {Ahead(40.0, 0.0, 10.0)}, CollisionWarningOptions{});
+  auto w = AssessCollisions(12.0, 0.0, kFrontM, {Ahead(40.0, 0.0, 10.0)}, CollisionWarningOptions{});
   ASSERT_EQ(w.size(), 1u);
   EXPECT_DOUBLE_EQ(*w[0].time_to_collision_s, 20.0);
   EXPECT_DOUBLE_EQ(w[0].safe_gap_m, 3.0);  // 4 / 4 + 2
   EXPECT_EQ(w[0].level, WarningLevel::kNone);
-  w = AssessCollisions(10.0, kFrontM, {Ahead(5.0, 0.0, 15.0)}, CollisionWarningOptions{});
+  w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(5.0, 0.0, 15.0)}, CollisionWarningOptions{});
   ASSERT_EQ(w.size(), 1u);
   EXPECT_FALSE(w[0].time_to_collision_s.has_value());
   EXPECT_DOUBLE_EQ(w[0].closing_speed_mps, -5.0);
@@ -90,7 +90,7 @@ TEST(CollisionWarningTest, TheCorridorIsTheBandAheadOverlappedByTheBox) {
   across.T_ego_object = Rigid2d({kFrontM + 20.0 + 0.9, 2.5}, 0.5 * kPi);
   MergedObject behind = Ahead(0.0, 0.0, 0.0);
   behind.T_ego_object = Rigid2d({-8.0, 0.0}, 0.0);
-  const auto w = AssessCollisions(10.0, kFrontM, {Ahead(20.0, 2.5, 0.0), Ahead(21.0, 2.3, 0.0), across, behind},
+  const auto w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(20.0, 2.5, 0.0), Ahead(21.0, 2.3, 0.0), across, behind},
                                   CollisionWarningOptions{});
   ASSERT_EQ(w.size(), 2u);
   EXPECT_EQ(w[0].object_index, 2u);  // the crossing car: gap 20 m (its side at 20.0), sooner than 21 m
@@ -99,11 +99,39 @@ TEST(CollisionWarningTest, TheCorridorIsTheBandAheadOverlappedByTheBox) {
   EXPECT_NEAR(w[1].gap_m, 21.0, 1e-9);
 }
 
+// A left bend of 50 m radius (10 m/s at 0.2 rad/s): a stopped car on the ego's path 30 m round the bend is 28.2 m
+// ahead and 8.7 m to the left in the ego frame: outside a straight corridor, 30 - 3.7 - 2.3 = 24 m ahead on the
+// curved one. A car straight ahead, on the tangent, is off the curved path and out.
+TEST(CollisionWarningTest, TheCorridorFollowsTheEgosTurn) {
+  const double radius_m = 50.0, s_m = 30.0, theta = s_m / radius_m;
+  MergedObject on_path = Ahead(0.0, 0.0, 0.0);
+  on_path.T_ego_object = Rigid2d({radius_m * std::sin(theta), radius_m * (1.0 - std::cos(theta))}, theta);
+  const MergedObject on_tangent = Ahead(25.0, 0.0, 0.0);
+  const auto straight = AssessCollisions(10.0, 0.0, kFrontM, {on_path, on_tangent}, CollisionWarningOptions{});
+  ASSERT_EQ(straight.size(), 1u);
+  EXPECT_EQ(straight[0].object_index, 1u);
+  const auto bend = AssessCollisions(10.0, 0.2, kFrontM, {on_path, on_tangent}, CollisionWarningOptions{});
+  ASSERT_EQ(bend.size(), 1u);
+  EXPECT_EQ(bend[0].object_index, 0u);
+  EXPECT_NEAR(bend[0].gap_m, s_m - kFrontM - 2.3, 0.1);  // its inner rear corner, 0.9 m off the arc: 0.04 m less
+  EXPECT_NEAR(bend[0].closing_speed_mps, 10.0, 1e-9);
+  // Path coordinates: on the arc s is the arc length and l = 0; right turns mirror left ones.
+  const Eigen::Vector2d pc = PathCoordinates(on_path.T_ego_object.translation(), 0.02);
+  EXPECT_NEAR(pc.x(), s_m, 1e-9);
+  EXPECT_NEAR(pc.y(), 0.0, 1e-9);
+  // The right bend's point 30 m round it, moved 1 m along its left normal (sin, cos of the 0.6 rad turn).
+  const Eigen::Vector2d right_arc(on_path.T_ego_object.x_m(), -on_path.T_ego_object.y_m());
+  const Eigen::Vector2d mirrored =
+      PathCoordinates(right_arc + Eigen::Vector2d(std::sin(theta), std::cos(theta)), -0.02);
+  EXPECT_NEAR(mirrored.x(), s_m, 1e-9);
+  EXPECT_NEAR(mirrored.y(), 1.0, 1e-9);
+}
+
 TEST(CollisionWarningTest, SoonestFirstNotClosingLastAndTheEgosOwnSightIsNotOccluded) {
   MergedObject seen = Ahead(50.0, 0.0, 0.0);
   seen.seen_by_ego = true;
-  const auto w =
-      AssessCollisions(10.0, kFrontM, {Ahead(5.0, 0.5, 20.0), seen, Ahead(12.0, -0.5, 5.0)}, CollisionWarningOptions{});
+  const auto w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(5.0, 0.5, 20.0), seen, Ahead(12.0, -0.5, 5.0)},
+                                  CollisionWarningOptions{});
   ASSERT_EQ(w.size(), 3u);
   EXPECT_EQ(w[0].object_index, 2u);  // 12 m at 5 m/s: 2.4 s
   EXPECT_EQ(w[1].object_index, 1u);  // 50 m at 10 m/s: 5 s

@@ -223,6 +223,7 @@ StatusOr<MergedView> BuildMergedView(const MergedViewSource& ego, const std::vec
   view.stamp_ns = e.pose.stamp_ns;
   view.T_world_ego = e.pose.T_world_vehicle;
   view.ego_velocity_mps = e.motion.velocity_vehicle_mps;
+  view.ego_yaw_rate_radps = e.motion.yaw_rate_radps;
   view.radius_m = radius_m;
 
   std::vector<PlacedLiveGrid> grids;
@@ -274,9 +275,9 @@ StatusOr<MergedView> BuildMergedView(const MergedViewSource& ego, const std::vec
     return a.T_ego_object.translation().norm() < b.T_ego_object.translation().norm();
   });
   view.grid = FuseLiveGrids(grids, e.pose.T_world_vehicle, radius_m, grid);
-  view.warnings =
-      AssessCollisions(view.ego_velocity_mps.x(), options.vehicle_center_offset_m + 0.5 * options.vehicle_length_m,
-                       view.objects, options.warnings);
+  view.warnings = AssessCollisions(view.ego_velocity_mps.x(), view.ego_yaw_rate_radps,
+                                   options.vehicle_center_offset_m + 0.5 * options.vehicle_length_m, view.objects,
+                                   options.warnings);
   return view;
 }
 

@@ -96,6 +96,7 @@ struct MergedView {
   int64_t stamp_ns = 0;                                        // the ego's latest stamp: everything is predicted to it
   Rigid2d T_world_ego;                                         // the ego's pose in its map's world frame at stamp_ns
   Eigen::Vector2d ego_velocity_mps = Eigen::Vector2d::Zero();  // over ground, ego axes
+  double ego_yaw_rate_radps = 0.0;  // the corridor of the warnings follows the turn (collision_warning.h)
   double radius_m = 0.0;
   // Ego vehicle frame (x forward, y left), the square [-radius_m, radius_m]^2 at the live grid's resolution
   // (origin = its lower-left corner); the fused occupancy of the merged vehicles' live grids.
