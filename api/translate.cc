@@ -486,6 +486,7 @@ v1::GetMergedViewResponse ToProto(const MergedView& view) {
   for (const MergedVehicle& v : view.vehicles) *r.add_vehicles() = ToProto(v);
   for (const LeftOutVehicle& l : view.left_out) *r.add_left_out() = ToProto(l);
   r.set_stale_objects(static_cast<uint32_t>(view.stale_objects));
+  r.set_ego_yaw_rate_radps(view.ego_yaw_rate_radps);
   return r;
 }
 

@@ -319,6 +319,7 @@ TEST(TranslateTest, MergedViewCarriesItsPartsInOrder) {
   view.stamp_ns = 31;
   view.T_world_ego = Rigid2d({32.5, 33.5}, 0.034);
   view.ego_velocity_mps = {35.5, 36.5};
+  view.ego_yaw_rate_radps = 0.375;
   view.radius_m = 37.5;
   view.grid.resolution_m = 0.25;
   view.grid.origin_x_m = view.grid.origin_y_m = -0.5;
@@ -340,6 +341,7 @@ TEST(TranslateTest, MergedViewCarriesItsPartsInOrder) {
   EXPECT_DOUBLE_EQ(r.t_world_ego().y_m(), 33.5);
   EXPECT_DOUBLE_EQ(r.ego_velocity_x_mps(), 35.5);
   EXPECT_DOUBLE_EQ(r.ego_velocity_y_mps(), 36.5);
+  EXPECT_DOUBLE_EQ(r.ego_yaw_rate_radps(), 0.375);
   EXPECT_DOUBLE_EQ(r.radius_m(), 37.5);
   EXPECT_EQ(r.grid().cells(), std::string("\x00\x64\xff\x32", 4));
   EXPECT_DOUBLE_EQ(r.grid().origin_x_m(), -0.5);
