@@ -6,6 +6,8 @@ fleetslam_library(fleetslam_products SOURCES products.cc boundary_geojson.cc DEP
                   nlohmann_json::nlohmann_json)
 # fleetslam run --debug-dir: pictures and tables of a pose graph.
 fleetslam_library(fleetslam_debug_products SOURCES debug_products.cc DEPS fleetslam_engine fleetslam_io fleetslam_mapping)
+# `fleetslam merged-view --format png`: the picture of a GetMergedViewResponse.
+fleetslam_library(fleetslam_merged_view_image SOURCES merged_view_image.cc DEPS fleetslam_io fleetslam_api_translate)
 # Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
 fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc dataset/carmen_truth.cc
                   DEPS fleetslam_log fleetslam_api_translate fleetslam_dataset fleetslam_eval fleetslam_io
@@ -28,9 +30,11 @@ add_executable(fleetslam
   commands/eval_map_agreement.cc
   commands/optimize_command.cc
   commands/state_commands.cc
-  commands/merges_command.cc)
+  commands/merges_command.cc
+  commands/merged_view_command.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_log_source fleetslam_products fleetslam_debug_products fleetslam_api_translate fleetslam_api_state
-                                        fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement fleetslam_merges_file CLI11::CLI11)
+                                        fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement fleetslam_merges_file
+                                        fleetslam_merged_view_image CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)
 # `fleetslam dataset ...` and `fleetslam eval doppler`.
@@ -44,5 +48,6 @@ if(FLEETSLAM_BUILD_TESTS)
     SOURCES dataset/nuscenes_log_test.cc dataset/carmen_log_test.cc dataset/carmen_truth_test.cc
     DEPS fleetslam_dataset_log fleetslam_sim)
   fleetslam_test(fleetslam_merges_file_test SOURCES merges_file_test.cc DEPS fleetslam_merges_file)
+  fleetslam_test(fleetslam_merged_view_image_test SOURCES merged_view_image_test.cc DEPS fleetslam_merged_view_image)
   fleetslam_test(fleetslam_map_agreement_test SOURCES map_agreement_maps_test.cc DEPS fleetslam_map_agreement)
 endif()

@@ -88,6 +88,21 @@ int main(int argc, char** argv) {
   objects->add_flag("--json", g.json, "machine-readable output");
   objects->callback([&] { rc = Objects(g, vehicle_id); });
 
+  MergedViewCommandOptions merged_view;
+  auto* mv = app.add_subcommand(
+      "merged-view",
+      "what the vehicles of a vehicle's map see around it, merged into its frame: the fused live grid, every "
+      "vehicle's moving objects and the vehicles themselves (with source, age, covariance), forward collision "
+      "warnings (TTC, safe gap), and the vehicles left out and why (docs/fleet.md \"Merged views\")");
+  mv->add_option("ego", merged_view.ego_vehicle_id, "the ego vehicle's id")->required();
+  mv->add_option("--radius", merged_view.radius_m, "half side of the view's square, metres")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  mv->add_option("--format", merged_view.format, "table | png (the picture, heading up, to -o)")
+      ->check(CLI::IsMember({"table", "png"}))->capture_default_str();
+  mv->add_option("-o,--out", merged_view.out, "the PNG file (with --format png)");
+  mv->add_flag("--json", g.json, "machine-readable output (the response; the grid's cells left out)");
+  mv->callback([&] { rc = ShowMergedView(g, merged_view); });
+
   auto* traj = app.add_subcommand("trajectory", "a vehicle's trajectory");
   traj->add_option("vehicle", vehicle_id, "vehicle id")->required();
   traj->add_option("--format", format, "tum | json")->check(CLI::IsMember({"tum", "json"}))->capture_default_str();

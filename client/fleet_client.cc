@@ -94,6 +94,14 @@ StatusOr<v1::GetRoadBoundariesResponse> FleetClient::GetRoadBoundaries(const v1:
       [&](grpc::ClientContext* c, v1::GetRoadBoundariesResponse* r) { return stub_->GetRoadBoundaries(c, request, r); });
 }
 
+StatusOr<v1::GetMergedViewResponse> FleetClient::GetMergedView(const std::string& ego_vehicle_id, double radius_m) {
+  v1::GetMergedViewRequest request;
+  request.set_ego_vehicle_id(ego_vehicle_id);
+  request.set_radius_m(radius_m);
+  return Unary<v1::GetMergedViewResponse>(
+      [&](grpc::ClientContext* c, v1::GetMergedViewResponse* r) { return stub_->GetMergedView(c, request, r); });
+}
+
 StatusOr<v1::ExportOctoMapResponse> FleetClient::ExportOctoMap(const std::string& map_id) {
   v1::ExportOctoMapRequest request;
   request.set_map_id(map_id);

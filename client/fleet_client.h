@@ -85,6 +85,7 @@ class FleetClient {
   StatusOr<v1::GetDynamicObjectsResponse> GetDynamicObjects(const std::string& vehicle_id);
   StatusOr<v1::GetMapResponse> GetMap(const v1::GetMapRequest& request);
   StatusOr<v1::GetRoadBoundariesResponse> GetRoadBoundaries(const v1::GetRoadBoundariesRequest& request);
+  StatusOr<v1::GetMergedViewResponse> GetMergedView(const std::string& ego_vehicle_id, double radius_m);
   StatusOr<v1::FinishTrajectoryResponse> FinishTrajectory(const std::string& vehicle_id);
   StatusOr<v1::RunFinalOptimizationResponse> RunFinalOptimization(const std::string& map_id);
   StatusOr<v1::ExportPoseGraphResponse> ExportPoseGraph(const std::string& map_id);

@@ -49,6 +49,16 @@ struct BoundariesOptions {
   std::string out;         // empty or "-" = standard output
 };
 int Boundaries(const Global& g, const BoundariesOptions& o);
+// `merged-view EGO --radius R [--format table|png -o FILE]`: GetMergedView (docs/fleet.md "Merged views") as a
+// table (or with --json the response, its grid's cells left out); png also writes the picture
+// (client/merged_view_image.h) to `out`.
+struct MergedViewCommandOptions {
+  std::string ego_vehicle_id;
+  double radius_m = 50.0;
+  std::string format = "table";  // table | png
+  std::string out;
+};
+int ShowMergedView(const Global& g, const MergedViewCommandOptions& o);
 int Finish(const Global& g, const std::string& vehicle_id);
 // `export-octomap --map MAP -o FILE.bt`: the map's 3D occupancy (ExportOctoMap) as an OctoMap binary file.
 int ExportOctoMap(const Global& g, const std::string& map_id, const std::string& out);
