@@ -404,14 +404,18 @@ engine:
     vehicle_length_m: 4.6
     vehicle_width_m: 1.8
     vehicle_center_offset_m: 1.4
-    # Forward collision warnings (seed 001 eq. 13-15) for objects ahead within the corridor |y| <= half width:
-    # WARNING when TTC < ttc_warning_s or the gap is under the safe gap r = dv^2 / (2 deceleration) + dv *
-    # driver_response_time_s; CAUTION when TTC < ttc_caution_s.
+    # Forward collision warnings (seed 001 eq. 13-15) for objects ahead within the corridor, corridor_half_width_m
+    # either side of the path of the ego's current turn: WARNING when TTC < ttc_warning_s or the gap is under
+    # the safe gap r = dv^2 / (2 deceleration) + dv * driver_response_time_s; CAUTION when TTC < ttc_caution_s.
     corridor_half_width_m: 1.5
     deceleration_mps2: 2.0
     driver_response_time_s: 1.0
     ttc_warning_s: 2.0
     ttc_caution_s: 3.0
+    # Closing slower than this counts as not closing (no TTC); objects coming towards the ego faster than
+    # oncoming_speed_mps along its path are oncoming traffic and not assessed (no head-on warnings).
+    min_closing_speed_mps: 0.5
+    oncoming_speed_mps: 1.0
 
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.

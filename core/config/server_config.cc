@@ -156,6 +156,8 @@ Status ReadMergedView(YamlSection s, MergedViewOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("driver_response_time_s", &w->driver_response_time_s, 0.0, 10.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("ttc_warning_s", &w->ttc_warning_s, 0.01, 60.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("ttc_caution_s", &w->ttc_caution_s, 0.01, 60.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("min_closing_speed_mps", &w->min_closing_speed_mps, 0.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("oncoming_speed_mps", &w->oncoming_speed_mps, 0.0, 100.0));
   return s.CheckNoUnknownKeys();
 }
 

@@ -247,6 +247,8 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(mv.warnings.driver_response_time_s, e.merged_view.warnings.driver_response_time_s);
   EXPECT_EQ(mv.warnings.ttc_warning_s, e.merged_view.warnings.ttc_warning_s);
   EXPECT_EQ(mv.warnings.ttc_caution_s, e.merged_view.warnings.ttc_caution_s);
+  EXPECT_EQ(mv.warnings.min_closing_speed_mps, e.merged_view.warnings.min_closing_speed_mps);
+  EXPECT_EQ(mv.warnings.oncoming_speed_mps, e.merged_view.warnings.oncoming_speed_mps);
 }
 
 TEST(ServerConfigTest, MergedViewSectionIsReadAndChecked) {

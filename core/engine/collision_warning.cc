@@ -61,6 +61,8 @@ bool CollisionWarningOptions::IsValid(std::string* error) const {
       .NonNegative("driver_response_time_s", driver_response_time_s)
       .Positive("ttc_warning_s", ttc_warning_s)
       .AtLeast("ttc_caution_s", ttc_caution_s, "ttc_warning_s", ttc_warning_s)
+      .NonNegative("min_closing_speed_mps", min_closing_speed_mps)
+      .NonNegative("oncoming_speed_mps", oncoming_speed_mps)
       .ok();
 }
 
@@ -75,16 +77,17 @@ std::vector<CollisionWarning> AssessCollisions(double ego_speed_mps, double ego_
     if (center.x() <= ego_front_m) continue;  // beside or behind the ego
     const Footprint f = FootprintOf(o, kappa_1pm);
     if (f.max_l < -options.corridor_half_width_m || f.min_l > options.corridor_half_width_m) continue;
+    const double heading_rad = kappa_1pm * center.x();  // the path's tangent at the object
+    const double v_j = o.velocity_ego_mps.dot(Eigen::Vector2d(std::cos(heading_rad), std::sin(heading_rad)));
+    if (v_j < -options.oncoming_speed_mps) continue;  // oncoming traffic
     CollisionWarning w;
     w.object_index = k;
     w.source_vehicle_id = o.source_vehicle_id;
     w.object_id = o.object_id;
     w.occluded_from_ego = !o.seen_by_ego;
     w.gap_m = std::max(0.0, f.min_s - ego_front_m);
-    const double heading_rad = kappa_1pm * center.x();  // the path's tangent at the object
-    w.closing_speed_mps =
-        ego_speed_mps - o.velocity_ego_mps.dot(Eigen::Vector2d(std::cos(heading_rad), std::sin(heading_rad)));
-    if (w.closing_speed_mps > 0.0) {
+    w.closing_speed_mps = ego_speed_mps - v_j;
+    if (w.closing_speed_mps >= options.min_closing_speed_mps && w.closing_speed_mps > 0.0) {
       const double dv = w.closing_speed_mps;
       w.time_to_collision_s = w.gap_m / dv;                                                              // eq. 13
       w.safe_gap_m = dv * dv / (2.0 * options.deceleration_mps2) + dv * options.driver_response_time_s;  // eq. 15

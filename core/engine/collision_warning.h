@@ -19,7 +19,11 @@
 //
 // Levels: WARNING when TTC < ttc_warning_s or g_ij < r_ij (eq. 14): either criterion of the seed activates the
 // warning; CAUTION when TTC < ttc_caution_s (the upper end of the seed's 2-3 s threshold range); NONE
-// otherwise (reported too: the TTC of the car ahead is useful while nothing is due).
+// otherwise (reported too: the TTC of the car ahead is useful while nothing is due). Closing slower than
+// min_closing_speed_mps counts as not closing (the noise of two velocity estimates gives TTCs of minutes), and
+// objects coming towards the ego faster than oncoming_speed_mps along its path (v_j < -oncoming_speed_mps) are
+// oncoming traffic, not a forward-collision target: in the next lane they brush the corridor at every bend and
+// would warn falsely; a head-on threat in the ego's own lane is not assessed here.
 #pragma once
 
 #include <string>
@@ -35,6 +39,8 @@ struct CollisionWarningOptions {
   double driver_response_time_s = 1.0;  // T_rs: seed 001 section 5.1, 0.5-1.5 s
   double ttc_warning_s = 2.0;           // seed 001 section 5.1: "typically 2-3 s"
   double ttc_caution_s = 3.0;           // >= ttc_warning_s
+  double min_closing_speed_mps = 0.5;   // slower: not closing
+  double oncoming_speed_mps = 1.0;      // objects coming towards the ego faster than this are not assessed
 
   bool IsValid(std::string* error) const;
 };

@@ -27,9 +27,13 @@ MergedObject Ahead(double gap_m, double y_m, double speed_mps, double length_m =
 
 TEST(CollisionWarningTest, OptionsNameTheirKeys) {
   testing::ExpectErrorsNameTheirKeys<CollisionWarningOptions>({
-      FLEETSLAM_SPOIL(corridor_half_width_m, 0.0), FLEETSLAM_SPOIL(deceleration_mps2, -2.0),
-      FLEETSLAM_SPOIL(driver_response_time_s, -0.1), FLEETSLAM_SPOIL(ttc_warning_s, 0.0),
+      FLEETSLAM_SPOIL(corridor_half_width_m, 0.0),
+      FLEETSLAM_SPOIL(deceleration_mps2, -2.0),
+      FLEETSLAM_SPOIL(driver_response_time_s, -0.1),
+      FLEETSLAM_SPOIL(ttc_warning_s, 0.0),
       FLEETSLAM_SPOIL(ttc_caution_s, 1.5),  // below ttc_warning_s (2)
+      FLEETSLAM_SPOIL(min_closing_speed_mps, -0.1),
+      FLEETSLAM_SPOIL(oncoming_speed_mps, -1.0),
   });
 }
 
@@ -125,6 +129,23 @@ TEST(CollisionWarningTest, TheCorridorFollowsTheEgosTurn) {
       PathCoordinates(right_arc + Eigen::Vector2d(std::sin(theta), std::cos(theta)), -0.02);
   EXPECT_NEAR(mirrored.x(), s_m, 1e-9);
   EXPECT_NEAR(mirrored.y(), 1.0, 1e-9);
+}
+
+// Closing at 0.3 m/s from 40 m would be a TTC of 133 s: under min_closing_speed_mps it is not closing. A cyclist
+// coming towards the ego at 4 m/s at the corridor's edge is oncoming traffic, not assessed; one coming at 0.5 m/s
+// (within oncoming_speed_mps) is, closing at 10.5 m/s.
+TEST(CollisionWarningTest, SlowClosingIsNotClosingAndOncomingTrafficIsNotAssessed) {
+  auto w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(40.0, 0.0, 9.7)}, CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NEAR(w[0].closing_speed_mps, 0.3, 1e-9);
+  EXPECT_FALSE(w[0].time_to_collision_s.has_value());
+  EXPECT_EQ(w[0].level, WarningLevel::kNone);
+  EXPECT_TRUE(
+      AssessCollisions(10.0, 0.0, kFrontM, {Ahead(8.0, -1.7, -4.0, 0.9, 0.5)}, CollisionWarningOptions{}).empty());
+  w = AssessCollisions(10.0, 0.0, kFrontM, {Ahead(8.0, -1.7, -0.5, 0.9, 0.5)}, CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NEAR(w[0].closing_speed_mps, 10.5, 1e-9);
+  EXPECT_EQ(w[0].level, WarningLevel::kWarning);
 }
 
 TEST(CollisionWarningTest, SoonestFirstNotClosingLastAndTheEgosOwnSightIsNotOccluded) {

@@ -30,6 +30,8 @@ constexpr std::pair<const char*, const char*> kKeyOfPath[] = {
     {"merged_view.warnings.driver_response_time_s", "merged_view.driver_response_time_s"},
     {"merged_view.warnings.ttc_warning_s", "merged_view.ttc_warning_s"},
     {"merged_view.warnings.ttc_caution_s", "merged_view.ttc_caution_s"},
+    {"merged_view.warnings.min_closing_speed_mps", "merged_view.min_closing_speed_mps"},
+    {"merged_view.warnings.oncoming_speed_mps", "merged_view.oncoming_speed_mps"},
 };
 
 // "<path>: <message>" with the path replaced by its key.

@@ -60,6 +60,9 @@ TEST(EngineOptionsTest, ErrorsNameTheConfigKey) {
        [](EngineOptions* o) { o->merged_view.warnings.driver_response_time_s = -1.0; }},
       {"merged_view.ttc_warning_s", [](EngineOptions* o) { o->merged_view.warnings.ttc_warning_s = 0.0; }},
       {"merged_view.ttc_caution_s", [](EngineOptions* o) { o->merged_view.warnings.ttc_caution_s = 1.0; }},
+      {"merged_view.min_closing_speed_mps",
+       [](EngineOptions* o) { o->merged_view.warnings.min_closing_speed_mps = -1.0; }},
+      {"merged_view.oncoming_speed_mps", [](EngineOptions* o) { o->merged_view.warnings.oncoming_speed_mps = -1.0; }},
   });
 }
 
