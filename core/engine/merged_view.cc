@@ -139,6 +139,16 @@ struct Kept {
   std::vector<std::string> sources;
 };
 
+// A track's distance to a vehicle's box (0 inside: radars see a vehicle's near face, metres from its centre), or
+// between two tracks' centres.
+double Distance(const MergedObject& kept, const MergedObject& track) {
+  if (!kept.is_vehicle) return (kept.T_ego_object.translation() - track.T_ego_object.translation()).norm();
+  const Eigen::Vector2d q = kept.T_ego_object.inverse() * track.T_ego_object.translation();
+  return Eigen::Vector2d(std::max(0.0, std::abs(q.x()) - 0.5 * kept.length_m),
+                         std::max(0.0, std::abs(q.y()) - 0.5 * kept.width_m))
+      .norm();
+}
+
 void Associate(std::vector<MergedObject> candidates, const std::string& ego_id, double gate_m,
                std::vector<Kept>* kept) {
   std::stable_sort(candidates.begin(), candidates.end(), [](const MergedObject& a, const MergedObject& b) {
@@ -151,7 +161,7 @@ void Associate(std::vector<MergedObject> candidates, const std::string& ego_id, 
     for (Kept& k : *kept) {
       if (c.is_vehicle && k.object.is_vehicle) continue;
       if (std::find(k.sources.begin(), k.sources.end(), c.source_vehicle_id) != k.sources.end()) continue;
-      const double d = (k.object.T_ego_object.translation() - c.T_ego_object.translation()).norm();
+      const double d = Distance(k.object, c);
       if (d <= best_m) best = &k, best_m = d;
     }
     if (best) {

@@ -24,10 +24,11 @@
 // vehicle_position_stddev_m on position (the map pose has no covariance published) with its EKF's velocity
 // covariance. The prediction adds white-noise acceleration: P' = F P F^T + Q (acceleration_stddev_mps2). The
 // observers' own pose uncertainty is not added.
-// Association: objects of different vehicles whose predicted centres are within association_gate_m are one
-// object; a vehicle's own pose wins over any track of it, otherwise the freshest observation is kept and the
-// other vehicles are named in also_seen_by. Two vehicles never associate; tracks of the ego by other vehicles
-// are dropped (they are the ego).
+// Association: objects of different vehicles within association_gate_m of each other (after prediction) are one
+// object: two tracks by their centres, a track and a vehicle by the track's distance to the vehicle's box (a
+// radar's track of a car is its near face). A vehicle's own pose wins over any track of it, otherwise the
+// freshest observation is kept; the other vehicles are named in also_seen_by. Two vehicles never associate;
+// other vehicles' tracks of the ego are dropped (they are the ego).
 #pragma once
 
 #include <string>
@@ -44,7 +45,7 @@ namespace fleetslam {
 struct MergedViewOptions {
   double stale_horizon_s = 1.0;
   double max_radius_m = 200.0;            // the largest radius a request may ask for (a 2000 x 2000 grid at 0.2 m)
-  double association_gate_m = 3.0;        // centre distance within which two vehicles' objects are one
+  double association_gate_m = 3.0;        // distance within which two vehicles' objects are one
   double acceleration_stddev_mps2 = 3.0;  // white-noise acceleration of the prediction (the tracker's own)
   double vehicle_position_stddev_m = 0.5;
   // The body every vehicle is taken to have (the API's Vehicle has no dimensions): its box as an object, and

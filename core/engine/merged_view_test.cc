@@ -194,6 +194,31 @@ TEST(MergedViewTest, TheFreshestObservationWinsAndTheEgoIsNotItsOwnObstacle) {
   EXPECT_NEAR(view->objects[0].T_ego_object.x_m(), 41.4, 1e-9);  // nearest first: b
 }
 
+// Radars see a vehicle's near face. B's rear radar tracks the ego's front bumper: 3.1 m from the ego's box centre
+// (beyond the 3 m gate by centres), 0.8 m from its box: it is the ego, dropped. With 12 m bodies, A's track of a
+// bus's rear, 7 m from the bus's centre and 1 m from its box, is the bus.
+TEST(MergedViewTest, TracksOfAVehicleAreGatedByItsBox) {
+  MergedViewSource ego = Vehicle("a", 0, 0, 0.0, 10.0, 10.0);
+  MergedViewSource b = Vehicle("b", 8.0, 0, 0.0, 10.0, 10.0);
+  b.surroundings->objects = {Track(2, 4.5, 0.0, 10.0, 10.0, 0.0)};
+  auto view = Build(ego, {b});
+  ASSERT_TRUE(view.ok()) << view.status().ToString();
+  EXPECT_EQ(Find(*view, "b", 2), nullptr) << "b's track of the ego";
+  EXPECT_EQ(view->objects.size(), 1u);
+
+  MergedViewOptions options;
+  options.vehicle_length_m = 12.0;
+  options.vehicle_center_offset_m = 0.0;
+  ego.surroundings->objects = {Track(1, 43.0, 0.0, 10.0, 10.0, 0.0)};
+  view = BuildMergedView(ego, {Vehicle("bus", 50.0, 0, 0.0, 10.0, 10.0)}, 100.0, options, LiveGridOptions{});
+  ASSERT_TRUE(view.ok()) << view.status().ToString();
+  EXPECT_EQ(Find(*view, "a", 1), nullptr) << "a's track of the bus";
+  const MergedObject* the_bus = Find(*view, "bus", 0);
+  ASSERT_NE(the_bus, nullptr);
+  EXPECT_TRUE(the_bus->seen_by_ego);
+  EXPECT_EQ(view->objects.size(), 1u);
+}
+
 TEST(MergedViewTest, VehiclesThatCannotBeMergedAreLeftOutSayingWhy) {
   MergedViewSource ego = Vehicle("a", 0, 0, 0.0, 10.0, 10.0);
   MergedViewSource own = Vehicle("c-own", 10, 0, 0.0, 10.0, 10.0);
