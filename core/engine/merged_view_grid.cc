@@ -39,19 +39,43 @@ void Accumulate(const PlacedLiveGrid& g, const Rigid2d& T_world_ego, double orig
   int c0 = 0, c1 = 0, r0 = 0, r1 = 0;
   cell_range(lo_x, hi_x, &c0, &c1);
   cell_range(lo_y, hi_y, &r0, &r1);
-  const double size = static_cast<double>(w.size_cells);
+  // Window coordinates in 32.32 fixed point, stepped exactly along a row: X(c) = X0 + c DX. The columns whose
+  // cell lies in [0, size) follow from integer division, so the loop needs no bounds test. (Rounding DX to
+  // 2^-32 cells moves a sample by under 1e-6 cells over a row.)
+  constexpr double kOne = 4294967296.0;  // 2^32
+  const int64_t end_fixed = static_cast<int64_t>(w.size_cells) << 32;
+  const auto floor_div = [](int64_t a, int64_t d) { return a >= 0 ? a / d : -((-a + d - 1) / d); };  // d > 0
+  const auto columns = [&](int64_t x0, int64_t dx, int64_t* first, int64_t* last) {
+    if (dx == 0) {
+      if (x0 < 0 || x0 >= end_fixed) *first = 1, *last = 0;  // none
+    } else if (dx > 0) {
+      *first = std::max(*first, -floor_div(x0, dx));
+      *last = std::min(*last, floor_div(end_fixed - 1 - x0, dx));
+    } else {
+      *first = std::max(*first, -floor_div(end_fixed - 1 - x0, -dx));
+      *last = std::min(*last, floor_div(x0, -dx));
+    }
+  };
   const Eigen::Vector2d step_col = A.col(0) * resolution_m;
+  const auto dx = static_cast<int64_t>(std::llround(step_col.x() * kOne));
+  const auto dy = static_cast<int64_t>(std::llround(step_col.y() * kOne));
+  const auto size_u = static_cast<std::size_t>(w.size_cells);
   for (int r = r0; r <= r1; ++r) {
-    const Eigen::Vector2d p0(origin_m + (c0 + 0.5) * resolution_m, origin_m + (r + 0.5) * resolution_m);
-    Eigen::Vector2d u = A * p0 + b;
-    float* sum_row = sum->data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(n);
-    uint8_t* known_row = known->data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(n);
-    for (int c = c0; c <= c1; ++c, u += step_col) {
-      if (!(u.x() >= 0.0 && u.y() >= 0.0 && u.x() < size && u.y() < size)) continue;
-      const float l = w.at(static_cast<int>(u.x()), static_cast<int>(u.y()));
-      if (std::abs(l) < kKnownLogOdds) continue;
-      sum_row[c] += l;
-      known_row[c] = 1;
+    const Eigen::Vector2d u0 =
+        A * Eigen::Vector2d(origin_m + (c0 + 0.5) * resolution_m, origin_m + (r + 0.5) * resolution_m) + b;
+    const auto x0 = static_cast<int64_t>(std::llround(u0.x() * kOne)),
+               y0 = static_cast<int64_t>(std::llround(u0.y() * kOne));
+    int64_t first = 0, last = c1 - c0;
+    columns(x0, dx, &first, &last);
+    columns(y0, dy, &first, &last);
+    float* sum_row = sum->data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(n) + c0;
+    uint8_t* known_row = known->data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(n) + c0;
+    int64_t x = x0 + first * dx, y = y0 + first * dy;
+    for (int64_t c = first; c <= last; ++c, x += dx, y += dy) {
+      const float l = w.log_odds[static_cast<std::size_t>(y >> 32) * size_u + static_cast<std::size_t>(x >> 32)];
+      const bool is_known = std::abs(l) >= kKnownLogOdds;
+      sum_row[c] += is_known ? l : 0.0f;
+      known_row[c] |= static_cast<uint8_t>(is_known);
     }
   }
 }
@@ -75,7 +99,7 @@ GridRaster FuseLiveGrids(const std::vector<PlacedLiveGrid>& grids, const Rigid2d
     if (!known[k]) continue;
     const float l = std::clamp(sum[k], options.min_log_odds, options.max_log_odds);
     const float p = 1.0f - 1.0f / (1.0f + std::exp(l));
-    r.cells[k] = static_cast<uint8_t>(std::lround(100.0f * p));
+    r.cells[k] = static_cast<uint8_t>(100.0f * p + 0.5f);  // p in [0, 1]: rounded
   }
   return r;
 }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "core/common/math.h"
 
@@ -75,6 +77,53 @@ TEST(MergedViewGridTest, LogOddsOfTheGridsAddAndAreClamped) {
   EXPECT_EQ(At(r, {0.7, 0.7}), Percent(4.0));
   EXPECT_EQ(At(r, {0.9, 0.9}), Percent(-0.8));  // b's 0.01 is below the known threshold
   EXPECT_EQ(At(r, {1.1, 1.1}), kUnknownCell);
+}
+
+// Against the definition, cell by cell (the centre taken into each grid, floored, looked up; log-odds summed),
+// for grids at arbitrary poses: the fast row stepping must give the same picture. A sample exactly on a cell
+// edge may fall either side, so a handful of cells may differ.
+TEST(MergedViewGridTest, MatchesTheCellByCellDefinitionAtArbitraryPoses) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), offset(-30.0, 30.0);
+  std::uniform_real_distribution<float> l(-3.0f, 3.0f);
+  std::vector<LiveGridWindow> windows(3);
+  std::vector<PlacedLiveGrid> grids;
+  for (std::size_t k = 0; k < windows.size(); ++k) {
+    LiveGridWindow& w = windows[k];
+    w.resolution_m = 0.2;
+    w.min = {static_cast<int64_t>(offset(rng) / 0.2) - 100, static_cast<int64_t>(offset(rng) / 0.2) - 100};
+    w.size_cells = 200;
+    w.log_odds.resize(200 * 200);
+    for (float& v : w.log_odds) v = rng() % 3 == 0 ? l(rng) : 0.0f;
+    grids.push_back({&w, Rigid2d({offset(rng), offset(rng)}, angle(rng))});
+  }
+  const Rigid2d T_world_ego({offset(rng), offset(rng)}, angle(rng));
+  LiveGridOptions options;
+  const GridRaster fused = FuseLiveGrids(grids, T_world_ego, 40.0, options);
+  std::size_t differ = 0, known = 0;
+  for (uint32_t row = 0; row < fused.height; ++row) {
+    for (uint32_t col = 0; col < fused.width; ++col) {
+      const Eigen::Vector2d p_ego(fused.origin_x_m + (col + 0.5) * 0.2, fused.origin_y_m + (row + 0.5) * 0.2);
+      float sum = 0.0f;
+      bool any = false;
+      for (const PlacedLiveGrid& g : grids) {
+        const Eigen::Vector2d q = g.T_world_grid.inverse() * (T_world_ego * p_ego) / 0.2;
+        const int64_t i = static_cast<int64_t>(std::floor(q.x())) - g.window->min.x;
+        const int64_t j = static_cast<int64_t>(std::floor(q.y())) - g.window->min.y;
+        if (i < 0 || j < 0 || i >= 200 || j >= 200) continue;
+        const float v = g.window->at(static_cast<int>(i), static_cast<int>(j));
+        if (std::abs(v) < 0.05f) continue;
+        sum += v;
+        any = true;
+      }
+      const uint8_t expected =
+          any ? Percent(std::clamp(sum, options.min_log_odds, options.max_log_odds)) : kUnknownCell;
+      known += any ? 1 : 0;
+      differ += fused.at(col, row) != expected ? 1 : 0;
+    }
+  }
+  EXPECT_GT(known, 20000u);
+  EXPECT_LE(differ, 20u) << "of " << fused.width * fused.height;
 }
 
 }  // namespace
