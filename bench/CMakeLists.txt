@@ -15,3 +15,4 @@ fleetslam_benchmark(doppler_eval_bench SOURCES doppler_eval_bench.cc DEPS fleets
 fleetslam_benchmark(optimization_bench SOURCES optimization_bench.cc DEPS fleetslam_optimization)
 fleetslam_benchmark(scan_matching_bench SOURCES scan_matching_bench.cc DEPS fleetslam_scan_matching)
 fleetslam_benchmark(boundaries_bench SOURCES boundaries_bench.cc DEPS fleetslam_boundaries)
+fleetslam_benchmark(merged_view_bench SOURCES merged_view_bench.cc DEPS fleetslam_engine fleetslam_sim)

@@ -1,5 +1,6 @@
-// FleetEngine::GetMergedView (merged_view.h): each vehicle of the ego's map read as it is now (its pipeline's
-// lock, held for a copy, never across a solve), then the view built from the copies without any lock.
+// FleetEngine::GetMergedView (merged_view.h): each vehicle of the ego's map as its pipeline last published it
+// (VehiclePipeline::Surroundings: no wait for a message being applied, the live grid's window shared, not
+// copied), then the view built without any lock.
 #include "core/engine/fleet_engine.h"
 #include "core/engine/merged_view.h"
 #include "core/engine/vehicle_session.h"
@@ -12,7 +13,7 @@ MergedViewSource SourceOf(const VehicleSession& s) {
   source.vehicle_id = s.id();
   source.frame = s.merge_status().frame;
   source.restored = s.restored().has_value();
-  // A vehicle outside the map's frame is left out whatever it sees: its live grid is not copied.
+  // A vehicle outside the map's frame is left out whatever it sees: its surroundings are not read.
   if (source.frame == "map" && !source.restored) source.surroundings = s.pipeline().Surroundings();
   return source;
 }

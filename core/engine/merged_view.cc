@@ -242,8 +242,8 @@ StatusOr<MergedView> BuildMergedView(const MergedViewSource& ego, const std::vec
   const auto add = [&](const MergedViewSource& s, std::optional<MergedObject> self) {
     const VehicleSurroundings& v = *s.surroundings;
     MergedVehicle m{s.vehicle_id, v.pose.stamp_ns, builder.AgeS(v.pose.stamp_ns), false, 0};
-    if (v.live_grid.size_cells > 0 && !builder.Stale(builder.AgeS(v.live_grid.stamp_ns))) {
-      grids.push_back({&v.live_grid, v.T_world_grid});
+    if (v.live_grid && v.live_grid->size_cells > 0 && !builder.Stale(builder.AgeS(v.live_grid->stamp_ns))) {
+      grids.push_back({v.live_grid.get(), v.T_world_grid});
       m.grid_fused = true;
     }
     for (const WorldObject& w : v.objects) {

@@ -265,14 +265,15 @@ TEST(MergedViewTest, VehiclesThatCannotBeMergedAreLeftOutSayingWhy) {
 // a grid older than the horizon is not fused although its vehicle is.
 TEST(MergedViewTest, TheGridFusesTheMergedVehiclesLiveGrids) {
   const auto window = [](int64_t min_x, double t_s, float l) {
-    LiveGridWindow w;
+    auto shared = std::make_shared<LiveGridWindow>();
+    LiveGridWindow& w = *shared;
     w.resolution_m = 0.2;
     w.min = {min_x, 0};
     w.size_cells = 10;
     w.stamp_ns = SecondsToNanos(t_s);
     w.log_odds.assign(100, 0.0f);
     w.log_odds[0] = l;
-    return w;
+    return std::shared_ptr<const LiveGridWindow>(shared);
   };
   MergedViewSource ego = Vehicle("a", 0, 0, 0.0, 10.0, 10.0);
   ego.surroundings->live_grid = window(50, 9.9, 2.0f);  // world cell (50, 0): x 10.0-10.2

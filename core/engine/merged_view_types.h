@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,12 +19,13 @@
 
 namespace fleetslam {
 
-// What a merged view reads of one vehicle, copied at once (VehiclePipeline::Surroundings) so that its parts
-// belong to the same processed message.
+// What a merged view reads of one vehicle: what its pipeline published after its latest processed message
+// (VehiclePipeline::Surroundings), so that the parts belong together.
 struct VehicleSurroundings {
   StampedPose2d pose;                // T_world_vehicle (the map's world frame) at the vehicle's latest stamp
   VehicleMotion motion;              // at pose.stamp_ns
-  LiveGridWindow live_grid;          // in the grid's own frame (size_cells 0 before the first radar cycle)
+  // The live grid's window in the grid's own frame, shared (immutable; null before the first radar cycle).
+  std::shared_ptr<const LiveGridWindow> live_grid;
   Rigid2d T_world_grid;              // where that frame is in the world (the continuous frame, docs/frames.md)
   std::vector<WorldObject> objects;  // the moving objects of the latest radar cycle, world frame
 };

@@ -44,6 +44,7 @@ std::optional<BoundaryFrameResult> VehiclePipeline::UpdateSurroundings(const std
     r.hit_m = T_continuous_world * r.hit_m;
   }
   live_grid_.Update(node->stamp_ns, node->T_world_vehicle.translation(), rays_continuous);
+  ++live_grid_updates_;
   if (!road_boundaries_enabled_) return std::nullopt;
   auto frame = boundary_tracker_.AddNode(*node, live_grid_);
   if (!frame) return std::nullopt;
@@ -100,6 +101,14 @@ void VehiclePipeline::Publish(std::optional<uint64_t> seq) {
     view->point_cloud_map = point_cloud_map_;
     view->world_alignment = AlignmentStateName(builder_.alignment().state());
     view->distance_travelled_m = builder_.distance_travelled_m();
+    view->motion = builder_.CurrentMotion();
+    if (published_grid_updates_ != live_grid_updates_) {  // a radar cycle changed the grid: copied once
+      published_grid_ = std::make_shared<const LiveGridWindow>(live_grid_.Window());
+      published_grid_updates_ = live_grid_updates_;
+    }
+    view->live_grid = published_grid_;
+    view->T_world_grid = builder_.T_world_continuous();  // the live grid is kept in the continuous frame
+    view->objects = builder_.objects();
   }
   MutexLock lock(&view_mu_);
   view_ = std::move(view);
@@ -122,15 +131,9 @@ std::vector<WorldObject> VehiclePipeline::Objects() const {
 }
 
 std::optional<VehicleSurroundings> VehiclePipeline::Surroundings() const {
-  MutexLock lock(&mu_);
-  if (last_processed_seq_ == 0) return std::nullopt;
-  VehicleSurroundings s;
-  s.pose = builder_.CurrentPose();
-  s.motion = builder_.CurrentMotion();
-  s.live_grid = live_grid_.Window();
-  s.T_world_grid = builder_.T_world_continuous();  // the live grid is kept in the continuous frame
-  s.objects = builder_.objects();
-  return s;
+  const std::shared_ptr<const VehicleView> v = view();
+  if (!v || v->last_processed_seq == 0) return std::nullopt;
+  return VehicleSurroundings{v->pose, v->motion, v->live_grid, v->T_world_grid, v->objects};
 }
 
 StatusOr<GridRaster> VehiclePipeline::LiveRaster() const {

@@ -3,8 +3,8 @@
 // that owns the vehicle's queue; queries read it too.
 //
 // Locking: one lock, held while one message is applied (a few milliseconds at most) and for copies, never
-// across a pose-graph solve or map assembly. What status and pose queries need is published after every
-// message as an immutable VehicleView, which they read without that lock.
+// across a pose-graph solve or map assembly. What status, pose and merged-view queries need is published after
+// every message as an immutable VehicleView, which they read without that lock.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +25,7 @@
 
 namespace fleetslam {
 
-// What status and pose queries read, published after each processed message.
+// What status, pose and merged-view queries read, published after each processed message.
 struct VehicleView {
   StampedPose2d pose;  // CurrentPose() after the message (and after the pose graph step it caused)
   uint64_t last_processed_seq = 0;
@@ -36,6 +36,12 @@ struct VehicleView {
   PointCloudMapCounters point_cloud_map;
   std::string world_alignment;  // AlignmentStateName()
   double distance_travelled_m = 0.0;
+  // What merged views read (merged_view.h): the motion at `pose`, the live grid's window (shared: copied once per
+  // update of the grid, not per message or query), its frame, and the latest cycle's objects (world frame).
+  VehicleMotion motion;
+  std::shared_ptr<const LiveGridWindow> live_grid;
+  Rigid2d T_world_grid;
+  std::vector<WorldObject> objects;
 };
 
 // What one message produced.
@@ -76,9 +82,9 @@ class VehiclePipeline {
 
   std::vector<StampedPose2d> Trajectory(bool* optimized) const FLEETSLAM_EXCLUDES(mu_);
   std::vector<WorldObject> Objects() const FLEETSLAM_EXCLUDES(mu_);
-  // Pose, motion, live grid and objects read together, for a merged view (merged_view.h); nullopt before the
-  // first processed message. A copy of the live grid's window (about 1 MB at the defaults) under the lock.
-  std::optional<VehicleSurroundings> Surroundings() const FLEETSLAM_EXCLUDES(mu_);
+  // The published pose, motion, live grid and objects, for a merged view (merged_view.h); nullopt before the
+  // first processed message. Reads the view only: never waits for a message being applied.
+  std::optional<VehicleSurroundings> Surroundings() const FLEETSLAM_EXCLUDES(view_mu_);
   // FAILED_PRECONDITION before the live grid has data.
   StatusOr<GridRaster> LiveRaster() const FLEETSLAM_EXCLUDES(mu_);
   std::optional<BoundaryFrameResult> LatestBoundaries() const FLEETSLAM_EXCLUDES(mu_);
@@ -101,6 +107,9 @@ class VehiclePipeline {
   std::optional<BoundaryFrameResult> latest_boundaries_ FLEETSLAM_GUARDED_BY(mu_);
   PointCloudMapCounters point_cloud_map_ FLEETSLAM_GUARDED_BY(mu_);
   uint64_t last_processed_seq_ FLEETSLAM_GUARDED_BY(mu_) = 0;
+  uint64_t live_grid_updates_ FLEETSLAM_GUARDED_BY(mu_) = 0;
+  uint64_t published_grid_updates_ FLEETSLAM_GUARDED_BY(mu_) = 0;
+  std::shared_ptr<const LiveGridWindow> published_grid_ FLEETSLAM_GUARDED_BY(mu_);  // the window as of those
 
   mutable Mutex view_mu_;
   std::shared_ptr<const VehicleView> view_ FLEETSLAM_GUARDED_BY(view_mu_);
