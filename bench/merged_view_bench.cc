@@ -3,9 +3,10 @@
 // - BM_BuildMergedView: the pure component (core/engine/merged_view.h) on ten full live grids (500 x 500 cells,
 //   a third of them known) and ten tracks per vehicle, radius 100 m: resampling and fusing the grids dominates;
 // - BM_EngineGetMergedView/0: FleetEngine::GetMergedView on ten simulated cars (two lanes, 20 m apart, 15 s
-//   driven and processed), the engine idle: the copies under each pipeline's lock, then the build;
-// - BM_EngineGetMergedView/1: the same while the engine's workers process the next 10 s of all ten cars as
-//   fast as they can (the queries compete with them for the pipelines' locks and the two cores).
+//   driven and processed), the engine idle: reading the published views, then the build;
+// - BM_EngineGetMergedView/1: the same while the engine's workers process the next 25 s of all ten cars as
+//   fast as they can (the queries compete with them for the two cores; fed_throughout = 1 when the feed
+//   outlasted the measurement).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -125,7 +126,7 @@ sim::Scenario TwoLanes(double duration_s) {
 
 void BM_EngineGetMergedView(benchmark::State& state) {
   const bool streaming = state.range(0) != 0;
-  const sim::Scenario scenario = TwoLanes(25.0);
+  const sim::Scenario scenario = TwoLanes(40.0);
   const sim::SimOutput drive = sim::Simulate(scenario, 1);
   FleetEngine engine{EngineOptions{}};
   for (const auto& v : scenario.vehicles) (void)engine.RegisterVehicle(v.vehicle, scenario.origin);
