@@ -1,5 +1,5 @@
 // GetMergedView's cost for 10 vehicles within 100 m (issue 17: < 10 ms p99), reported as p50 / p99 of single
-// calls (counters p50_ms, p99_ms; docs/performance.md):
+// calls after one warm-up call (counters p50_ms, p99_ms; docs/performance.md):
 // - BM_BuildMergedView: the pure component (core/engine/merged_view.h) on ten full live grids (500 x 500 cells,
 //   a third of them known) and ten tracks per vehicle, radius 100 m: resampling and fusing the grids dominates;
 // - BM_EngineGetMergedView/0: FleetEngine::GetMergedView on ten simulated cars (two lanes, 20 m apart, 15 s
@@ -91,6 +91,7 @@ void BM_BuildMergedView(benchmark::State& state) {
   for (int k = 0; k < kVehicles; ++k) others.push_back(SyntheticVehicle(k, &rng));
   const MergedViewSource ego = others[2];
   others.erase(others.begin() + 2);
+  (void)BuildMergedView(ego, others, kRadiusM, MergedViewOptions{}, LiveGridOptions{});  // warm-up (first allocations)
   Percentiles p;
   for (auto _ : state) {
     p.Time([&] {
@@ -100,7 +101,7 @@ void BM_BuildMergedView(benchmark::State& state) {
   }
   p.Report(state);
 }
-BENCHMARK(BM_BuildMergedView)->Iterations(200)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BuildMergedView)->Iterations(500)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Ten cars on two lanes of a straight road between walls and poles, 20 m apart, at 10 m/s.
 sim::Scenario TwoLanes(double duration_s) {
@@ -147,6 +148,7 @@ void BM_EngineGetMergedView(benchmark::State& state) {
     });
   }
   const std::string ego = "car-2";
+  (void)engine.GetMergedView(ego, kRadiusM);  // warm-up
   Percentiles p;
   std::size_t merged = 0, calls = 0;
   for (auto _ : state) {
