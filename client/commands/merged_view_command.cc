@@ -26,7 +26,7 @@ std::string ObjectName(const std::string& source, uint64_t object_id) {
 }
 
 void PrintTable(const std::string& ego, const v1::GetMergedViewResponse& r) {
-  std::printf("merged view of %s (map %s) at %.3f s, radius %.0f m: %d vehicles merged, %d left out\n", ego.c_str(),
+  std::printf("merged view of %s (map %s) at %.3f s, radius %.0f m: %d merged, %d left out\n", ego.c_str(),
               r.map_id().c_str(), NanosToSeconds(r.stamp_ns()), r.radius_m(), r.vehicles_size(), r.left_out_size());
   std::printf("  ego at (%.2f, %.2f) m, heading %.1f deg in the map's world frame, %.1f m/s, turning %.1f deg/s\n",
               r.t_world_ego().x_m(), r.t_world_ego().y_m(), r.t_world_ego().yaw_rad() * 57.29577951308232,
