@@ -67,10 +67,9 @@ TEST(MergedViewFleetTest, TheFollowerSeesTheCarHiddenBehindTheTruckThroughTheTru
 
   const auto view = engine.GetMergedView("a", 100.0);
   ASSERT_TRUE(view.ok()) << view.status().ToString();
-  for (const MergedObject& o : view->objects) {
-    RecordProperty(o.source_vehicle_id + "_" + std::to_string(o.object_id),
-                   std::to_string(o.T_ego_object.x_m()) + " " + std::to_string(o.T_ego_object.y_m()) + " age " +
-                       std::to_string(o.age_s));
+  for (const MergedObject& o : view->objects) {  // in the test's XML output (--gtest_output=xml)
+    const std::string where = std::to_string(o.T_ego_object.x_m()) + " " + std::to_string(o.T_ego_object.y_m());
+    RecordProperty(o.source_vehicle_id + "_" + std::to_string(o.object_id), where + " age " + std::to_string(o.age_s));
   }
   EXPECT_EQ(view->map_id, "default");
   const auto pose = engine.GetPose("a", nullptr);

@@ -22,8 +22,8 @@ namespace fleetslam {
 // What a merged view reads of one vehicle: what its pipeline published after its latest processed message
 // (VehiclePipeline::Surroundings), so that the parts belong together.
 struct VehicleSurroundings {
-  StampedPose2d pose;                // T_world_vehicle (the map's world frame) at the vehicle's latest stamp
-  VehicleMotion motion;              // at pose.stamp_ns
+  StampedPose2d pose;    // T_world_vehicle (the map's world frame) at the vehicle's latest stamp
+  VehicleMotion motion;  // at pose.stamp_ns
   // The live grid's window in the grid's own frame, shared (immutable; null before the first radar cycle).
   std::shared_ptr<const LiveGridWindow> live_grid;
   Rigid2d T_world_grid;              // where that frame is in the world (the continuous frame, docs/frames.md)
