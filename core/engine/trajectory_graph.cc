@@ -139,8 +139,8 @@ void TrajectoryGraph::AddPriorSubmaps(const std::vector<WorldSubmap>& submaps) {
   }
 }
 
-void TrajectoryGraph::UpdatePeerSubmaps(const std::vector<PeerSubmap>& peers) {
-  for (const PeerSubmap& peer : peers) {
+void TrajectoryGraph::UpdatePeerSubmaps(const std::vector<VehicleSubmap>& peers) {
+  for (const VehicleSubmap& peer : peers) {
     const auto key = std::make_pair(peer.vehicle_id, peer.submap->index());
     const auto known = peer_positions_.find(key);
     if (known == peer_positions_.end()) {

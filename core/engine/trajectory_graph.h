@@ -70,9 +70,10 @@ class TrajectoryGraph {
   // Localisation: the map's finished submaps, at fixed world poses (see the header comment).
   void AddPriorSubmaps(const std::vector<WorldSubmap>& submaps);
   std::size_t num_prior_submaps() const { return prior_submaps_.size(); }
-  // Fleet: the other vehicles' finished submaps, in this graph's world frame (see the header comment). New ones
-  // are added; a known one (same vehicle and index) moves to its new pose.
-  void UpdatePeerSubmaps(const std::vector<PeerSubmap>& peers);
+  // Fleet: the other vehicles' finished submaps (peers) where their owners' latest solution puts them, in this
+  // graph's world frame (see the header comment). New ones are added; a known one (same vehicle and index) moves
+  // to its new pose.
+  void UpdatePeerSubmaps(const std::vector<VehicleSubmap>& peers);
   // Places the buffered nodes in the world frame and starts optimising. Later calls are ignored.
   Status Start(const Rigid2d& T_world_local);
   bool started() const { return started_; }

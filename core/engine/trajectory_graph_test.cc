@@ -221,7 +221,7 @@ TEST(TrajectoryGraphTest, PriorSubmapsPlaceALocalizingTrajectoryInTheMap) {
 // searched too. When the other vehicle's solution moves its submaps, the trajectory follows them.
 TEST(TrajectoryGraphTest, PeerSubmapsPullTheTrajectoryAndMoveWithTheirOwner) {
   std::mt19937 rng(11);
-  std::vector<PeerSubmap> peers;
+  std::vector<VehicleSubmap> peers;
   const std::vector<Rigid2d> lap = CircleLaps(60);
   for (const auto& input : MakeNodes(lap, lap, &rng)) {
     for (const auto& f : input.node.finished) peers.push_back({"b", f, f->T_local_submap()});
@@ -269,7 +269,7 @@ TEST(TrajectoryGraphTest, PeerSubmapsPullTheTrajectoryAndMoveWithTheirOwner) {
   // The other vehicle re-solved: its submaps are 0.5 m east and 2 deg turned. The same submaps at their new
   // poses carry the trajectory with them (no new search: the closures are in the graph).
   const Rigid2d T_moved({0.5, 0.0}, 2.0 * kPi / 180.0);
-  for (PeerSubmap& p : peers) p.T_world_submap = T_moved * p.T_world_submap;
+  for (VehicleSubmap& p : peers) p.T_world_submap = T_moved * p.T_world_submap;
   (*graph)->UpdatePeerSubmaps(peers);
   EXPECT_EQ((*graph)->counters().peer_submaps, peers.size());
   ASSERT_TRUE((*graph)->OptimizeFull().ok());

@@ -131,14 +131,6 @@ struct TrajectoryGraphCounters {
   double last_loop_search_wall_s = 0.0;
 };
 
-// Another vehicle's finished submap of the same map (a fleet closure's target): where that vehicle's latest
-// solution puts it, in the receiving graph's world frame.
-struct PeerSubmap {
-  std::string vehicle_id;
-  std::shared_ptr<const Submap2d> submap;
-  Rigid2d T_world_submap;
-};
-
 // One loop closure in the graph, for diagnostics (fleetslam run --debug-dir).
 struct LoopClosureRecord {
   int node_index = 0;

@@ -42,9 +42,9 @@ std::optional<TrajectoryOptimizer::Step> TrajectoryOptimizer::Advance(VehiclePip
     }
   }
   if (peers && graph_->started() && (full || graph_->SolveDue())) {
-    std::vector<PeerSubmap> in_own_frame = peers();
+    std::vector<VehicleSubmap> in_own_frame = peers();
     const Rigid2d T_frame_map = T_map_frame_.inverse();
-    for (PeerSubmap& peer : in_own_frame) peer.T_world_submap = T_frame_map * peer.T_world_submap;
+    for (VehicleSubmap& peer : in_own_frame) peer.T_world_submap = T_frame_map * peer.T_world_submap;
     graph_->UpdatePeerSubmaps(in_own_frame);
   }
   if (full) {

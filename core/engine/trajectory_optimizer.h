@@ -37,7 +37,7 @@ class TrajectoryOptimizer {
     int64_t newest_node_ns = 0;  // 0 without nodes
   };
   // The other vehicles' finished submaps in the map frame (fleet closures), asked for only before a solve.
-  using PeerSource = std::function<std::vector<PeerSubmap>()>;
+  using PeerSource = std::function<std::vector<VehicleSubmap>()>;
 
   // Takes the pipeline's new graph input, adds it to the graph (starting it at input.T_world_local once known)
   // and solves when due, or to convergence with `full`; a solution goes back to the pipeline, and the input and

@@ -99,12 +99,10 @@ std::optional<MapEvent> VehicleSession::AdvanceGraph(bool full) {
   const bool fleet_closures = full ? options_.merge.final_fleet_closures() : options_.merge.live_fleet_closures();
   if (share != nullptr && fleet_closures && merge_.in_map_frame()) {
     peers = [this] {
-      std::vector<PeerSubmap> out;
       // A vehicle placed by GNSS takes none: each solve holds the other vehicle's submaps constant, which would
       // override its own GNSS priors by the other's GNSS error (docs/fleet.md); that needs the joint solve.
-      if (pipeline_.alignment_state() == AlignmentState::kAligned) return out;
-      for (MergeTargetSubmap& t : map_->MergeTargets(id())) out.push_back({t.vehicle_id, std::move(t.submap), t.T_map_submap});
-      return out;
+      if (pipeline_.alignment_state() == AlignmentState::kAligned) return std::vector<VehicleSubmap>();
+      return map_->MergeTargets(id());
     };
   }
   const auto step = optimizer_->Advance(&pipeline_, share, id(), full, peers);

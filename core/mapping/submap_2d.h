@@ -56,6 +56,14 @@ struct WorldSubmap {
   Rigid2d T_world_submap;
 };
 
+// One vehicle's finished submap at its pose in a world frame: another vehicle's submap to match against (a merge
+// target, core/merging; a peer of fleet closures, core/engine/trajectory_graph.h).
+struct VehicleSubmap {
+  std::string vehicle_id;
+  std::shared_ptr<const Submap2d> submap;
+  Rigid2d T_world_submap;
+};
+
 struct SubmapOptions {
   int scans_per_submap = 40;  // even; a new submap starts every scans_per_submap / 2 scans
   ProbabilityGridOptions grid;

@@ -161,7 +161,7 @@ StatusOr<MergeAttempt> MapMergeSearch::Attempt(const MergeQuerySubmap& query,
     c.T_frame_query = query.T_frame_submap;
     c.target_vehicle_id = target.vehicle_id;
     c.target_submap_index = target.submap->index();
-    c.T_map_target = target.T_map_submap;
+    c.T_map_target = target.T_world_submap;
     c.T_target_query_search = coarse.T_grid_scan;
     c.T_target_query_icp = icp->T_target_source;
     c.T_target_query_csm = refined->T_grid_scan;
@@ -187,7 +187,7 @@ StatusOr<MergeAttempt> MapMergeSearch::Attempt(const MergeQuerySubmap& query,
 void MapMergeSearch::Refresh(const std::vector<MergeTargetSubmap>& targets,
                              const std::map<int, Rigid2d>& T_frame_submaps) {
   std::map<std::pair<std::string, int>, Rigid2d> T_map_target_now;
-  for (const MergeTargetSubmap& t : targets) T_map_target_now[{t.vehicle_id, t.submap->index()}] = t.T_map_submap;
+  for (const MergeTargetSubmap& t : targets) T_map_target_now[{t.vehicle_id, t.submap->index()}] = t.T_world_submap;
   for (MergeCandidate& c : candidates_) {
     const auto target = T_map_target_now.find({c.target_vehicle_id, c.target_submap_index});
     if (target != T_map_target_now.end()) c.T_map_target = target->second;

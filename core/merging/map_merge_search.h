@@ -82,11 +82,8 @@ struct MergeQuerySubmap {
   Rigid2d T_frame_submap;  // in the vehicle's own frame (its pose graph's solution)
 };
 
-struct MergeTargetSubmap {
-  std::string vehicle_id;
-  std::shared_ptr<const Submap2d> submap;
-  Rigid2d T_map_submap;
-};
+// A map-frame vehicle's finished submap; T_world_submap is in the map frame.
+using MergeTargetSubmap = VehicleSubmap;
 
 // One verified match of a query submap to a target submap, with each stage's result (seed 001 Table 1's rows).
 struct MergeCandidate {

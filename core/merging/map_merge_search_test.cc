@@ -95,13 +95,13 @@ TEST_F(MapMergeSearchTest, EarlierHypothesesFollowTheirSubmapsWhenTheGraphsMove)
   ASSERT_TRUE((*search)->Attempt(Query(3, Rigid2d({12.0, 12.0}, 0.7), {{12.0, 12.0}, {14.0, 10.0}}), {target_})->candidate);
   const Rigid2d T_moved({1.5, -0.5}, 3.0 * kPi / 180.0);
   MergeTargetSubmap moved = target_;
-  moved.T_map_submap = T_moved * target_.T_map_submap;
+  moved.T_world_submap = T_moved * target_.T_world_submap;
   // Taken at face value, the first match implies the frame at the target's old pose, 1.5 m from the second's.
   ASSERT_TRUE((*search)->Attempt(Query(6, Rigid2d({28.0, 14.0}, -1.1), {{28.0, 12.0}, {26.0, 16.0}}), {moved})->candidate);
   ASSERT_TRUE((*search)->decision().has_value());
   ExpectNear((*search)->decision()->T_map_frame, T_moved * T_world_frame_, 0.1, 0.5);
   for (const MergeCandidate& c : (*search)->decision()->agreeing) {
-    EXPECT_LT((c.T_map_target.translation() - moved.T_map_submap.translation()).norm(), 1e-12);
+    EXPECT_LT((c.T_map_target.translation() - moved.T_world_submap.translation()).norm(), 1e-12);
   }
 }
 
