@@ -10,6 +10,7 @@ fleetslam_library(fleetslam_debug_products SOURCES debug_products.cc DEPS fleets
 fleetslam_library(fleetslam_merged_view_image SOURCES merged_view_image.cc DEPS fleetslam_io fleetslam_api_translate)
 # Dataset converters (proto side; the readers are in core/dataset) and the evaluations' way back from a log.
 fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/carmen_log.cc dataset/carmen_truth.cc
+                          dataset/recorded_drive_log.cc
                   DEPS fleetslam_log fleetslam_api_translate fleetslam_dataset fleetslam_eval fleetslam_io
                        nlohmann_json::nlohmann_json)
 # merges.json of a run, for `fleetslam eval merge --run` (the metric itself is core/eval/fleet_merge_metrics.h).
@@ -46,6 +47,7 @@ if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_debug_products_test SOURCES debug_products_test.cc DEPS fleetslam_debug_products)
   fleetslam_test(fleetslam_dataset_log_test
     SOURCES dataset/nuscenes_log_test.cc dataset/carmen_log_test.cc dataset/carmen_truth_test.cc
+            dataset/recorded_drive_log_test.cc
     DEPS fleetslam_dataset_log fleetslam_sim)
   fleetslam_test(fleetslam_merges_file_test SOURCES merges_file_test.cc DEPS fleetslam_merges_file)
   fleetslam_test(fleetslam_merged_view_image_test SOURCES merged_view_image_test.cc DEPS fleetslam_merged_view_image)

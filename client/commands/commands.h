@@ -160,8 +160,13 @@ struct DatasetOptions {
   std::string scene;      // which scene when the tables hold several
   std::string out;        // the log to write
   std::string reference;  // ground-truth trajectory (TUM) to write; empty = none
+  bool radar_only = false;  // whole drives: leave the odometry inputs (wheel speed, IMU) out of the log
 };
 int DatasetNuScenes(const Global& g, const DatasetOptions& o);
+// `dataset nuscenes-sweeps` and `dataset radarscenes`: whole drives (core/dataset/recorded_drive.h); `scene`
+// is not used.
+int DatasetNuScenesSweeps(const Global& g, const DatasetOptions& o);
+int DatasetRadarScenes(const Global& g, const DatasetOptions& o);
 // `dataset carmen`: a CARMEN laser log (gz) with odometry from its reference poses (docs/datasets.md).
 struct DatasetCarmenOptions {
   std::string log;        // *.log.gz or *.log

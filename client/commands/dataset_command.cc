@@ -1,5 +1,6 @@
 // `fleetslam dataset <format>`: converters from public datasets to the fleetslam log format. Ground truth
 // goes into the log's evaluation-only header field (never sent to a server) and, optionally, a TUM file.
+#include <algorithm>
 #include <cstdio>
 
 #include "client/commands/cli_util.h"
@@ -7,11 +8,14 @@
 #include "client/dataset/carmen_log.h"
 #include "client/dataset/carmen_truth.h"
 #include "client/dataset/nuscenes_log.h"
+#include "client/dataset/recorded_drive_log.h"
 #include "client/log_file.h"
 #include "core/common/time.h"
 #include "core/io/map_image.h"
 #include "core/dataset/carmen_reader.h"
 #include "core/dataset/nuscenes_reader.h"
+#include "core/dataset/nuscenes_sweeps_reader.h"
+#include "core/dataset/radarscenes_reader.h"
 
 namespace fleetslam::cli {
 namespace {
@@ -29,7 +33,64 @@ Status WriteConvertedLog(const char* what, const std::vector<std::string>& inval
   return (*writer)->Close();
 }
 
+// A whole drive, read by `read`, as a log and (with --reference) a TUM file.
+int DatasetRecordedDrive(const Global& g, const DatasetOptions& o, const char* what,
+                         StatusOr<RecordedDrive> (*read)(const std::string&)) {
+  StatusOr<RecordedDrive> drive = read(o.dir);
+  if (!drive.ok()) return Fail(what, drive.status());
+  if (o.radar_only) {
+    auto& m = drive->messages;
+    m.erase(std::remove_if(m.begin(), m.end(),
+                           [](const RecordedMessage& r) { return !std::holds_alternative<RadarScan>(r.payload); }),
+            m.end());
+  }
+  StatusOr<RecordedDriveLog> log = RecordedDriveToLog(*drive);
+  if (!log.ok()) return Fail(what, log.status());
+  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out);
+      !s.ok()) {
+    return Fail(what, s);
+  }
+  if (!o.reference.empty()) {
+    if (const Status s = WriteFile(o.reference, FormatReferenceTum(drive->reference)); !s.ok()) return Fail(what, s);
+  }
+  const double duration_s = NanosToSeconds(drive->messages.back().stamp_ns - drive->messages.front().stamp_ns);
+  double length_m = 0.0;
+  for (size_t i = 1; i < drive->reference.size(); ++i) {
+    length_m += (drive->reference[i].T_world_vehicle.translation() - drive->reference[i - 1].T_world_vehicle.translation())
+                    .head<2>()
+                    .norm();
+  }
+  const std::string& vehicle_id = log->header.vehicles(0).vehicle_id();
+  if (g.json) {
+    nlohmann::json j = {{"log", o.out}, {"reference", o.reference}, {"dataset", drive->dataset},
+                        {"scene", drive->scene}, {"vehicle_id", vehicle_id}, {"radars", drive->rig.radars.size()},
+                        {"scans", log->radar_scans}, {"detections", log->detections},
+                        {"wheel_speeds", log->wheel_speeds}, {"imu", log->imus}, {"duration_s", duration_s},
+                        {"reference_poses", drive->reference.size()}, {"reference_length_m", length_m},
+                        {"records", log->records.size()}, {"records_failing_validation", log->invalid_records}};
+    if (!drive->label_scheme.empty()) j["labelled_moving_detections"] = log->labelled_moving;
+    PrintJson(j);
+  } else {
+    std::printf("wrote %zu scans of %zu radars (%zu detections%s), %zu wheel speeds and %zu IMU samples (%.1f s) of "
+                "vehicle %s to %s; ground truth: %zu reference poses over %.0f m%s%s\n",
+                log->radar_scans, drive->rig.radars.size(), log->detections,
+                drive->label_scheme.empty() ? ""
+                                            : (", " + std::to_string(log->labelled_moving) + " labelled moving").c_str(),
+                log->wheel_speeds, log->imus, duration_s, vehicle_id.c_str(), o.out.c_str(), drive->reference.size(),
+                length_m, o.reference.empty() ? "" : "; reference trajectory in ", o.reference.c_str());
+  }
+  return log->invalid_records > 0 ? 3 : 0;
+}
+
 }  // namespace
+
+int DatasetNuScenesSweeps(const Global& g, const DatasetOptions& o) {
+  return DatasetRecordedDrive(g, o, "dataset nuscenes-sweeps", &ReadNuScenesSweeps);
+}
+
+int DatasetRadarScenes(const Global& g, const DatasetOptions& o) {
+  return DatasetRecordedDrive(g, o, "dataset radarscenes", &ReadRadarScenes);
+}
 
 int DatasetNuScenes(const Global& g, const DatasetOptions& o) {
   const char* what = "dataset nuscenes";

@@ -127,7 +127,11 @@ int EvalTrajectory(const Global& g, const EvalOptions& o) {
                             {"rpe_rot_deg", m->rpe_rot_deg}, {"rpe_pairs", m->rpe_pairs},
                             {"segment_m", options.segment_m}, {"drift_pct", OptionalJson(m->drift_pct)},
                             {"drift_rot_deg_per_100m", OptionalJson(m->drift_rot_deg_per_100m)},
-                            {"drift_segments", m->drift_segments}, {"reference_length_m", m->reference_length_m}};
+                            {"drift_segments", m->drift_segments}, {"reference_length_m", m->reference_length_m},
+                            {"segment_drift_pct", OptionalJson(m->segment_drift_pct)},
+                            {"segment_drift_rot_deg_per_100m", OptionalJson(m->segment_drift_rot_deg_per_100m)},
+                            {"segment_drift_segments", m->segment_drift_segments},
+                            {"segment_drift_lengths_m", m->segment_drift_lengths_m}};
   if (!m->drift_pct) j["drift_note"] = m->drift_note;
   if (map_relative) {
     j["map_relative_rmse_m"] = map_relative->rmse_m;
@@ -141,8 +145,14 @@ int EvalTrajectory(const Global& g, const EvalOptions& o) {
     } else {
       std::snprintf(drift, sizeof(drift), "drift n/a (%s)", m->drift_note.c_str());
     }
-    std::printf("ATE %.3f m (max %.3f), RPE over %.1f s: %.3f m / %.3f deg, %s (%zu poses matched)\n", m->ate_rmse_m,
-                m->ate_max_m, options.rpe_delta_s, m->rpe_trans_m, m->rpe_rot_deg, drift, m->matched_poses);
+    char segment[200] = "";
+    if (m->segment_drift_pct) {
+      std::snprintf(segment, sizeof(segment), ", KITTI segment drift %.2f %% / %.3f deg per 100 m (%zu segments of %g-%g m)",
+                    *m->segment_drift_pct, *m->segment_drift_rot_deg_per_100m, m->segment_drift_segments,
+                    m->segment_drift_lengths_m.front(), m->segment_drift_lengths_m.back());
+    }
+    std::printf("ATE %.3f m (max %.3f), RPE over %.1f s: %.3f m / %.3f deg, %s%s (%zu poses matched)\n", m->ate_rmse_m,
+                m->ate_max_m, options.rpe_delta_s, m->rpe_trans_m, m->rpe_rot_deg, drift, segment, m->matched_poses);
   }
   return 0;
 }

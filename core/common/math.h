@@ -14,6 +14,9 @@ inline double NormalizeAngle(double angle_rad) {
   return a - kPi;
 }
 
+inline constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }
+inline constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
+
 inline double Clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 }  // namespace fleetslam

@@ -125,12 +125,6 @@ StatusOr<RadarScan> ParseNuScenesRadarPcd(std::string_view bytes, const std::str
       return Decode(rec, layout[i]);
     };
     auto code = [&](const char* name) { return static_cast<uint32_t>(std::max(0.0, get(name))); };
-    const double x = get("x"), y = get("y"), z = get("z");
-    RadarDetection d;
-    d.range_m = std::sqrt(x * x + y * y + z * z);
-    d.azimuth_rad = std::atan2(y, x);
-    if (z != 0.0) d.elevation_rad = std::atan2(z, std::hypot(x, y));
-    d.rcs_dbsm = get("rcs");
     Ars408Cluster c;
     c.cluster_id = code("id");
     c.dyn_prop = code("dyn_prop");
@@ -146,12 +140,22 @@ StatusOr<RadarScan> ParseNuScenesRadarPcd(std::string_view bytes, const std::str
     c.vy_mps = get("vy");
     c.vx_comp_mps = get("vx_comp");
     c.vy_comp_mps = get("vy_comp");
-    const double ground_range_m = std::hypot(x, y);
-    if (ground_range_m > 0.0) d.range_rate_mps = (c.vx_mps * x + c.vy_mps * y) / ground_range_m;
-    d.ars408 = c;
+    const RadarDetection d = Ars408Detection(get("x"), get("y"), get("z"), get("rcs"), c);
     scan.detections.push_back(d);
   }
   return scan;
+}
+
+RadarDetection Ars408Detection(double x_m, double y_m, double z_m, double rcs_dbsm, const Ars408Cluster& cluster) {
+  RadarDetection d;
+  d.range_m = std::sqrt(x_m * x_m + y_m * y_m + z_m * z_m);
+  d.azimuth_rad = std::atan2(y_m, x_m);
+  if (z_m != 0.0) d.elevation_rad = std::atan2(z_m, std::hypot(x_m, y_m));
+  d.rcs_dbsm = rcs_dbsm;
+  const double ground_range_m = std::hypot(x_m, y_m);
+  if (ground_range_m > 0.0) d.range_rate_mps = (cluster.vx_mps * x_m + cluster.vy_mps * y_m) / ground_range_m;
+  d.ars408 = cluster;
+  return d;
 }
 
 StatusOr<RadarScan> ReadNuScenesRadarPcd(const std::string& path, const std::string& sensor_id) {

@@ -19,6 +19,10 @@
 
 namespace fleetslam {
 
+// One ARS 408 cluster at (x, y, z) in its radar's frame as a RadarDetection, as described above (also used by
+// the CSV sweeps of nuscenes_sweeps_reader.h).
+RadarDetection Ars408Detection(double x_m, double y_m, double z_m, double rcs_dbsm, const Ars408Cluster& cluster);
+
 // `what` names the source in error messages (e.g. the file name).
 StatusOr<RadarScan> ParseNuScenesRadarPcd(std::string_view bytes, const std::string& sensor_id,
                                           const std::string& what);

@@ -13,11 +13,33 @@
 namespace fleetslam {
 namespace {
 
-double RadToDeg(double r) { return r * 180.0 / kPi; }
-
 // Relative pose error of the pair (i, j): (ref_i^-1 ref_j)^-1 (est_i^-1 est_j).
 Rigid2d RelativeError(const Rigid2d& ref_i, const Rigid2d& ref_j, const Rigid2d& est_i, const Rigid2d& est_j) {
   return (ref_i.inverse() * ref_j).inverse() * (est_i.inverse() * est_j);
+}
+
+struct SegmentErrors {
+  double sum_translation_ratio = 0.0;   // sum over segments of |translation error| / length
+  double sum_rotation_rad_per_m = 0.0;  // sum over segments of |rotation error| / length
+  std::size_t segments = 0;
+};
+
+// KITTI's segments of `length_m` along the reference (dist: distance along it at each pose), from every 10th
+// start pose as the devkit does, to the first pose at least `length_m` further.
+SegmentErrors SegmentErrorsOver(const std::vector<Rigid2d>& ref_at, const std::vector<Rigid2d>& est_at,
+                                const std::vector<double>& dist, double length_m) {
+  SegmentErrors e;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < ref_at.size(); i += 10) {
+    k = std::max(k, i);
+    while (k < ref_at.size() && dist[k] < dist[i] + length_m) ++k;
+    if (k >= ref_at.size()) break;
+    const Rigid2d err = RelativeError(ref_at[i], ref_at[k], est_at[i], est_at[k]);
+    e.sum_translation_ratio += err.translation().norm() / length_m;
+    e.sum_rotation_rad_per_m += std::abs(err.yaw_rad()) / length_m;
+    ++e.segments;
+  }
+  return e;
 }
 
 }  // namespace
@@ -143,16 +165,22 @@ StatusOr<TrajectoryMetrics> EvaluateTrajectory(const std::vector<StampedPose2d>&
     dist[i] = dist[i - 1] + (ref_at[i].translation() - ref_at[i - 1].translation()).norm();
   }
   m.reference_length_m = dist.back();
-  double sum_drift = 0.0, sum_rot = 0.0;
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < ref_at.size(); i += 10) {  // every 10th start, as KITTI's devkit
-    k = std::max(k, i);
-    while (k < ref_at.size() && dist[k] < dist[i] + options.segment_m) ++k;
-    if (k >= ref_at.size()) break;
-    const Rigid2d err = RelativeError(ref_at[i], ref_at[k], est_at[i], est_at[k]);
-    sum_drift += err.translation().norm() / options.segment_m;
-    sum_rot += std::abs(err.yaw_rad()) / options.segment_m;
-    ++m.drift_segments;
+  const SegmentErrors single = SegmentErrorsOver(ref_at, est_at, dist, options.segment_m);
+  m.drift_segments = single.segments;
+  const double sum_drift = single.sum_translation_ratio, sum_rot = single.sum_rotation_rad_per_m;
+  SegmentErrors all;
+  for (const double length_m : options.segment_lengths_m) {
+    const SegmentErrors e = SegmentErrorsOver(ref_at, est_at, dist, length_m);
+    if (e.segments == 0) continue;
+    all.segments += e.segments;
+    all.sum_translation_ratio += e.sum_translation_ratio;
+    all.sum_rotation_rad_per_m += e.sum_rotation_rad_per_m;
+    m.segment_drift_lengths_m.push_back(length_m);
+  }
+  if (all.segments > 0) {
+    m.segment_drift_segments = all.segments;
+    m.segment_drift_pct = 100.0 * all.sum_translation_ratio / static_cast<double>(all.segments);
+    m.segment_drift_rot_deg_per_100m = RadToDeg(all.sum_rotation_rad_per_m / static_cast<double>(all.segments)) * 100.0;
   }
   if (m.drift_segments > 0) {
     m.drift_pct = 100.0 * sum_drift / static_cast<double>(m.drift_segments);

@@ -32,12 +32,21 @@ struct TrajectoryMetrics {
   std::optional<double> drift_rot_deg_per_100m;
   std::size_t drift_segments = 0;
   std::string drift_note;            // why the drift is empty ("" when it is not)
+  // KITTI's odometry benchmark figure: the relative translation error averaged over every segment of every
+  // length of segment_lengths_m the drive allows (as KITTI's devkit: every 10th start pose), % of length, and
+  // the rotation error per 100 m the same way. Comparable between a 2 km drive and a 150 m scene, where
+  // drift_pct weighs only 100 m. Empty when the drive is shorter than the shortest length.
+  std::optional<double> segment_drift_pct;
+  std::optional<double> segment_drift_rot_deg_per_100m;
+  std::size_t segment_drift_segments = 0;
+  std::vector<double> segment_drift_lengths_m;  // the lengths that had segments
   double reference_length_m = 0.0;
 };
 
 struct TrajectoryMetricsOptions {
   double rpe_delta_s = 1.0;
   double segment_m = 100.0;
+  std::vector<double> segment_lengths_m = {100.0, 200.0, 300.0, 400.0, 500.0, 600.0, 700.0, 800.0};
   double max_association_gap_s = 0.5;  // no reference pose within this of a stamp: not associated
 };
 

@@ -53,6 +53,41 @@ TEST(TrajectoryMetricsTest, ScaleErrorGivesKnownDriftAndRpe) {
   EXPECT_NEAR(m->ate_rmse_m, 0.02 * 200.0 / std::sqrt(12.0), 0.02);
 }
 
+// KITTI-style: every segment of every length the drive allows (100 and 200 m of a 200 m drive), averaged.
+TEST(TrajectoryMetricsTest, SegmentDriftAveragesEveryLengthTheDriveAllows) {
+  auto est = Straight();
+  for (auto& p : est) p.T_world_vehicle = Rigid2d(1.02 * p.T_world_vehicle.translation(), 0.0);
+  const auto m = EvaluateTrajectory(Straight(), est, {});
+  ASSERT_TRUE(m.ok());
+  ASSERT_TRUE(m->segment_drift_pct.has_value());
+  EXPECT_NEAR(*m->segment_drift_pct, 2.0, 1e-6);  // a scale error is the same fraction of every length
+  EXPECT_EQ(m->segment_drift_lengths_m, (std::vector<double>{100.0, 200.0}));
+  EXPECT_EQ(m->segment_drift_segments, 11u + 1u);  // every 10th start: 0..100 m for 100 m, 0 for 200 m
+
+  // A heading error that grows with distance costs longer segments more: a 0.1 deg/m yaw drift.
+  std::vector<StampedPose2d> curved;
+  Rigid2d pose;
+  for (int i = 0; i <= 200; ++i) {
+    curved.push_back({SecondsToNanos(0.1 * i), pose});
+    pose = pose * Rigid2d({1.0, 0.0}, 0.1 * kPi / 180.0);
+  }
+  const auto c = EvaluateTrajectory(Straight(), curved, {});
+  ASSERT_TRUE(c.ok());
+  ASSERT_TRUE(c->segment_drift_pct.has_value() && c->drift_pct.has_value());
+  // 100 m: chord deviation of a 10 deg arc, about 8.7 m; 200 m: about 34.7 m, so the average of 11 + 1
+  // segments lies above the 100 m figure.
+  EXPECT_NEAR(*c->drift_pct, 8.7, 0.1);
+  EXPECT_NEAR(*c->segment_drift_pct, (11.0 * *c->drift_pct + 17.3) / 12.0, 0.2);
+  EXPECT_NEAR(*c->segment_drift_rot_deg_per_100m, 10.0, 1e-6);
+
+  TrajectoryMetricsOptions only_long;
+  only_long.segment_lengths_m = {400.0};
+  const auto none = EvaluateTrajectory(Straight(), est, only_long);
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->segment_drift_pct.has_value());
+  EXPECT_EQ(none->segment_drift_segments, 0u);
+}
+
 // A drive shorter than one segment has no drift (not 0 %): it says why, and a shorter segment gives one.
 TEST(TrajectoryMetricsTest, ADriveShorterThanOneSegmentHasNoDrift) {
   std::vector<StampedPose2d> ref = Straight(), est = Straight();
