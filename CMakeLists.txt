@@ -53,6 +53,7 @@ add_subdirectory(core)
 add_subdirectory(api)
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(client/python)
 add_subdirectory(tools)
 
 if(FLEETSLAM_BUILD_TESTS)

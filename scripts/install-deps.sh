@@ -17,6 +17,7 @@ packages=(
   libgeographiclib-dev libpng-dev libsqlite3-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang-format-14
   python3
+  python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-yaml
 )
 for arg in "$@"; do
   case "$arg" in
