@@ -55,3 +55,11 @@ else()
   add_custom_target(fleetslam_python ALL DEPENDS ${_generated} ${_copies})
 endif()
 
+if(FLEETSLAM_BUILD_TESTS)
+  # Unit tests of the layer (no server). Exit 77 = skipped: python3-grpcio missing (never under CI=true).
+  add_test(NAME fleetslam_python_unit_test
+           COMMAND ${FLEETSLAM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_unit_tests.py)
+  set_tests_properties(fleetslam_python_unit_test PROPERTIES
+    LABELS unit SKIP_RETURN_CODE 77 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    ENVIRONMENT "PYTHONPATH=${FLEETSLAM_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -1,1 +1,1 @@
-"""The fleetslam.v1 messages and gRPC stubs, generated from proto/ at build time (*_pb2.py, *_pb2_grpc.py)."""
+"""The fleetslam.v1 messages and stubs: *_pb2.py and *_pb2_grpc.py, generated at build time."""
