@@ -49,3 +49,13 @@ add_dependencies(fleetslam_e2e_fleet_merge_test fleetslam)
 # GetMergedView on the real engine with simulated vehicles (no server): a car hidden behind a truck, seen by
 # the follower through the truck (core/engine/merged_view.h).
 fleetslam_test(fleetslam_merged_view_fleet_test SOURCES merged_view_fleet_test.cc DEPS fleetslam_engine fleetslam_sim)
+
+# The Python client (client/python, docs/clients.md) and the C++ client stream the same simulated drive into
+# two fresh servers: same seqs, same trajectories and map; and the example draws its PNG. Exit 77 = skipped
+# when FLEETSLAM_PYTHON cannot import python3-grpcio (never under CI=true).
+add_test(NAME fleetslam_e2e_python_client_test
+         COMMAND ${FLEETSLAM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_python_client_test.py
+                 --server-bin $<TARGET_FILE:fleetslam-server> --cli-bin $<TARGET_FILE:fleetslam>)
+set_tests_properties(fleetslam_e2e_python_client_test PROPERTIES
+  LABELS e2e SKIP_RETURN_CODE 77 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")

@@ -1,0 +1,312 @@
+"""The Python client against the C++ client on the same simulated drive (ctest: e2e label).
+
+Two fresh fleetslam-servers on loopback: into one the C++ client streams the log (``fleetslam
+replay``), into the other the Python client (``FleetClient.replay``); both then finish the
+trajectories and run the final optimisation. The Python client must have streamed the same messages
+(same seqs, nothing rejected) and the servers must answer the same trajectories and the same map.
+The CLI's answers of the first server must also equal the Python client's queries of it, and the
+example must draw its PNG.
+
+Exit 77 (skipped) when this interpreter cannot import python3-grpcio and friends; a failure under
+CI=true.
+
+    e2e_python_client_test.py --server-bin build/bin/fleetslam-server --cli-bin build/bin/fleetslam
+"""
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+SKIPPED = 77
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+VEHICLES = ("demo-car", "demo-car-2")
+# Poses are compared to this (metres, radians): the servers run the same deterministic pipeline on
+# the same messages, so anything above rounding noise is a difference in what was streamed.
+POSE_TOLERANCE = 1e-9
+
+ARGS = argparse.Namespace()
+
+
+def missing_requirement() -> str:
+    for module in ("grpc", "google.protobuf", "numpy", "matplotlib", "yaml"):
+        try:
+            __import__(module)
+        except ImportError:
+            return (
+                f"{sys.executable} cannot import {module} (Debian: python3-grpcio "
+                "python3-protobuf python3-numpy python3-matplotlib python3-yaml; install-deps.sh)"
+            )
+    try:
+        import fleetslam.v1.service_pb2  # noqa: F401 (built by the target fleetslam_python)
+    except ImportError as e:
+        return f"the fleetslam package is not on PYTHONPATH (build/python): {e}"
+    return ""
+
+
+class Server:
+    """fleetslam-server on 127.0.0.1 with a free port and its own state directory."""
+
+    def __init__(self, directory: str):
+        os.makedirs(directory)
+        self.log_path = os.path.join(directory, "server.log")
+        ready = os.path.join(directory, "ready")
+        with open(self.log_path, "wb") as log:
+            self.process = subprocess.Popen(
+                [
+                    ARGS.server_bin,
+                    "--config",
+                    os.path.join(REPO, "config", "server.yaml"),
+                    "--listen",
+                    "127.0.0.1:0",
+                    "--ready-file",
+                    ready,
+                    "--state-dir",
+                    os.path.join(directory, "state"),
+                ],
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                cwd=directory,
+            )
+        deadline = time.monotonic() + 30
+        self.address = ""
+        while time.monotonic() < deadline and self.process.poll() is None:
+            if os.path.exists(ready) and open(ready).read().strip():
+                self.address = open(ready).read().strip()
+                return
+            time.sleep(0.05)
+        raise RuntimeError(f"fleetslam-server did not start: {open(self.log_path).read()[-2000:]}")
+
+    def stop(self) -> int:
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)
+            try:
+                self.process.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        return self.process.returncode
+
+
+def cli(*args: str, server: str = "") -> str:
+    command = [ARGS.cli_bin] + (["--server", server] if server else []) + list(args)
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    if result.returncode != 0:
+        raise AssertionError(f"{' '.join(command)}: exit {result.returncode}\n{result.stderr}")
+    return result.stdout
+
+
+class PythonClientE2eTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        from fleetslam import FleetClient
+
+        cls.tmp = tempfile.TemporaryDirectory(prefix="fleetslam_python_e2e_")
+        cls.log = os.path.join(cls.tmp.name, "drive.log")
+        cli(
+            "sim",
+            "--scenario",
+            "demo-loop",
+            "--seed",
+            "3",
+            "--duration",
+            "20",
+            "-o",
+            cls.log,
+        )
+        cls.servers = []
+
+        # The C++ client.
+        cls.cpp = cls._server("cpp")
+        cls.cpp_summary = json.loads(
+            cli("replay", cls.log, "--no-progress", "--json", server=cls.cpp.address)
+        )
+        for v in VEHICLES:
+            cli("finish", v, server=cls.cpp.address)
+        cli("optimize", server=cls.cpp.address)
+
+        # The Python client.
+        cls.py = cls._server("python")
+        cls.client = FleetClient(cls.py.address, timeout_s=120)
+        cls.client.wait_ready(10)
+        start = time.monotonic()
+        cls.reports = cls.client.replay(cls.log)
+        cls.replay_s = time.monotonic() - start
+        cls.finished = {v: cls.client.finish_trajectory(v) for v in VEHICLES}
+        cls.client.run_final_optimization()
+        cls.cpp_client = FleetClient(cls.cpp.address, timeout_s=120)
+
+    @classmethod
+    def _server(cls, name):
+        server = Server(os.path.join(cls.tmp.name, name))
+        cls.servers.append(server)
+        return server
+
+    @classmethod
+    def tearDownClass(cls):
+        for c in ("client", "cpp_client"):
+            if hasattr(cls, c):
+                getattr(cls, c).close()
+        for server in getattr(cls, "servers", []):
+            server.stop()
+        cls.tmp.cleanup()
+
+    def test_the_same_messages_were_streamed_and_acknowledged(self):
+        from fleetslam import read_log
+
+        log = read_log(self.log)
+        for v in VEHICLES:
+            seqs = [m.seq for m in log.messages(v)]
+            report, cpp = self.reports[v], self.cpp_summary["vehicles"][v]
+            self.assertEqual(report.sent, len(seqs))
+            self.assertEqual(report.sent, cpp["sent"])
+            self.assertEqual(report.rejections, [])
+            self.assertEqual((report.reconnects, report.duplicates), (0, 0))
+            self.assertEqual(report.last_accepted_seq, max(seqs))
+            self.assertEqual(report.last_accepted_seq, cpp["last_accepted_seq"])
+            self.assertEqual(report.last_processed_seq, cpp["last_processed_seq"])
+            self.assertEqual(report.durable, cpp["durable"])
+            self.assertEqual(report.acknowledged_seq, cpp["acknowledged_seq"])
+            self.assertEqual(self.finished[v], max(seqs))
+        py_status, cpp_status = self.client.status(), self.cpp_client.status()
+        for v in VEHICLES:
+            p, c = py_status.vehicle(v), cpp_status.vehicle(v)
+            self.assertEqual(p.messages_accepted, c.messages_accepted)
+            self.assertEqual(p.messages_processed, p.messages_accepted)
+            self.assertEqual(p.messages_rejected, 0)
+            self.assertEqual(p.last_processed_seq, c.last_processed_seq)
+            self.assertEqual(p.scans_processed, c.scans_processed)
+            self.assertTrue(p.finished and p.optimized)
+            # Every counter of the session's pipeline (front end, pose graph, merge) is the same.
+            self.assertEqual(p.proto.frontend, c.proto.frontend)
+            self.assertEqual(p.proto.pose_graph.nodes, c.proto.pose_graph.nodes)
+            self.assertEqual(
+                p.proto.pose_graph.loop_closures_added,
+                c.proto.pose_graph.loop_closures_added,
+            )
+        self.assertEqual(
+            [v.proto for v in self.client.vehicles()],
+            [v.proto for v in self.cpp_client.vehicles()],
+        )
+        print(
+            f"python client: {sum(r.sent for r in self.reports.values())} messages of "
+            f"{len(VEHICLES)} vehicles streamed in {self.replay_s:.2f} s"
+        )
+
+    def test_the_trajectories_are_the_cpp_clients(self):
+        import numpy as np
+
+        worst_m, worst_rad, nodes = 0.0, 0.0, 0
+        for v in VEHICLES:
+            py, cpp = self.client.trajectory(v), self.cpp_client.trajectory(v)
+            self.assertGreater(len(py), 100)
+            self.assertEqual(py.source, "OPTIMIZED")
+            self.assertEqual(py.source, cpp.source)
+            np.testing.assert_array_equal(py.stamp_ns, cpp.stamp_ns)
+            dxy = np.abs(py.poses[:, :2] - cpp.poses[:, :2]).max()
+            dyaw = np.abs(np.angle(np.exp(1j * (py.poses[:, 2] - cpp.poses[:, 2])))).max()
+            self.assertLessEqual(dxy, POSE_TOLERANCE, v)
+            self.assertLessEqual(dyaw, POSE_TOLERANCE, v)
+            worst_m, worst_rad, nodes = (
+                max(worst_m, dxy),
+                max(worst_rad, dyaw),
+                nodes + len(py),
+            )
+            # The CLI's JSON of the C++ client's server is what the Python client reads from it.
+            j = json.loads(cli("trajectory", v, "--format", "json", server=self.cpp.address))
+            self.assertEqual([int(n["stamp_ns"]) for n in j["nodes"]], cpp.stamp_ns.tolist())
+            cli_poses = [
+                [n["T_world_vehicle"][k] for k in ("x_m", "y_m", "yaw_rad")] for n in j["nodes"]
+            ]
+            np.testing.assert_array_equal(np.array(cli_poses), cpp.poses)
+        print(
+            f"trajectories: {nodes} nodes, largest difference {worst_m:.3g} m, {worst_rad:.3g} rad"
+        )
+
+    def test_the_map_is_the_cpp_clients(self):
+        import numpy as np
+
+        py, cpp = self.client.map(), self.cpp_client.map()
+        self.assertEqual(
+            (py.width, py.height, py.resolution_m),
+            (cpp.width, cpp.height, cpp.resolution_m),
+        )
+        self.assertEqual((py.origin_x_m, py.origin_y_m), (cpp.origin_x_m, cpp.origin_y_m))
+        known = int((py.cells != 255).sum())
+        self.assertGreater(known, 10000)
+        differing = int((py.cells != cpp.cells).sum())
+        self.assertEqual(differing, 0)
+        cells_path = os.path.join(self.tmp.name, "cpp-map.json")
+        cli("map", "--format", "cells", "-o", cells_path, server=self.cpp.address)
+        with open(cells_path) as f:
+            j = json.load(f)
+        self.assertEqual((j["width"], j["height"]), (cpp.width, cpp.height))
+        np.testing.assert_array_equal(
+            np.array(j["cells"], dtype=np.uint8).reshape(cpp.height, cpp.width),
+            cpp.cells,
+        )
+        print(
+            f"map: {py.width} x {py.height} cells at {py.resolution_m} m, {known} known, "
+            f"{differing} differ"
+        )
+
+    def test_a_vehicle_yaml_registers_as_the_cli_does(self):
+        # Registered through the CLI's C++ YAML reader on one server, through the Python reader on
+        # the other: the server takes the second as the same description (created false, no
+        # ALREADY_EXISTS).
+        yaml_path = os.path.join(REPO, "config", "vehicles", "demo-car.yaml")
+        from fleetslam import FleetClient, FleetSlamError
+
+        other = self._server("yaml")
+        cli("register", "--vehicle", yaml_path, server=other.address)
+        with FleetClient(other.address) as client:
+            self.assertFalse(client.register(yaml_path).created)
+            import yaml
+
+            with open(yaml_path) as f:
+                changed = yaml.safe_load(f)
+            changed["radars"][0]["max_range_m"] = 100.0  # another rig under the same id
+            with self.assertRaises(FleetSlamError) as caught:
+                client.register(changed)
+            self.assertEqual(caught.exception.code.name, "ALREADY_EXISTS")
+            self.assertIn("different rig", caught.exception.message)
+
+    def test_the_example_draws_the_trajectories_over_the_map(self):
+        server = self._server("example")
+        png = os.path.join(self.tmp.name, "replay.png")
+        example = os.path.join(REPO, "client", "python", "examples", "replay_and_plot.py")
+        result = subprocess.run(
+            [sys.executable, example, "--server", server.address, self.log, "-o", png],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        self.assertEqual(result.returncode, 0, result.stderr)
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        self.assertGreater(os.path.getsize(png), 20000)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--server-bin", required=True)
+    parser.add_argument("--cli-bin", required=True)
+    parser.parse_args(namespace=ARGS)
+    problem = missing_requirement()
+    if problem:
+        if os.environ.get("CI") == "true":
+            print(f"FAILED (CI=true, so not skipped): {problem}")
+            return 1
+        print(f"SKIPPED: {problem}")
+        return SKIPPED
+    suite = unittest.defaultTestLoader.loadTestsFromTestCase(PythonClientE2eTest)
+    return 0 if unittest.TextTestRunner(verbosity=2).run(suite).wasSuccessful() else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
