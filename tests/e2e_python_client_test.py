@@ -7,13 +7,14 @@ trajectories and run the final optimisation. The Python client must have streame
 The CLI's answers of the first server must also equal the Python client's queries of it, and the
 example must draw its PNG.
 
-Exit 77 (skipped) when this interpreter cannot import python3-grpcio and friends; a failure under
-CI=true.
+Exit 77 (skipped) only when this interpreter cannot import grpc (python3-grpcio); under CI=true
+that is a failure too.
 
     e2e_python_client_test.py --server-bin build/bin/fleetslam-server --cli-bin build/bin/fleetslam
 """
 
 import argparse
+import importlib
 import json
 import os
 import signal
@@ -22,6 +23,7 @@ import sys
 import tempfile
 import time
 import unittest
+from typing import Optional
 
 SKIPPED = 77
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
@@ -33,20 +35,24 @@ POSE_TOLERANCE = 1e-9
 ARGS = argparse.Namespace()
 
 
-def missing_requirement() -> str:
-    for module in ("grpc", "google.protobuf", "numpy", "matplotlib", "yaml"):
-        try:
-            __import__(module)
-        except ImportError:
-            return (
-                f"{sys.executable} cannot import {module} (Debian: python3-grpcio "
-                "python3-protobuf python3-numpy python3-matplotlib python3-yaml; install-deps.sh)"
-            )
+def check_environment() -> Optional[int]:
+    """None when the test can run, else the exit code: skipped only without grpc itself."""
     try:
-        import fleetslam.v1.service_pb2  # noqa: F401 (built by the target fleetslam_python)
-    except ImportError as e:
-        return f"the fleetslam package is not on PYTHONPATH (build/python): {e}"
-    return ""
+        import grpc  # noqa: F401
+    except ImportError:
+        problem = f"{sys.executable} cannot import grpc (python3-grpcio; scripts/install-deps.sh)"
+        if os.environ.get("CI") == "true":
+            print(f"FAILED (CI=true, so not skipped): {problem}")
+            return 1
+        print(f"SKIPPED: {problem}")
+        return SKIPPED
+    for module in ("google.protobuf", "numpy", "matplotlib", "yaml", "fleetslam.v1.service_pb2"):
+        try:
+            importlib.import_module(module)
+        except ImportError as e:
+            print(f"FAILED: {e} (scripts/install-deps.sh; the stubs: target fleetslam_python)")
+            return 1
+    return None
 
 
 class Server:
@@ -297,13 +303,9 @@ def main() -> int:
     parser.add_argument("--server-bin", required=True)
     parser.add_argument("--cli-bin", required=True)
     parser.parse_args(namespace=ARGS)
-    problem = missing_requirement()
-    if problem:
-        if os.environ.get("CI") == "true":
-            print(f"FAILED (CI=true, so not skipped): {problem}")
-            return 1
-        print(f"SKIPPED: {problem}")
-        return SKIPPED
+    code = check_environment()
+    if code is not None:
+        return code
     suite = unittest.defaultTestLoader.loadTestsFromTestCase(PythonClientE2eTest)
     return 0 if unittest.TextTestRunner(verbosity=2).run(suite).wasSuccessful() else 1
 
