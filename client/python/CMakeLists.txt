@@ -20,8 +20,10 @@ else()
     endif()
   endforeach()
   if(_missing)
+    list(JOIN _missing ", " _missing)
     message(STATUS "Python client: ${FLEETSLAM_PYTHON} cannot import ${_missing} (scripts/install-deps.sh installs "
-                   "python3-grpcio, python3-protobuf, python3-numpy): stubs are generated, its tests will skip")
+                   "python3-grpcio, python3-protobuf, python3-numpy): the stubs are generated all the same; "
+                   "its tests skip without grpc (fail under CI=true) and fail without the others")
   endif()
 
   file(GLOB _protos CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/proto/fleetslam/v1/*.proto)
@@ -56,7 +58,7 @@ else()
 endif()
 
 if(FLEETSLAM_BUILD_TESTS)
-  # Unit tests of the layer (no server). Exit 77 = skipped: python3-grpcio missing (never under CI=true).
+  # Unit tests of the layer (no server). Exit 77 = skipped: grpc not importable (never under CI=true).
   add_test(NAME fleetslam_python_unit_test
            COMMAND ${FLEETSLAM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_unit_tests.py)
   set_tests_properties(fleetslam_python_unit_test PROPERTIES
