@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 import random
 import threading
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import grpc
 
@@ -152,7 +152,9 @@ class FleetClient:
             def register_again() -> None:
                 self._call(self._stub.RegisterVehicle, request, f"register {vehicle_id}")
 
-        def open_stream(requests):
+        def open_stream(
+            requests: Iterator[service_pb2.IngestRequest],
+        ) -> Iterator[service_pb2.IngestResponse]:
             return self._stub.Ingest(requests, metadata=self._metadata)
 
         session = IngestSession(
@@ -168,8 +170,8 @@ class FleetClient:
     ) -> Dict[str, results.IngestReport]:
         """What ``fleetslam replay LOG`` does: registers the log's vehicles (with its geodetic
         origin) and streams each vehicle's messages on its own stream, all at once; returns the
-        reports by vehicle id. Raises the first vehicle's FleetSlamError (with its report) once
-        every stream has ended.
+        reports by vehicle id. Once every stream has ended, raises the first vehicle's error: a
+        FleetSlamError (with its report), or a LogFormatError for a damaged log.
         """
         if isinstance(log, Log):
             header = log.header
@@ -188,16 +190,16 @@ class FleetClient:
         for request in registrations(header):
             self.register(request)
         reports: Dict[str, results.IngestReport] = {}
-        errors: List[FleetSlamError] = []
+        errors: List[Exception] = []
 
         def stream(vehicle_id: str) -> None:
             try:
                 reports[vehicle_id] = self.ingest(
                     vehicle_id, source(vehicle_id), max_in_flight=max_in_flight, rate=rate
                 )
-            except FleetSlamError as error:
+            except Exception as error:  # raised in the caller's thread below
                 errors.append(error)
-                if error.report is not None:
+                if isinstance(error, FleetSlamError) and error.report is not None:
                     reports[vehicle_id] = error.report
 
         threads = [

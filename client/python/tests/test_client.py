@@ -1,13 +1,16 @@
 """FleetClient against an in-process fake FleetSlam service (grpc's own server, no fleetslam)."""
 
+import os
+import tempfile
 import threading
 import unittest
 from concurrent import futures
 
 import grpc
 
-from fleetslam import FleetClient, FleetSlamError
-from fleetslam.v1 import service_pb2, service_pb2_grpc
+from fleetslam import FleetClient, FleetSlamError, LogFormatError
+from fleetslam.logfile import write_log
+from fleetslam.v1 import log_pb2, service_pb2, service_pb2_grpc
 
 
 class FakeService(service_pb2_grpc.FleetSlamServicer):
@@ -125,6 +128,30 @@ class ClientTest(unittest.TestCase):
         )  # registered again before the second stream
         self.assertEqual(self.service.applied, list(range(1, 31)))
         self.assertEqual(report.last_accepted_seq, 30)
+
+    def test_replay_registers_and_streams_a_log(self):
+        from fake_ingest import messages
+
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "drive.log")
+            header = log_pb2.LogHeader()
+            header.vehicles.add(vehicle_id="car")
+            write_log(
+                path,
+                header,
+                [log_pb2.LogRecord(vehicle_id="car", message=m) for m in messages(1, 30)],
+            )
+            reports = self.client.replay(path, max_in_flight=8)
+            self.assertEqual(list(reports), ["car"])
+            self.assertEqual(
+                (reports["car"].last_accepted_seq, reports["car"].reconnects), (30, 1)
+            )
+            self.assertEqual(self.service.applied, list(range(1, 31)))
+            with open(path, "r+b") as f:  # a damaged log is the caller's error, not a thread's
+                f.truncate(os.path.getsize(path) - 2)
+            self.service.last_accepted = 0
+            with self.assertRaisesRegex(LogFormatError, "record 29 is truncated"):
+                self.client.replay(path, max_in_flight=8)
 
     def test_wait_ready_gives_up(self):
         self.server.stop(None).wait()
