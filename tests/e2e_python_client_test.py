@@ -29,7 +29,10 @@ SKIPPED = 77
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 VEHICLES = ("demo-car", "demo-car-2")
 # Poses are compared to this (metres, radians): the servers run the same deterministic pipeline on
-# the same messages, so anything above rounding noise is a difference in what was streamed.
+# the same messages, so anything above rounding noise is a difference in what was streamed. (The
+# demo drive's cars have GNSS: their pose graphs are independent, so how the two streams interleave
+# does not matter, and the final optimisation always reassembles the map, whatever the live
+# rebuilds did.)
 POSE_TOLERANCE = 1e-9
 
 ARGS = argparse.Namespace()
@@ -260,6 +263,35 @@ class PythonClientE2eTest(unittest.TestCase):
             f"map: {py.width} x {py.height} cells at {py.resolution_m} m, {known} known, "
             f"{differing} differ"
         )
+
+    def test_pose_boundaries_live_grid_and_merged_view_agree_too(self):
+        import numpy as np
+
+        for v in VEHICLES:
+            py, cpp = self.client.pose(v), self.cpp_client.pose(v)
+            self.assertEqual(py, cpp)
+            self.assertEqual(py.source, "OPTIMIZED")
+            j = json.loads(cli("pose", v, "--json", server=self.cpp.address))
+            self.assertEqual(int(j["stamp_ns"]), cpp.stamp_ns)
+            self.assertEqual(j["T_world_vehicle"]["x_m"], cpp.T_world_vehicle.x_m)
+            py_b, cpp_b = (c.road_boundaries(vehicle_id=v) for c in (self.client, self.cpp_client))
+            self.assertEqual(sorted(b.side for b in py_b.boundaries), ["LEFT", "RIGHT"])
+            self.assertEqual(len(py_b.boundaries), len(cpp_b.boundaries))
+            for a, b in zip(py_b.boundaries, cpp_b.boundaries):
+                np.testing.assert_array_equal(a.points, b.points)
+            live = [c.map(live_vehicle_id=v).cells for c in (self.client, self.cpp_client)]
+            np.testing.assert_array_equal(live[0], live[1])
+        # The map's fused lines depend on the order in which the two vehicles' frames reach the map
+        # (two C++ replays differ too): both maps have lines, seen by both vehicles.
+        for c in (self.client, self.cpp_client):
+            lines = c.road_boundaries(map_id="default").boundaries
+            self.assertGreater(len(lines), 0)
+            self.assertEqual(set(v for b in lines for v in b.vehicle_ids), set(VEHICLES))
+        views = [c.merged_view("demo-car", 50.0) for c in (self.client, self.cpp_client)]
+        self.assertEqual(views[0].vehicle_ids[0], "demo-car")
+        self.assertEqual(views[0].vehicle_ids, views[1].vehicle_ids)
+        self.assertEqual(views[0].left_out, views[1].left_out)
+        np.testing.assert_array_equal(views[0].grid.cells, views[1].grid.cells)
 
     def test_a_vehicle_yaml_registers_as_the_cli_does(self):
         # Registered through the CLI's C++ YAML reader on one server, through the Python reader on
