@@ -21,6 +21,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import unittest
 from typing import Optional
@@ -59,37 +60,37 @@ def check_environment() -> Optional[int]:
 
 
 class Server:
-    """fleetslam-server on 127.0.0.1 with a free port and its own state directory."""
+    """fleetslam-server on loopback (a free port unless ``listen`` names one), its own state."""
 
-    def __init__(self, directory: str):
+    def __init__(self, directory: str, listen: str = "127.0.0.1:0", state_dir: str = ""):
         os.makedirs(directory)
         self.log_path = os.path.join(directory, "server.log")
         ready = os.path.join(directory, "ready")
+        command = [ARGS.server_bin, "--config", os.path.join(REPO, "config", "server.yaml")]
+        command += ["--listen", listen, "--ready-file", ready]
+        command += ["--state-dir", state_dir or os.path.join(directory, "state")]
         with open(self.log_path, "wb") as log:
             self.process = subprocess.Popen(
-                [
-                    ARGS.server_bin,
-                    "--config",
-                    os.path.join(REPO, "config", "server.yaml"),
-                    "--listen",
-                    "127.0.0.1:0",
-                    "--ready-file",
-                    ready,
-                    "--state-dir",
-                    os.path.join(directory, "state"),
-                ],
-                stdout=log,
-                stderr=subprocess.STDOUT,
-                cwd=directory,
+                command, stdout=log, stderr=subprocess.STDOUT, cwd=directory
             )
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 60  # a restart recovers its store first
         self.address = ""
         while time.monotonic() < deadline and self.process.poll() is None:
-            if os.path.exists(ready) and open(ready).read().strip():
-                self.address = open(ready).read().strip()
-                return
+            if os.path.exists(ready):
+                with open(ready) as f:
+                    self.address = f.read().strip()
+                if self.address:
+                    return
             time.sleep(0.05)
-        raise RuntimeError(f"fleetslam-server did not start: {open(self.log_path).read()[-2000:]}")
+        self.kill()
+        with open(self.log_path) as f:
+            raise RuntimeError(f"fleetslam-server did not start: {f.read()[-2000:]}")
+
+    def kill(self) -> None:
+        """SIGKILL, as a crash: nothing of the shutdown runs."""
+        if self.process.poll() is None:
+            self.process.kill()
+        self.process.wait()
 
     def stop(self) -> int:
         if self.process.poll() is None:
@@ -292,6 +293,76 @@ class PythonClientE2eTest(unittest.TestCase):
         self.assertEqual(views[0].vehicle_ids, views[1].vehicle_ids)
         self.assertEqual(views[0].left_out, views[1].left_out)
         np.testing.assert_array_equal(views[0].grid.cells, views[1].grid.cells)
+
+    def test_a_server_killed_mid_stream_loses_nothing_and_applies_nothing_twice(self):
+        # SIGKILL while the Python client streams, a restart on the same port and store: the client
+        # reconnects with backoff, registers again and resumes after the recovered last accepted
+        # seq.
+        # The result equals the uninterrupted C++ client's exactly.
+        import numpy as np
+
+        from fleetslam import FleetClient
+
+        state = os.path.join(self.tmp.name, "crash-state")
+        first = Server(os.path.join(self.tmp.name, "crash-1"), state_dir=state)
+        self.servers.append(first)
+        reports, errors = {}, []
+
+        def stream():
+            try:
+                with FleetClient(first.address, timeout_s=60) as client:
+                    # Attempts enough to ride out the recovery on a loaded machine (up to ~20 s).
+                    reports.update(client.replay(self.log, max_attempts=40))
+            except Exception as error:  # reported below
+                errors.append(error)
+
+        streamer = threading.Thread(target=stream)
+        streamer.start()
+        with FleetClient(first.address, timeout_s=10) as watcher:
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline:
+                try:
+                    accepted = [v.messages_accepted for v in watcher.status().vehicles]
+                except Exception:
+                    accepted = []
+                if accepted and min(accepted) > 1000:
+                    break
+                time.sleep(0.05)
+        first.kill()
+        second = self._server_at("crash-2", first.address, state)
+        streamer.join(timeout=240)
+        self.assertFalse(streamer.is_alive())
+        self.assertEqual(errors, [])
+        self.assertGreater(min(accepted), 1000)
+        with FleetClient(second.address, timeout_s=120) as client:
+            status = client.status()
+            for v in VEHICLES:
+                report = reports[v]
+                self.assertGreaterEqual(report.reconnects, 1, v)
+                self.assertEqual(report.rejections, [])
+                self.assertEqual(report.last_accepted_seq, self.reports[v].last_accepted_seq)
+                self.assertEqual(report.acknowledged_seq, report.last_accepted_seq)
+                s = status.vehicle(v)
+                self.assertEqual(s.last_accepted_seq, report.last_accepted_seq)
+                self.assertEqual(s.messages_accepted, s.last_accepted_seq)  # nothing twice
+                client.finish_trajectory(v)
+            client.run_final_optimization()
+            for v in VEHICLES:
+                t, expected = client.trajectory(v), self.cpp_client.trajectory(v)
+                np.testing.assert_array_equal(t.stamp_ns, expected.stamp_ns)
+                self.assertLessEqual(np.abs(t.poses - expected.poses).max(), POSE_TOLERANCE)
+            np.testing.assert_array_equal(client.map().cells, self.cpp_client.map().cells)
+        print(
+            f"killed at {min(accepted)}+ messages accepted per vehicle; reconnects "
+            f"{[reports[v].reconnects for v in VEHICLES]}, duplicates "
+            f"{[reports[v].duplicates for v in VEHICLES]}"
+        )
+
+    @classmethod
+    def _server_at(cls, name, address, state_dir):
+        server = Server(os.path.join(cls.tmp.name, name), listen=address, state_dir=state_dir)
+        cls.servers.append(server)
+        return server
 
     def test_a_vehicle_yaml_registers_as_the_cli_does(self):
         # Registered through the CLI's C++ YAML reader on one server, through the Python reader on

@@ -13,14 +13,20 @@ import grpc
 from fleetslam import results
 from fleetslam.errors import FleetSlamError
 from fleetslam.ingest import IngestOptions, IngestSession, Messages
-from fleetslam.logfile import Log, LogReader, iter_messages, registrations
+from fleetslam.logfile import Log, LogReader, PathLike, iter_messages, registrations
 from fleetslam.vehicle import VehicleSpec, registration_request
 from fleetslam.v1 import geometry_pb2, service_pb2, service_pb2_grpc
 
 # Region2D as (min_x_m, min_y_m, max_x_m, max_y_m) in the world frame.
 Region = Tuple[float, float, float, float]
 
-MAX_RECEIVE_MESSAGE_BYTES = 256 * 1024 * 1024  # as the C++ client: whole maps come in one answer
+# Channel arguments, which ``options`` may override: whole maps come in one answer (256 MB, as the
+# C++ client), and a channel that lost its server tries again at least every 5 s (gRPC's default
+# grows to 120 s), in step with ingest's own backoff, so that a restarted server is found soon.
+DEFAULT_CHANNEL_OPTIONS: Tuple[Tuple[str, Any], ...] = (
+    ("grpc.max_receive_message_length", 256 * 1024 * 1024),
+    ("grpc.max_reconnect_backoff_ms", 5000),
+)
 
 
 def _region(region: Optional[Region]) -> Optional[geometry_pb2.Region2D]:
@@ -49,14 +55,14 @@ class FleetClient:
         token: Optional[str] = None,
         options: Sequence[Tuple[str, Any]] = (),
     ):
-        channel_options = [
-            ("grpc.max_receive_message_length", MAX_RECEIVE_MESSAGE_BYTES),
-            *options,
-        ]
+        channel_options = dict(DEFAULT_CHANNEL_OPTIONS)
+        channel_options.update(options)
         if credentials is None:
-            self._channel = grpc.insecure_channel(address, options=channel_options)
+            self._channel = grpc.insecure_channel(address, options=list(channel_options.items()))
         else:
-            self._channel = grpc.secure_channel(address, credentials, options=channel_options)
+            self._channel = grpc.secure_channel(
+                address, credentials, options=list(channel_options.items())
+            )
         self.address = address
         self.timeout_s = timeout_s
         self._metadata: Tuple[Tuple[str, str], ...] = (
@@ -164,14 +170,17 @@ class FleetClient:
 
     def replay(
         self,
-        log: Union[str, "os.PathLike[str]", Log],
+        log: Union[PathLike, Log],
         max_in_flight: int = 4096,
         rate: float = 0.0,
+        max_attempts: int = 12,
+        backoff_max_s: float = 5.0,
     ) -> Dict[str, results.IngestReport]:
         """What ``fleetslam replay LOG`` does: registers the log's vehicles (with its geodetic
-        origin) and streams each vehicle's messages on its own stream, all at once; returns the
-        reports by vehicle id. Once every stream has ended, raises the first vehicle's error: a
-        FleetSlamError (with its report), or a LogFormatError for a damaged log.
+        origin) and streams each vehicle's messages on its own stream, all at once (options as for
+        ``ingest``); returns the reports by vehicle id. Once every stream has ended, raises the
+        first vehicle's error: a FleetSlamError (with its report), or a LogFormatError for a
+        damaged log.
         """
         if isinstance(log, Log):
             header = log.header
@@ -195,7 +204,12 @@ class FleetClient:
         def stream(vehicle_id: str) -> None:
             try:
                 reports[vehicle_id] = self.ingest(
-                    vehicle_id, source(vehicle_id), max_in_flight=max_in_flight, rate=rate
+                    vehicle_id,
+                    source(vehicle_id),
+                    max_in_flight=max_in_flight,
+                    rate=rate,
+                    max_attempts=max_attempts,
+                    backoff_max_s=backoff_max_s,
                 )
             except Exception as error:  # raised in the caller's thread below
                 errors.append(error)
