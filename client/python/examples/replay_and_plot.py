@@ -13,6 +13,7 @@ world frame (x east, y north) into one PNG.
 import argparse
 import os
 import sys
+from typing import Dict, List, Tuple
 
 import matplotlib
 
@@ -22,7 +23,7 @@ import numpy as np  # noqa: E402
 
 from fleetslam import FleetClient, FleetSlamError, LogFormatError  # noqa: E402
 from fleetslam.logfile import LogReader  # noqa: E402
-from fleetslam.results import UNKNOWN_CELL  # noqa: E402
+from fleetslam.results import UNKNOWN_CELL, OccupancyMap, Trajectory  # noqa: E402
 
 
 def map_image(occupancy: np.ndarray) -> np.ndarray:
@@ -32,7 +33,9 @@ def map_image(occupancy: np.ndarray) -> np.ndarray:
     return image
 
 
-def known_bounds(grid, trajectories, margin_m: float = 5.0):
+def known_bounds(
+    grid: OccupancyMap, trajectories: List[Trajectory], margin_m: float = 5.0
+) -> Tuple[float, float, float, float]:
     """(min_x, max_x, min_y, max_y) around the observed cells and the trajectories, in the grid."""
     rows, cols = np.nonzero(grid.cells != UNKNOWN_CELL)
     xs = [grid.origin_x_m + cols.min() * grid.resolution_m] if cols.size else []
@@ -54,7 +57,14 @@ def known_bounds(grid, trajectories, margin_m: float = 5.0):
     )
 
 
-def plot(client: FleetClient, map_ids, vehicles_by_map, resolution_m: float, out: str) -> None:
+def plot(
+    client: FleetClient,
+    map_ids: List[str],
+    vehicles_by_map: Dict[str, List[str]],
+    resolution_m: float,
+    out: str,
+) -> None:
+    """Each map's grid with its vehicles' trajectories, side by side, into the PNG ``out``."""
     figure, axes = plt.subplots(1, len(map_ids), figsize=(9 * len(map_ids), 8), squeeze=False)
     for ax, map_id in zip(axes[0], map_ids):
         grid = client.map(map_id, resolution_m=resolution_m)
@@ -123,7 +133,7 @@ def main() -> int:
     except (OSError, LogFormatError) as e:
         print(f"replay_and_plot: {e}", file=sys.stderr)
         return 2
-    vehicles_by_map = {}
+    vehicles_by_map: Dict[str, List[str]] = {}
     for v in header.vehicles:
         vehicles_by_map.setdefault(v.map_id or "default", []).append(v.vehicle_id)
     map_ids = sorted(vehicles_by_map)

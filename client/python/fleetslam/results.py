@@ -30,7 +30,7 @@ def _enum_name(enum_type: Any, value: int, prefix: str) -> str:
     return name[len(prefix) :] if name.startswith(prefix) else name
 
 
-def _proto_field():
+def _proto_field() -> Any:
     return field(default=None, repr=False, compare=False)
 
 
