@@ -150,6 +150,7 @@ struct EvalDopplerOptions {
   std::string log;
   double eval_range_m = 50.0;  // labels scored within this range of the vehicle
   bool per_radar = false;      // one cycle per radar scan instead of all radars of a dataset cycle
+  std::string config;          // server configuration whose engine.frontend (and cycle span) to evaluate
 };
 int EvalDoppler(const Global& g, const EvalDopplerOptions& o);
 

@@ -9,6 +9,7 @@
 #include "client/commands/commands.h"
 #include "client/dataset/nuscenes_log.h"
 #include "client/merges_file.h"
+#include "core/config/server_config.h"
 #include "core/dataset/doppler_eval.h"
 #include "core/eval/boundary_metrics.h"
 #include "core/eval/fleet_merge_metrics.h"
@@ -74,6 +75,9 @@ nlohmann::json DopplerReportJson(const DopplerEvalReport& r, double eval_range_m
       {"valid_cycle_fraction", r.valid_cycle_fraction}, {"invalid_cycles", invalid_cycles},
       {"speed_rmse_mps", r.speed_rmse_mps}, {"longitudinal_rmse_mps", r.longitudinal_rmse_mps},
       {"lateral_rmse_mps", r.lateral_rmse_mps}, {"yaw_rate_rmse_dps", r.yaw_rate_rmse_dps},
+      {"yaw_rate_mean_error_dps", r.yaw_rate_mean_error_dps},
+      {"longitudinal_mean_error_mps", r.longitudinal_mean_error_mps},
+      {"lateral_mean_error_mps", r.lateral_mean_error_mps},
       {"speed_max_abs_error_mps", r.speed_max_abs_error_mps},
       {"yaw_rate_max_abs_error_dps", r.yaw_rate_max_abs_error_dps},
       {"speed_error_over_sigma_rms", r.speed_error_over_sigma_rms},
@@ -411,31 +415,52 @@ int EvalDoppler(const Global& g, const EvalDopplerOptions& o) {
   auto scene = ReadNuScenesSceneFromLog(o.log);
   if (!scene.ok()) return Fail("eval doppler", scene.status());
   DopplerEvalOptions options;
+  if (!o.config.empty()) {
+    const auto config = LoadServerConfig(o.config);
+    if (!config.ok()) return Fail("eval doppler", config.status());
+    options.frontend = config->engine.trajectory.frontend;
+    options.max_cycle_span_s = config->engine.trajectory.max_cycle_span_s;
+  }
   options.eval_range_m = o.eval_range_m;
-  options.cycle_mode = o.per_radar ? DopplerCycleMode::kPerRadarScan : DopplerCycleMode::kSampleAllRadars;
+  // Whole-drive logs (dataset nuscenes-sweeps, radarscenes) have no dataset cycles: the engine's are used.
+  options.cycle_mode = o.per_radar                       ? DopplerCycleMode::kPerRadarScan
+                       : scene->sensor_data.samples.empty() ? DopplerCycleMode::kEngineCycles
+                                                            : DopplerCycleMode::kSampleAllRadars;
   const auto r = EvaluateDoppler(*scene, options);
   if (!r.ok()) return Fail("eval doppler", r.status());
   nlohmann::json j = DopplerReportJson(*r, options.eval_range_m);
   j["log"] = o.log;
+  j["scans_without_reference"] = scene->ground_truth.sweeps_without_pose;
   if (g.json) {
     PrintJson(j);
     return 0;
   }
   const auto met = [&](const char* key) { return j["targets_met"][key].get<bool>() ? "" : "  (target missed)"; };
-  std::printf("%s, %s: %d of %d cycles valid (%.3f)\n", r->scene_name.c_str(), DopplerCycleModeName(r->cycle_mode),
-              r->num_valid_cycles, r->num_cycles, r->valid_cycle_fraction);
+  std::printf("%s, %s: %d of %d cycles valid (%.3f)%s\n", r->scene_name.c_str(), DopplerCycleModeName(r->cycle_mode),
+              r->num_valid_cycles, r->num_cycles, r->valid_cycle_fraction,
+              scene->ground_truth.sweeps_without_pose > 0
+                  ? (", " + std::to_string(scene->ground_truth.sweeps_without_pose) +
+                     " scans outside the reference left out").c_str()
+                  : "");
   std::printf("  speed RMSE     %.3f m/s (longitudinal %.3f, lateral %.3f, max %.3f)   target < %.2f%s\n",
               r->speed_rmse_mps, r->longitudinal_rmse_mps, r->lateral_rmse_mps, r->speed_max_abs_error_mps,
               kSpeedRmseTargetMps, met("speed_rmse_mps"));
-  std::printf("  yaw-rate RMSE  %.3f deg/s (max %.3f)   target < %.1f%s\n", r->yaw_rate_rmse_dps,
-              r->yaw_rate_max_abs_error_dps, kYawRateRmseTargetDps, met("yaw_rate_rmse_dps"));
+  std::printf("  yaw-rate RMSE  %.3f deg/s (max %.3f, mean %+.3f)   target < %.1f%s\n", r->yaw_rate_rmse_dps,
+              r->yaw_rate_max_abs_error_dps, r->yaw_rate_mean_error_dps, kYawRateRmseTargetDps,
+              met("yaw_rate_rmse_dps"));
+  std::printf("  mean velocity error  longitudinal %+.3f m/s, lateral %+.3f m/s\n", r->longitudinal_mean_error_mps,
+              r->lateral_mean_error_mps);
   std::printf("  distance       radar %.2f m, truth %.2f m\n", r->distance_radar_m, r->distance_truth_m);
+  if (scene->ground_truth.boxes.empty() && scene->ground_truth.sweep_detection_labels.empty()) {
+    std::printf("  dynamic labels: not scored (the log has neither annotated boxes nor detection labels)\n");
+  } else {
   std::printf("  dynamic (clustered, within %.0f m)  precision %.3f, recall %.3f   targets > %.1f%s%s\n",
               options.eval_range_m, r->clustered_labels.precision(), r->clustered_labels.recall(), kLabelTarget,
               met("dynamic_precision"), met("dynamic_recall"));
   std::printf("  moving by Doppler (clustered or isolated): precision %.3f, recall %.3f; all ranges %.3f / %.3f\n",
               r->doppler_labels.precision(), r->doppler_labels.recall(), r->doppler_labels_all_ranges.precision(),
               r->doppler_labels_all_ranges.recall());
+  }
   std::printf("  detections: %d in, %d kept; %d in boxes without a velocity (not scored), %d unlabelled\n",
               r->filter_counts.input, r->filter_counts.kept(), r->detections_unknown_truth, r->detections_unlabelled);
   return 0;

@@ -159,6 +159,9 @@ StatusOr<NuScenesScene> NuScenesSceneFromLog(const v1::LogHeader& header, const 
     }
     gt.ego_poses.push_back(*p);
   }
+  std::unordered_map<uint64_t, const v1::DetectionLabels*> labels_of_seq;
+  for (const v1::DetectionLabels& l : truth.detection_labels()) labels_of_seq[l.seq()] = &l;
+  gt.static_label = truth.static_label();
   std::unordered_map<uint64_t, NuScenesEgoPose> pose_of_seq;
   for (int i = 0; i < truth.measurement_poses_size(); ++i) {
     const v1::MeasurementPose& m = truth.measurement_poses(i);
@@ -183,7 +186,10 @@ StatusOr<NuScenesScene> NuScenesSceneFromLog(const v1::LogHeader& header, const 
     StatusOr<SensorMessage> message = FromProto(record.message());
     if (!message.ok()) return message.status().WithContext(what);
     const auto pose = pose_of_seq.find(message->seq);
-    if (pose == pose_of_seq.end()) return InvalidArgument(what + ": no ground_truth.measurement_poses entry for its seq");
+    if (pose == pose_of_seq.end()) {  // measured outside the reference's span (whole drives): not evaluated
+      ++gt.sweeps_without_pose;
+      continue;
+    }
     if (!data.sweeps.empty() && message->stamp_ns < data.sweeps.back().stamp_ns) {
       return InvalidArgument(what + ": radar records are not time-ordered");
     }
@@ -201,6 +207,18 @@ StatusOr<NuScenesScene> NuScenesSceneFromLog(const v1::LogHeader& header, const 
         return InvalidArgument(what + ": cycle_id \"" + sweep.sample_token + "\" is not in ground_truth.cycles");
       }
       data.samples[sample->second].sweep_indices.push_back(static_cast<int>(data.sweeps.size()));
+    }
+    if (!labels_of_seq.empty()) {
+      const auto labels = labels_of_seq.find(message->seq);
+      std::vector<int32_t>& l = gt.sweep_detection_labels.emplace_back();
+      if (labels != labels_of_seq.end()) {
+        if (labels->second->labels_size() != static_cast<int>(sweep.scan.detections.size())) {
+          return InvalidArgument(what + ": " + std::to_string(labels->second->labels_size()) +
+                                 " ground_truth.detection_labels for " + std::to_string(sweep.scan.detections.size()) +
+                                 " detections");
+        }
+        l.assign(labels->second->labels().begin(), labels->second->labels().end());
+      }
     }
     data.sweeps.push_back(std::move(sweep));
     gt.sweep_ego_poses.push_back(pose->second);

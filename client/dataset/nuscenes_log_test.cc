@@ -225,7 +225,11 @@ TEST(NuScenesLogTest, RejectsLogsWithoutGroundTruthOrWithUnknownCycles) {
 
   v1::LogHeader no_pose = log->header;
   no_pose.mutable_ground_truth()->mutable_measurement_poses()->RemoveLast();
-  EXPECT_NE(NuScenesSceneFromLog(no_pose, log->records).status().message().find("record 3 (seq 4)"), std::string::npos);
+  // A scan measured outside the reference's span (whole drives) is left out of the evaluation and counted.
+  const auto without_pose = NuScenesSceneFromLog(no_pose, log->records);
+  ASSERT_TRUE(without_pose.ok()) << without_pose.status().ToString();
+  EXPECT_EQ(without_pose->ground_truth.sweeps_without_pose, 1);
+  EXPECT_EQ(without_pose->sensor_data.sweeps.size(), log->records.size() - 1);
 }
 
 TEST(NuScenesLogTest, TumHasFullPoses) {

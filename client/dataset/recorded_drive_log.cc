@@ -39,6 +39,7 @@ StatusOr<RecordedDriveLog> RecordedDriveToLog(const RecordedDrive& drive) {
   truth.set_scene(drive.scene);
   truth.set_vehicle_id(vehicle.vehicle_id);
   truth.set_label_scheme(drive.label_scheme);
+  if (!drive.label_scheme.empty()) truth.set_static_label(drive.static_label);
   for (const ReferencePose& p : drive.reference) *truth.add_ego_poses() = TruthPose(p.stamp_ns, p.T_world_vehicle);
 
   const MessageLimits limits;

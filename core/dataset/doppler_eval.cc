@@ -38,6 +38,21 @@ TruthLabel LabelDetection(const std::vector<const NuScenesBox*>& boxes, const Ei
   return label;
 }
 
+// The engine's cycles (trajectory_builder.h): a scan of a radar already in the open cycle, or one beyond
+// max_span_s after the cycle's first scan, closes it.
+std::vector<std::vector<int>> EngineCycles(const std::vector<NuScenesRadarSweep>& sweeps, double max_span_s) {
+  std::vector<std::vector<int>> cycles;
+  std::vector<int> open;
+  for (size_t i = 0; i < sweeps.size(); ++i) {
+    bool closes = !open.empty() && NanosToSeconds(sweeps[i].stamp_ns - sweeps[open.front()].stamp_ns) > max_span_s;
+    for (const int j : open) closes = closes || sweeps[j].channel == sweeps[i].channel;
+    if (closes) cycles.push_back(std::move(open)), open.clear();
+    open.push_back(static_cast<int>(i));
+  }
+  if (!open.empty()) cycles.push_back(std::move(open));
+  return cycles;
+}
+
 double Rms(double sum_sq, int n) { return n > 0 ? std::sqrt(sum_sq / n) : 0.0; }
 
 }  // namespace
@@ -60,7 +75,12 @@ void LabelScore::Add(bool predicted, bool moving) {
 }
 
 const char* DopplerCycleModeName(DopplerCycleMode mode) {
-  return mode == DopplerCycleMode::kSampleAllRadars ? "sample_all_radars" : "per_radar_scan";
+  switch (mode) {
+    case DopplerCycleMode::kSampleAllRadars: return "sample_all_radars";
+    case DopplerCycleMode::kPerRadarScan: return "per_radar_scan";
+    case DopplerCycleMode::kEngineCycles: return "engine_cycles";
+  }
+  return "?";
 }
 
 bool DopplerEvalOptions::IsValid(std::string* error) const {
@@ -71,6 +91,7 @@ bool DopplerEvalOptions::IsValid(std::string* error) const {
   if (!(box_margin_m >= 0.0)) return fail("box_margin_m: must be >= 0");
   if (!(gt_half_window_s > 0.0)) return fail("gt_half_window_s: must be > 0");
   if (!(eval_range_m > 0.0)) return fail("eval_range_m: must be > 0");
+  if (!(max_cycle_span_s > 0.0)) return fail("max_cycle_span_s: must be > 0");
   return true;
 }
 
@@ -79,8 +100,14 @@ StatusOr<DopplerEvalReport> EvaluateDoppler(const NuScenesScene& scene, const Do
   if (!options.IsValid(&error)) return InvalidArgument("doppler evaluation options: " + error);
   const NuScenesSensorData& data = scene.sensor_data;
   const NuScenesGroundTruth& gt = scene.ground_truth;
-  if (data.samples.empty() || gt.sweep_ego_poses.size() != data.sweeps.size()) {
+  if ((data.samples.empty() && options.cycle_mode == DopplerCycleMode::kSampleAllRadars) ||
+      gt.sweep_ego_poses.size() != data.sweeps.size()) {
     return InvalidArgument("doppler evaluation: scene '" + data.scene_name + "' has no samples or no sweep poses");
+  }
+  const bool detection_labels = !gt.sweep_detection_labels.empty();
+  if (detection_labels && gt.sweep_detection_labels.size() != data.sweeps.size()) {
+    return InvalidArgument("doppler evaluation: " + std::to_string(gt.sweep_detection_labels.size()) +
+                           " sweeps' detection labels for " + std::to_string(data.sweeps.size()) + " sweeps");
   }
   StatusOr<RadarFrontend> frontend = RadarFrontend::Create(data.rig, options.frontend);
   if (!frontend.ok()) return frontend.status();
@@ -91,14 +118,17 @@ StatusOr<DopplerEvalReport> EvaluateDoppler(const NuScenesScene& scene, const Do
     for (const NuScenesSample& s : data.samples) {
       if (!s.sweep_indices.empty()) cycles.push_back(s.sweep_indices);
     }
-  } else {
+  } else if (options.cycle_mode == DopplerCycleMode::kPerRadarScan) {
     for (size_t i = 0; i < data.sweeps.size(); ++i) cycles.push_back({static_cast<int>(i)});
+  } else {
+    cycles = EngineCycles(data.sweeps, options.max_cycle_span_s);
   }
 
   DopplerEvalReport report;
   report.scene_name = data.scene_name;
   report.cycle_mode = options.cycle_mode;
   double sq_speed = 0, sq_long = 0, sq_lat = 0, sq_yaw = 0, sq_speed_n = 0, sq_yaw_n = 0;
+  double sum_yaw = 0, sum_long = 0, sum_lat = 0;
   int observable_hits = 0;
   for (const std::vector<int>& cycle : cycles) {
     std::vector<StampedRadarScan> scans;
@@ -130,6 +160,9 @@ StatusOr<DopplerEvalReport> EvaluateDoppler(const NuScenesScene& scene, const Do
       sq_long += std::pow(v.x() - v_gt.x(), 2);
       sq_lat += std::pow(v.y() - v_gt.y(), 2);
       sq_yaw += e_yaw * e_yaw;
+      sum_yaw += e_yaw;
+      sum_long += v.x() - v_gt.x();
+      sum_lat += v.y() - v_gt.y();
       report.speed_max_abs_error_mps = std::max(report.speed_max_abs_error_mps, std::abs(e_speed));
       report.yaw_rate_max_abs_error_dps = std::max(report.yaw_rate_max_abs_error_dps, std::abs(e_yaw) * kRadToDeg);
       // Speed variance: the covariance projected on the direction of travel.
@@ -166,10 +199,14 @@ StatusOr<DopplerEvalReport> EvaluateDoppler(const NuScenesScene& scene, const Do
         const Eigen::Vector2d p = d.PointInSensorPlane();
         const Eigen::Vector3d p_global = T_global_sensor * Eigen::Vector3d(p.x(), p.y(), 0.0);
         const Eigen::Vector3d u_global = T_global_sensor.linear() * Eigen::Vector3d(p.x(), p.y(), 0.0).normalized();
-        const TruthLabel t = boxes == boxes_of_sample.end()
-                                 ? TruthLabel{}
-                                 : LabelDetection(boxes->second, p_global.head<2>(), u_global.head<2>(),
-                                                  sweep.stamp_ns, options);
+        TruthLabel t;
+        if (detection_labels) {
+          const std::vector<int32_t>& labels = gt.sweep_detection_labels[static_cast<size_t>(cycle[k])];
+          if (labels.size() != sweep.scan.detections.size()) { ++report.detections_unknown_truth; continue; }
+          t.truth = labels[j] == gt.static_label ? Truth::kStatic : Truth::kMoving;
+        } else if (boxes != boxes_of_sample.end()) {
+          t = LabelDetection(boxes->second, p_global.head<2>(), u_global.head<2>(), sweep.stamp_ns, options);
+        }
         if (t.truth == Truth::kUnknown) { ++report.detections_unknown_truth; continue; }
         const bool clustered = label == DetectionLabel::kDynamic;
         const bool predicted = clustered || label == DetectionLabel::kDynamicIsolated;
@@ -228,6 +265,11 @@ StatusOr<DopplerEvalReport> EvaluateDoppler(const NuScenesScene& scene, const Do
   report.longitudinal_rmse_mps = Rms(sq_long, n);
   report.lateral_rmse_mps = Rms(sq_lat, n);
   report.yaw_rate_rmse_dps = Rms(sq_yaw, n) * kRadToDeg;
+  if (n > 0) {
+    report.yaw_rate_mean_error_dps = sum_yaw / n * kRadToDeg;
+    report.longitudinal_mean_error_mps = sum_long / n;
+    report.lateral_mean_error_mps = sum_lat / n;
+  }
   report.speed_error_over_sigma_rms = Rms(sq_speed_n, n);
   report.yaw_rate_error_over_sigma_rms = Rms(sq_yaw_n, n);
   report.dynamic_precision = report.clustered_labels.precision();

@@ -9,7 +9,8 @@
 // cannot observe the full model, so the front end falls back to no side slip (v_y = 0 at the rear axle).
 // Ground-truth velocity: central finite differences of the interpolated ego poses at the cycle time, over
 // +- gt_half_window_s (0.25 s: the ego poses jitter by ~0.2 m/s over 0.1 s windows, which no car does).
-// Dynamic labels. A kept detection is truly moving when it lies in the footprint (grown by box_margin_m) of
+// Dynamic labels. Where the dataset labels every detection (ground_truth.sweep_detection_labels), those
+// labels are the truth. Otherwise a kept detection is truly moving when it lies in the footprint (grown by box_margin_m) of
 // an annotated box whose speed, from the instance's neighbouring annotations, exceeds
 // moving_speed_threshold_mps; the box is moved to the sweep's time with that velocity. Detections in boxes
 // whose velocity is unknown are not scored; all others are truly static. Positive = dynamic. Labels are
@@ -29,7 +30,10 @@
 
 namespace fleetslam {
 
-enum class DopplerCycleMode : uint8_t { kSampleAllRadars, kPerRadarScan };
+// kEngineCycles groups the sweeps as the engine does (trajectory_builder.h): scans of different radars whose
+// stamps lie within max_cycle_span_s of the cycle's first; for drives without dataset cycles (whole-drive
+// extracts, docs/datasets.md).
+enum class DopplerCycleMode : uint8_t { kSampleAllRadars, kPerRadarScan, kEngineCycles };
 const char* DopplerCycleModeName(DopplerCycleMode mode);
 
 struct DopplerEvalOptions {
@@ -39,6 +43,7 @@ struct DopplerEvalOptions {
   double box_margin_m = 0.5;  // ARS 408 position accuracy is a few decimetres; reflections sit on the surface
   double gt_half_window_s = 0.25;
   double eval_range_m = 50.0;
+  double max_cycle_span_s = 0.08;  // kEngineCycles: the engine's default
   bool keep_detection_records = false;  // fill DopplerEvalReport::detections
 
   bool IsValid(std::string* error) const;
@@ -90,6 +95,10 @@ struct DopplerEvalReport {
   double longitudinal_rmse_mps = 0.0;
   double lateral_rmse_mps = 0.0;
   double yaw_rate_rmse_dps = 0.0;
+  // Mean signed errors: a bias integrates into heading (yaw rate) and distance (speed) drift.
+  double yaw_rate_mean_error_dps = 0.0;
+  double longitudinal_mean_error_mps = 0.0;
+  double lateral_mean_error_mps = 0.0;
   double speed_max_abs_error_mps = 0.0;
   double yaw_rate_max_abs_error_dps = 0.0;
   double speed_error_over_sigma_rms = 0.0;     // ~1 when the reported covariance is consistent

@@ -68,6 +68,12 @@ struct NuScenesGroundTruth {
   std::vector<NuScenesEgoPose> ego_poses;        // all poses of the scene's data, time-ordered
   std::vector<NuScenesEgoPose> sweep_ego_poses;  // the pose of each sweep (same index as sensor_data.sweeps)
   std::vector<NuScenesBox> boxes;
+  // Datasets that label every detection instead of boxing objects (RadarScenes, read back from a log by
+  // NuScenesSceneFromLog): per sweep, one label per detection (empty: unlabelled), and the label that means
+  // static (every other is moving). Scored instead of the boxes where present.
+  std::vector<std::vector<int32_t>> sweep_detection_labels;  // empty, or one entry per sweep
+  int32_t static_label = -1;
+  int sweeps_without_pose = 0;  // read back from a log: radar records without a measurement pose, left out
 };
 
 struct NuScenesScene {
