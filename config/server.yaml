@@ -82,6 +82,10 @@ engine:
     # Scans of different radars within this span of a cycle's first scan are one cycle (ARS 408: ~72 ms,
     # SRR: 50-75 ms); a second scan of a radar already in the cycle closes it as well.
     max_cycle_span_s: 0.08
+    # Fuse the Doppler yaw rate beside a gyro only on rigs whose radars spread at least this far along the
+    # car (max - min mount x): the fit sees yaw rate through the radars' velocity differences, so a few cm/s
+    # of calibration error become e / spread of yaw-rate bias, which the EKF would learn as gyro bias.
+    doppler_yaw_rate_min_radar_spread_m: 1.0
     # doppler: static = inliers of the cycle's Doppler ego-velocity fit; odometry: seed 000 eq. 1 with the
     # EKF's velocity and yaw rate and odometry_dynamic_threshold_mps.
     static_dynamic_split: doppler

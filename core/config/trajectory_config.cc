@@ -58,6 +58,8 @@ Status ReadEgoVelocity(YamlSection s, RadarFrontendOptions* f) {
 
 Status ReadFrontend(YamlSection s, TrajectoryBuilderOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_cycle_span_s", &o->max_cycle_span_s, 0.001, 1.0));
+  FLEETSLAM_RETURN_IF_ERROR(
+      s.Get("doppler_yaw_rate_min_radar_spread_m", &o->doppler_yaw_rate_min_radar_spread_m, 0.0, 1000.0));
   bool doppler = o->split == StaticDynamicSplit::kDoppler;
   FLEETSLAM_RETURN_IF_ERROR(ReadChoice(s, "static_dynamic_split", "doppler", "odometry", &doppler));
   o->split = doppler ? StaticDynamicSplit::kDoppler : StaticDynamicSplit::kOdometry;

@@ -116,10 +116,13 @@ CtraEkf::Step CtraEkf::Apply(const Step& previous, int64_t stamp_ns, const Measu
   } else if (const auto* g = std::get_if<GnssMeasurement>(&m)) {
     l = ctra::GnssModel(s.x, g->antenna_world_m, g->stddev_m, antenna_);
   } else if (const auto* r = std::get_if<EgoVelocityEstimate>(&m)) {
-    l = ctra::RadarEgoVelocityModel(s.x, *r, o.radar_covariance_scale);
+    const bool gyro = previous.last_imu_ns && NanosToSeconds(stamp_ns - *previous.last_imu_ns) < 1.0;
+    l = ctra::RadarEgoVelocityModel(s.x, *r, o.radar_covariance_scale, o.radar_yaw_rate_with_gyro || !gyro);
   }
   s.last_wheel_speed_ns = previous.last_wheel_speed_ns;
   if (std::holds_alternative<WheelMeasurement>(m)) s.last_wheel_speed_ns = stamp_ns;
+  s.last_imu_ns = previous.last_imu_ns;
+  if (std::holds_alternative<ImuMeasurement>(m)) s.last_imu_ns = stamp_ns;
   if (!l) return s;
   int& streak = s.consecutive_gated[static_cast<size_t>(m.index() - 1)];  // variant index 1..4 = sensor kind
   // A Doppler fit that locks onto a large mover (a bus passing a radar fills most of its detections) stays

@@ -97,6 +97,7 @@ class CtraEkf {
     bool forced = false;  // applied ungated after a streak of rejections
     std::array<int, 4> consecutive_gated{};  // per sensor kind (wheel, IMU, GNSS, radar) up to this step
     std::optional<int64_t> last_wheel_speed_ns;  // the latest wheel speed up to this step
+    std::optional<int64_t> last_imu_ns;          // the latest IMU up to this step
   };
 
   CtraEkf(const CtraEkfOptions& options, const Eigen::Vector2d& antenna) : options_(options), antenna_(antenna) {}

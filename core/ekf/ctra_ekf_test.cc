@@ -172,6 +172,39 @@ TEST(CtraEkfTest, RadarEgoVelocityIsAMeasurement) {
   EXPECT_NEAR(est->x(ctra::kBw), 0.01 * 1.0, 0.01);
 }
 
+// A Doppler yaw rate with a systematic error (+0.02 rad/s, about 1.1 deg/s) beside the gyro: fused, the
+// filter takes the offset for gyro bias and the yaw rate follows the radar; with radar_yaw_rate_with_gyro
+// false only the radar's velocity is fused and the gyro keeps the yaw rate.
+TEST(CtraEkfTest, ABiasedDopplerYawRateStaysOutBesideAGyroWhenAsked) {
+  const auto truth = Drive(10.0, kSimDt);
+  std::vector<Message> imu_only;
+  for (const Message& m : Simulate(truth, Sensors{}, false, 2)) {
+    if (m.kind == 0) imu_only.push_back(m);
+  }
+  const auto yaw_rate_error = [&](bool fuse_yaw_rate) {
+    CtraEkfOptions options;
+    options.radar_yaw_rate_with_gyro = fuse_yaw_rate;
+    auto ekf = CtraEkf::Create(options);
+    EXPECT_TRUE(ekf.ok());
+    size_t next_imu = 0;
+    for (size_t k = 0; k < truth.size(); k += 72) {
+      EgoVelocityEstimate e;
+      e.stamp_ns = SecondsToNanos(truth[k].t) + 5;
+      e.velocity.velocity_vehicle_mps = Eigen::Vector2d(truth[k].v, 0.0);
+      e.velocity.yaw_rate_radps = truth[k].w + 0.02;
+      e.covariance = Eigen::Vector3d(0.03 * 0.03, 0.02 * 0.02, 0.01 * 0.01).asDiagonal();
+      while (next_imu < imu_only.size() && imu_only[next_imu].stamp_ns < e.stamp_ns) Feed(&*ekf, imu_only[next_imu++]);
+      EXPECT_TRUE(ekf->AddRadarEgoVelocity(e).ok());
+    }
+    const auto est = ekf->EstimateAt(SecondsToNanos(9.9));
+    EXPECT_TRUE(est.ok());
+    return std::abs(ctra::TrueYawRate(est->x) - truth[9900].w);
+  };
+  const double fused = yaw_rate_error(true), gyro_only = yaw_rate_error(false);
+  EXPECT_GT(fused, 0.01);
+  EXPECT_LT(gyro_only, 0.005);
+}
+
 TEST(CtraEkfTest, LateMessagesWithinTheWindowGiveTheInOrderResult) {
   const auto truth = Drive(8.0, kSimDt);
   const auto messages = Simulate(truth, Sensors{}, true, 4);

@@ -24,6 +24,12 @@ struct CtraEkfOptions {
   double imu_gyro_stddev_radps = 0.005;        // automotive MEMS gyro, ~0.3 deg/s
   double gnss_default_stddev_m = 3.0;          // when a fix reports no horizontal accuracy
   double radar_covariance_scale = 1.0;         // multiplies the front end's ego-velocity covariance
+  // Whether the radar ego-velocity's yaw rate is fused while a gyro is (an IMU within the last second). The
+  // Doppler yaw rate carries systematic errors of the radars' geometry and calibration that are not white
+  // noise: fused beside a gyro, the filter takes them for the gyro's bias and gain. false: only the velocity
+  // part is fused then (the marginal of the estimate), and the gyro alone gives the yaw rate. Set by the
+  // trajectory builder from the rig (doppler_yaw_rate_min_radar_spread_m), not a configuration key.
+  bool radar_yaw_rate_with_gyro = true;
 
   // Innovation gating: a measurement whose squared Mahalanobis innovation exceeds the chi-square quantile
   // for its dimension (1, 2, 3) is rejected as an outlier. Defaults: the 99.9 % quantiles.

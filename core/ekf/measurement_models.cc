@@ -1,5 +1,7 @@
 #include "core/ekf/measurement_models.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <vector>
 
@@ -59,7 +61,8 @@ Linearization GnssModel(const State& x, const Eigen::Vector2d& antenna_world_m, 
   return l;
 }
 
-Linearization RadarEgoVelocityModel(const State& x, const EgoVelocityEstimate& e, double covariance_scale) {
+Linearization RadarEgoVelocityModel(const State& x, const EgoVelocityEstimate& e, double covariance_scale,
+                                    bool use_yaw_rate) {
   // Components the front end's model estimated: kFull (v_x, v_y, w), kNoSideSlip (v_x, w), kTranslationOnly
   // (v_x, v_y) in the order of EgoVelocityEstimate::covariance.
   std::vector<int> rows;
@@ -68,6 +71,7 @@ Linearization RadarEgoVelocityModel(const State& x, const EgoVelocityEstimate& e
     case EgoMotionModel::kNoSideSlip: rows = {0, 2}; break;
     case EgoMotionModel::kTranslationOnly: rows = {0, 1}; break;
   }
+  if (!use_yaw_rate) rows.erase(std::remove(rows.begin(), rows.end(), 2), rows.end());
   const Eigen::Vector3d z(e.velocity.velocity_vehicle_mps.x(), e.velocity.velocity_vehicle_mps.y(),
                           e.velocity.yaw_rate_radps);
   const Eigen::Vector3d h(x(kVx), x(kVy), TrueYawRate(x));

@@ -36,7 +36,9 @@ Linearization ImuModel(const State& x, const Eigen::Vector3d& accel_gyro, double
 Linearization GnssModel(const State& x, const Eigen::Vector2d& antenna_world_m, double stddev_m,
                         const Eigen::Vector2d& antenna_vehicle_m);
 // `covariance_scale` inflates the estimate's covariance (>= 1 when the front end is overconfident).
-Linearization RadarEgoVelocityModel(const State& x, const EgoVelocityEstimate& estimate, double covariance_scale);
+// use_yaw_rate false: the estimate's yaw rate is left out (its marginal over the velocity is fused).
+Linearization RadarEgoVelocityModel(const State& x, const EgoVelocityEstimate& estimate, double covariance_scale,
+                                    bool use_yaw_rate = true);
 
 }  // namespace ctra
 }  // namespace fleetslam

@@ -9,6 +9,16 @@
 #include "core/common/time.h"
 
 namespace fleetslam {
+
+double RadarLongitudinalSpreadM(const SensorRig& rig) {
+  if (rig.radars.empty()) return 0.0;
+  double min_x = rig.radars.front().T_vehicle_sensor.translation().x(), max_x = min_x;
+  for (const RadarMount& m : rig.radars) {
+    min_x = std::min(min_x, m.T_vehicle_sensor.translation().x());
+    max_x = std::max(max_x, m.T_vehicle_sensor.translation().x());
+  }
+  return max_x - min_x;
+}
 namespace {
 
 // The covariance of (x, y, v_x, v_y) in axes rotated by R: blockdiag(R, R) P blockdiag(R, R)^T.
@@ -34,6 +44,10 @@ bool TrajectoryBuilderOptions::IsValid(std::string* error) const {
     *error = "max_cycle_span_s: must be in (0, 1]";
     return false;
   }
+  if (!(doppler_yaw_rate_min_radar_spread_m >= 0.0)) {
+    *error = "doppler_yaw_rate_min_radar_spread_m: must be >= 0";
+    return false;
+  }
   if (!alignment.IsValid(&e)) {
     *error = "alignment: " + e;
     return false;
@@ -57,7 +71,9 @@ StatusOr<TrajectoryBuilder> TrajectoryBuilder::Create(const VehicleDescription& 
   if (!options.IsValid(&error)) return InvalidArgument("trajectory builder options: " + error);
   auto frontend = RadarFrontend::Create(vehicle.rig, options.frontend);
   FLEETSLAM_RETURN_IF_ERROR(frontend.status());
-  auto ekf = CtraEkf::Create(options.ekf, vehicle.rig.gnss_antenna_vehicle_m.head<2>());
+  CtraEkfOptions ekf_options = options.ekf;
+  ekf_options.radar_yaw_rate_with_gyro = RadarLongitudinalSpreadM(vehicle.rig) >= options.doppler_yaw_rate_min_radar_spread_m;
+  auto ekf = CtraEkf::Create(ekf_options, vehicle.rig.gnss_antenna_vehicle_m.head<2>());
   FLEETSLAM_RETURN_IF_ERROR(ekf.status());
   std::optional<LocalEnuConverter> enu;
   if (world_origin) {

@@ -63,9 +63,19 @@ struct TrajectoryBuilderOptions {
   // inserted when true: a generic range sensor's returns are then mapped, at the risk of mapping movers.
   bool insert_unclassified = true;
   bool fuse_radar_ego_velocity = true;
+  // The Doppler yaw rate is fused beside a gyro only on rigs whose radars spread at least this far along the
+  // car (RadarLongitudinalSpreadM). The fit sees yaw rate through differences of the radars' velocities, so a
+  // systematic velocity error e (calibration, per-radar range-rate offsets; a few cm/s) becomes a yaw-rate
+  // error of about e / spread, which is not white noise: fused beside a gyro the EKF learns it as gyro bias.
+  // Measured (docs/radar-frontend.md): nuScenes (radars over 3.97 m) fuse it to advantage, RadarScenes (all
+  // four at the front corners, 0.2 m) drift 17 % with it and 0.4 % without it. Without a gyro it is fused.
+  double doppler_yaw_rate_min_radar_spread_m = 1.0;
 
   bool IsValid(std::string* error) const;
 };
+
+// The spread of the rig's radars along the vehicle's x axis (max - min of their mount x), metres.
+double RadarLongitudinalSpreadM(const SensorRig& rig);
 
 struct TrajectoryBuilderCounters {
   uint64_t scans = 0;

@@ -256,3 +256,25 @@ TEST(TrajectoryBuilderTest, InvalidOptionsNameTheField) {
 
 }  // namespace
 }  // namespace fleetslam
+
+namespace fleetslam {
+namespace {
+
+TEST(TrajectoryBuilderTest, RadarSpreadIsTheExtentOfTheMountsAlongTheCar) {
+  SensorRig rig;
+  EXPECT_EQ(RadarLongitudinalSpreadM(rig), 0.0);
+  for (const double x_m : {3.663, 3.86, -0.562}) {
+    RadarMount m;
+    m.T_vehicle_sensor.translation() = Eigen::Vector3d(x_m, 0.5, 0.5);
+    rig.radars.push_back(m);
+  }
+  EXPECT_NEAR(RadarLongitudinalSpreadM(rig), 3.86 + 0.562, 1e-12);
+  TrajectoryBuilderOptions options;
+  options.doppler_yaw_rate_min_radar_spread_m = -1.0;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("doppler_yaw_rate_min_radar_spread_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fleetslam
