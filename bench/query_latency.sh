@@ -40,7 +40,7 @@ for k in $(seq 1 "$vehicles"); do
     -o "$work/v$k.log" --json > /dev/null
 done
 rm -f "$work/addr"
-"$server" --config "$config" --listen 127.0.0.1:0 --ready-file "$work/addr" --state-dir "$work/state" > "$work/server.log" 2>&1 &
+"$server" --config "$config" --insecure --listen 127.0.0.1:0 --ready-file "$work/addr" --state-dir "$work/state" > "$work/server.log" 2>&1 &
 server_pid=$!
 for _ in $(seq 1 300); do [[ -s "$work/addr" ]] && break; sleep 0.1; done
 addr=$(cat "$work/addr")

@@ -75,7 +75,7 @@ done
 
 log "== starting fleetslam-server"
 rm -f "$work/addr"
-"$server" --config "$config" --listen 127.0.0.1:0 --ready-file "$work/addr" --state-dir "$work/state" \
+"$server" --config "$config" --insecure --listen 127.0.0.1:0 --ready-file "$work/addr" --state-dir "$work/state" \
   ${durability:+--durability "$durability"} > "$work/server.log" 2>&1 &
 server_pid=$!
 for _ in $(seq 1 300); do

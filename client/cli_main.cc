@@ -14,6 +14,16 @@ int main(int argc, char** argv) {
   if (const char* env = std::getenv("FLEETSLAM_SERVER")) g.server = env;
   app.add_option("--server", g.server, "server address HOST:PORT (default: $FLEETSLAM_SERVER or 127.0.0.1:50051)");
   app.add_option("--connect-timeout-ms", g.connect_timeout_ms, "how long to wait for the server")->capture_default_str();
+  // Every command that connects uses these (docs/security.md); the environment gives the defaults.
+  if (const char* env = std::getenv("FLEETSLAM_TLS_CA")) g.tls_ca = env;
+  if (const char* env = std::getenv("FLEETSLAM_TLS_CERT")) g.tls_cert = env;
+  if (const char* env = std::getenv("FLEETSLAM_TLS_KEY")) g.tls_key = env;
+  if (const char* env = std::getenv("FLEETSLAM_TOKEN")) g.token = env;
+  app.add_option("--tls-ca", g.tls_ca, "TLS: the CA that signed the server's certificate, PEM ($FLEETSLAM_TLS_CA)");
+  app.add_option("--tls-cert", g.tls_cert, "mutual TLS: this client's certificate, PEM ($FLEETSLAM_TLS_CERT)");
+  app.add_option("--tls-key", g.tls_key, "mutual TLS: the client certificate's key, PEM ($FLEETSLAM_TLS_KEY)");
+  app.add_option("--token", g.token, "bearer token sent with every call ($FLEETSLAM_TOKEN; preferred: the command "
+                                     "line is visible to other users of the machine)");
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   int rc = 0;
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <condition_variable>
 #include <deque>
+#include <fstream>
+#include <grpcpp/support/client_interceptor.h>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -22,6 +24,60 @@ StatusOr<Response> Unary(Call call) {
   return response;
 }
 
+// Adds `authorization: Bearer <token>` to every call's initial metadata.
+class TokenInterceptor final : public grpc::experimental::Interceptor {
+ public:
+  explicit TokenInterceptor(const std::string& token) : value_("Bearer " + token) {}
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+      methods->GetSendInitialMetadata()->insert({"authorization", value_});
+    }
+    methods->Proceed();
+  }
+
+ private:
+  std::string value_;
+};
+
+class TokenInterceptorFactory final : public grpc::experimental::ClientInterceptorFactoryInterface {
+ public:
+  explicit TokenInterceptorFactory(std::string token) : token_(std::move(token)) {}
+  grpc::experimental::Interceptor* CreateClientInterceptor(grpc::experimental::ClientRpcInfo*) override {
+    return new TokenInterceptor(token_);
+  }
+
+ private:
+  std::string token_;
+};
+
+StatusOr<std::string> ReadPem(const std::string& option, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) return NotFound(option + " " + path + " cannot be read");
+  if (text.empty()) return NotFound(option + " " + path + " cannot be read or is empty");
+  return text;
+}
+
+StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentials(const ConnectionOptions& o) {
+  if (!o.tls()) {
+    if (!o.tls_key_file.empty()) return InvalidArgument("--tls-key needs --tls-cert (the client certificate)");
+    return grpc::InsecureChannelCredentials();
+  }
+  if (o.tls_cert_file.empty() != o.tls_key_file.empty()) {
+    return InvalidArgument(o.tls_cert_file.empty() ? "--tls-key needs --tls-cert (the client certificate)"
+                                                   : "--tls-cert needs --tls-key (the client certificate's key)");
+  }
+  grpc::SslCredentialsOptions ssl;
+  if (!o.tls_ca_file.empty()) {
+    FLEETSLAM_ASSIGN_OR_RETURN(ssl.pem_root_certs, ReadPem("--tls-ca", o.tls_ca_file));
+  }
+  if (!o.tls_cert_file.empty()) {
+    FLEETSLAM_ASSIGN_OR_RETURN(ssl.pem_cert_chain, ReadPem("--tls-cert", o.tls_cert_file));
+    FLEETSLAM_ASSIGN_OR_RETURN(ssl.pem_private_key, ReadPem("--tls-key", o.tls_key_file));
+  }
+  return grpc::SslCredentials(ssl);
+}
+
 bool Retryable(StatusCode code) { return code == StatusCode::kUnavailable || code == StatusCode::kResourceExhausted; }
 
 }  // namespace
@@ -35,13 +91,21 @@ FleetClient::FleetClient(std::shared_ptr<grpc::Channel> channel)
     : channel_(std::move(channel)), stub_(v1::FleetSlam::NewStub(channel_)) {}
 
 StatusOr<std::unique_ptr<FleetClient>> FleetClient::Connect(const std::string& address,
-                                                            std::chrono::milliseconds timeout) {
+                                                            std::chrono::milliseconds timeout,
+                                                            const ConnectionOptions& connection) {
+  FLEETSLAM_ASSIGN_OR_RETURN(auto credentials, ChannelCredentials(connection));
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(256 * 1024 * 1024);
-  auto channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;
+  if (!connection.token.empty()) interceptors.push_back(std::make_unique<TokenInterceptorFactory>(connection.token));
+  auto channel =
+      grpc::experimental::CreateCustomChannelWithInterceptors(address, credentials, args, std::move(interceptors));
   if (!channel->WaitForConnected(std::chrono::system_clock::now() + timeout)) {
     return Unavailable("cannot connect to fleetslam-server at " + address + " within " +
-                       std::to_string(timeout.count()) + " ms");
+                       std::to_string(timeout.count()) + " ms" +
+                       (connection.tls() ? " (TLS: is the server's certificate signed by --tls-ca and issued for this "
+                                           "host? a mutual-TLS server also needs --tls-cert and --tls-key)"
+                                         : " (plain text: a TLS server needs --tls-ca)"));
   }
   return std::unique_ptr<FleetClient>(new FleetClient(std::move(channel)));
 }

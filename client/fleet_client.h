@@ -72,10 +72,25 @@ struct StreamReport {
   std::vector<float> ack_latency_ms;
 };
 
+// How a client reaches a secured server (docs/security.md). TLS is used when tls_ca_file or tls_cert_file is
+// set: the server's certificate is verified against tls_ca_file (empty: the system's roots) and must name the
+// host of the address (dev certs: 127.0.0.1 and localhost). tls_cert_file + tls_key_file: the client's own
+// certificate for mutual TLS. `token`: sent as `authorization: Bearer <token>` on every call of the channel
+// (also over plain text, to a server with server.insecure: true and a tokens file).
+struct ConnectionOptions {
+  std::string tls_ca_file;
+  std::string tls_cert_file;
+  std::string tls_key_file;
+  std::string token;
+  bool tls() const { return !tls_ca_file.empty() || !tls_cert_file.empty(); }
+};
+
 class FleetClient {
  public:
-  // Connects to HOST:PORT, waiting up to `timeout` for the channel.
-  static StatusOr<std::unique_ptr<FleetClient>> Connect(const std::string& address, std::chrono::milliseconds timeout);
+  // Connects to HOST:PORT, waiting up to `timeout` for the channel (and its TLS handshake). INVALID_ARGUMENT for
+  // options that do not fit (a key without its certificate), NOT_FOUND for a file that cannot be read.
+  static StatusOr<std::unique_ptr<FleetClient>> Connect(const std::string& address, std::chrono::milliseconds timeout,
+                                                        const ConnectionOptions& connection = {});
 
   StatusOr<v1::RegisterVehicleResponse> RegisterVehicle(const v1::RegisterVehicleRequest& request);
   StatusOr<v1::ListVehiclesResponse> ListVehicles(const std::string& map_id);

@@ -3,9 +3,19 @@
 # Units are in the key names.
 
 server:
-  # HOST:PORT to listen on (insecure gRPC; TLS arrives with per-client credentials). Port 0 picks a free
-  # port; --listen on the command line overrides this, and --ready-file reports the bound address.
+  # HOST:PORT to listen on. Port 0 picks a free port; --listen on the command line overrides this, and
+  # --ready-file reports the bound address.
   listen: 127.0.0.1:50051
+  # Transport security (docs/security.md). The server starts only with TLS (cert_file and key_file, PEM) or
+  # with insecure: true (plain text, logged as a warning); this file says neither, so give one on the command
+  # line: --tls-cert F --tls-key F [--tls-client-ca F], or --insecure. client_ca_file: mutual TLS, every client
+  # must present a certificate signed by that CA. scripts/dev-certs.sh DIR writes a CA and certificates for
+  # 127.0.0.1 and localhost for tests and the demo.
+  tls:
+    cert_file: ""
+    key_file: ""
+    client_ca_file: ""
+  insecure: false
   # The Ingest stream acknowledges at least every N accepted messages (and on every rejection).
   ack_every: 32
   # Largest gRPC message the server accepts, bytes. Larger messages are answered RESOURCE_EXHAUSTED.

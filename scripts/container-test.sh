@@ -8,7 +8,7 @@
 #   2. makes the base image docker.io/library/debian:bookworm locally with debootstrap (minbase)
 #      from this machine's Debian mirror, unless buildah's storage already holds it;
 #   3. buildah bud --pull=never -t fleetslam:latest . (FROM debian:bookworm resolves to that local base);
-#   4. runs fleetslam-server in a container from the image on a free loopback port (chroot isolation
+#   4. runs fleetslam-server (--insecure) in a container from the image on a free loopback port (chroot isolation
 #      shares the host network), and checks that the grpc.health.v1 check (`fleetslam health`) answers
 #      SERVING, that `fleetslam --server 127.0.0.1:PORT status --json` reports "serving": true, that ldd finds every library of both binaries, that no -dev package
 #      is installed, that it runs as user fleetslam, and that the server drains and exits 0 on SIGTERM;
@@ -303,8 +303,9 @@ check $? "container user is fleetslam (got: $user_out)"
 # (a) the server answers the gRPC health check as SERVING
 port=$(free_port)
 log "starting fleetslam-server in container $RUN_CTR on 127.0.0.1:$port"
+# Plain text on the container's loopback (the shipped config says neither TLS nor insecure; docs/security.md).
 bah run --isolation chroot "$RUN_CTR" -- fleetslam-server --config /etc/fleetslam/server.yaml \
-  --listen "127.0.0.1:$port" >"$workdir/server.log" 2>&1 &
+  --listen "127.0.0.1:$port" --insecure >"$workdir/server.log" 2>&1 &
 server_pid=$!
 
 status_out=

@@ -2,8 +2,9 @@
 # The fleetslam demo, end to end on the embedded defaults:
 #   1. installs what is missing and builds;
 #   2. simulates a two-car drive round a town block (radar rig, wheel speed, IMU, GNSS) into out/drive.log;
-#   3. starts fleetslam-server on a free loopback port;
-#   4. streams the drive through the real CLI client over gRPC (acknowledged, resumable);
+#   3. writes throw-away certificates (scripts/dev-certs.sh) and starts fleetslam-server with TLS on a free
+#      loopback port;
+#   4. streams the drive through the real CLI client over gRPC and TLS (acknowledged, resumable);
 #   5. queries the results and writes them to out/: map.png, map.pgm + map.yaml, trajectory_<vehicle>.tum,
 #      summary.json, boundaries.geojson, pose_graph.g2o, and the saved state out/state/demo.fsstate (LoadState or
 #      `fleetslam-server --load-state` brings the map back);
@@ -21,9 +22,14 @@ cli=build/bin/fleetslam
 echo "== simulating the drive"
 "$cli" sim --scenario demo-loop --seed 1 -o "$out/drive.log" --truth "$out/truth.json"
 
-echo "== starting fleetslam-server"
+echo "== dev certificates (a throw-away CA in $out/certs: for the demo only, docs/security.md)"
+scripts/dev-certs.sh "$out/certs" >/dev/null
+export FLEETSLAM_TLS_CA="$out/certs/ca.pem"  # the CLI verifies the server's certificate against it
+
+echo "== starting fleetslam-server (TLS)"
 build/bin/fleetslam-server --config config/server.yaml --listen 127.0.0.1:0 --ready-file "$out/server.addr" \
-  --state-dir "$out/state" > "$out/server.log" 2>&1 &
+  --state-dir "$out/state" --tls-cert "$out/certs/server.pem" --tls-key "$out/certs/server.key" \
+  > "$out/server.log" 2>&1 &
 server_pid=$!
 cleanup() { if kill -0 "$server_pid" 2>/dev/null; then kill -TERM "$server_pid"; wait "$server_pid" || true; fi; }
 trap cleanup EXIT

@@ -2,7 +2,11 @@
 //
 //   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--state-dir DIR]
 //                    [--durability log|none] [--load-state FILE]
+//                    [--tls-cert F --tls-key F [--tls-client-ca F]] [--insecure]
 //
+// Transport (docs/security.md): TLS with the server certificate and key of server.tls (mutual TLS with
+// client_ca_file: every client presents a certificate of that CA), or plain text only with server.insecure:
+// true, logged as a warning. Neither: the server does not start.
 // Start: with server.durability `log` (the default), the durable store under state_dir is opened and
 // recovered (checkpoints restored, the log replayed) before the port is opened (docs/durability.md).
 // SIGTERM / SIGINT: stop accepting, let in-flight RPCs and queued processing finish (up to
@@ -15,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "api/durable_ingest.h"
@@ -73,6 +78,31 @@ Durability OpenDurability(const fleetslam::ServerOptions& options, fleetslam::Fl
   return d;
 }
 
+// The server's credentials from server.tls, or plain text (insecure: true, checked by CheckTransportSecurity).
+fleetslam::StatusOr<std::shared_ptr<grpc::ServerCredentials>> TransportCredentials(
+    const fleetslam::ServerOptions& options) {
+  if (!options.tls.enabled()) return grpc::InsecureServerCredentials();
+  const auto read = [](const std::string& key, const std::string& path) -> fleetslam::StatusOr<std::string> {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream text;
+    if (in) text << in.rdbuf();
+    if (!in || text.str().empty()) {
+      return fleetslam::FailedPrecondition("server.tls." + key + ": " + path + " cannot be read or is empty");
+    }
+    return text.str();
+  };
+  FLEETSLAM_ASSIGN_OR_RETURN(const std::string cert, read("cert_file", options.tls.cert_file));
+  FLEETSLAM_ASSIGN_OR_RETURN(const std::string key, read("key_file", options.tls.key_file));
+  grpc::SslServerCredentialsOptions ssl(options.tls.mutual()
+                                            ? GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY
+                                            : GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+  ssl.pem_key_cert_pairs.push_back({key, cert});
+  if (options.tls.mutual()) {
+    FLEETSLAM_ASSIGN_OR_RETURN(ssl.pem_root_certs, read("client_ca_file", options.tls.client_ca_file));
+  }
+  return grpc::SslServerCredentials(ssl);
+}
+
 std::string HostOf(const std::string& address) {
   const auto colon = address.rfind(':');
   return colon == std::string::npos ? address : address.substr(0, colon);
@@ -102,6 +132,16 @@ int main(int argc, char** argv) {
   app.add_option("--durability", durability_mode, "log | none (overrides server.durability)")
       ->check(CLI::IsMember({"log", "none"}));
   app.add_option("--load-state", load_state, "load a saved state (SaveState) before serving")->check(CLI::ExistingFile);
+  fleetslam::TlsOptions tls;
+  bool insecure = false;
+  app.add_option("--tls-cert", tls.cert_file, "server certificate chain, PEM (overrides server.tls.cert_file)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", tls.key_file, "the certificate's private key, PEM (overrides server.tls.key_file)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-client-ca", tls.client_ca_file,
+                 "mutual TLS: clients must present a certificate of this CA, PEM (overrides server.tls.client_ca_file)")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--insecure", insecure, "serve plain text (server.insecure: true); not with TLS");
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -113,6 +153,20 @@ int main(int argc, char** argv) {
   if (!listen.empty()) config->server.listen_address = listen;
   if (!state_dir.empty()) config->server.state_dir = state_dir;
   if (!durability_mode.empty()) config->server.durability = durability_mode;
+  if (tls.enabled() || !tls.client_ca_file.empty()) {
+    config->server.tls = tls;  // the command line's TLS replaces the file's as a whole
+    config->server.insecure = false;
+  }
+  if (insecure) config->server.insecure = true;
+  if (const fleetslam::Status secure = fleetslam::CheckTransportSecurity(config->server); !secure.ok()) {
+    std::fprintf(stderr, "fleetslam-server: %s\n", secure.ToString().c_str());
+    return 2;
+  }
+  auto credentials = TransportCredentials(config->server);
+  if (!credentials.ok()) {
+    std::fprintf(stderr, "fleetslam-server: %s\n", credentials.status().ToString().c_str());
+    return 2;
+  }
   std::string shutdown_state;
   if (!config->server.save_state_on_shutdown.empty()) {
     auto path = fleetslam::ResolveStatePath(config->server.state_dir, config->server.save_state_on_shutdown);
@@ -157,7 +211,7 @@ int main(int argc, char** argv) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int bound_port = 0;
-  builder.AddListeningPort(config->server.listen_address, grpc::InsecureServerCredentials(), &bound_port);
+  builder.AddListeningPort(config->server.listen_address, *credentials, &bound_port);
   builder.SetMaxReceiveMessageSize(config->server.max_message_bytes);
   builder.SetMaxSendMessageSize(config->server.max_message_bytes);
   grpc::ResourceQuota quota("fleetslam");
@@ -176,8 +230,13 @@ int main(int argc, char** argv) {
     std::ofstream(tmp) << bound << "\n";
     std::rename(tmp.c_str(), ready_file.c_str());  // atomic: readers never see a partial address
   }
-  spdlog::info("fleetslam-server {} serving on {} ({} worker threads)", FLEETSLAM_VERSION, bound,
+  spdlog::info("fleetslam-server {} serving on {} ({}, {} worker threads)", FLEETSLAM_VERSION, bound,
+               config->server.tls.enabled() ? (config->server.tls.mutual() ? "mutual TLS" : "TLS") : "plain text",
                engine.worker_threads());
+  if (!config->server.tls.enabled()) {
+    spdlog::warn("server.insecure: serving plain text on {}: anyone who reaches the port can read and send "
+                 "everything (docs/security.md)", bound);
+  }
 
   const int sig = WaitForSignal();
   spdlog::info("received signal {}: draining", sig);

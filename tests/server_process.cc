@@ -57,6 +57,17 @@ ServerProcess::ServerProcess(const std::string& config, const std::vector<std::s
   if (std::find(extra_args.begin(), extra_args.end(), "--state-dir") == extra_args.end() && !config_names_state_dir) {
     args.insert(args.end(), {"--state-dir", state_dir_});
   }
+  // Plain text on loopback unless the test secures the server itself (--tls-cert, or its own config's tls /
+  // insecure keys): the shipped configs say neither, and a server with neither does not start (docs/security.md).
+  const auto has = [&](const char* flag) {
+    return std::find(extra_args.begin(), extra_args.end(), flag) != extra_args.end();
+  };
+  bool config_names_transport = false;
+  if (config.rfind("config/", 0) != 0) {
+    const std::string text = ReadFile(config);
+    config_names_transport = text.find("tls:") != std::string::npos || text.find("insecure:") != std::string::npos;
+  }
+  if (!has("--tls-cert") && !has("--insecure") && !config_names_transport) args.push_back("--insecure");
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());

@@ -10,7 +10,8 @@ namespace fleetslam::testing {
 // Starts fleetslam-server with `config` (and `extra_args`) on 127.0.0.1:0 (unless they name a --listen) and
 // waits for its ready file. Unless
 // `extra_args` name a --state-dir, the server's state (its durable store included) goes to a fresh temporary
-// directory, so tests never share a store or write into the source tree.
+// directory, so tests never share a store or write into the source tree. Unless `extra_args` name --tls-cert or
+// --insecure (or a test's own config says tls: or insecure:), --insecure is passed: plain text on loopback.
 class ServerProcess {
  public:
   explicit ServerProcess(const std::string& config = "config/server.yaml", const std::vector<std::string>& extra_args = {});

@@ -10,7 +10,12 @@
 namespace fleetslam::cli {
 
 std::unique_ptr<FleetClient> ConnectOrReport(const Global& g) {
-  auto client = FleetClient::Connect(g.server, std::chrono::milliseconds(g.connect_timeout_ms));
+  ConnectionOptions connection;
+  connection.tls_ca_file = g.tls_ca;
+  connection.tls_cert_file = g.tls_cert;
+  connection.tls_key_file = g.tls_key;
+  connection.token = g.token;
+  auto client = FleetClient::Connect(g.server, std::chrono::milliseconds(g.connect_timeout_ms), connection);
   if (!client.ok()) {
     Fail("connect", client.status());
     return nullptr;

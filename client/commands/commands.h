@@ -17,6 +17,12 @@ struct Global {
   std::string server = "127.0.0.1:50051";
   int connect_timeout_ms = 5000;
   bool json = false;
+  // How to reach a secured server (client/fleet_client.h ConnectionOptions; docs/security.md): --tls-ca,
+  // --tls-cert, --tls-key, --token or $FLEETSLAM_TLS_CA, $FLEETSLAM_TLS_CERT, $FLEETSLAM_TLS_KEY, $FLEETSLAM_TOKEN.
+  std::string tls_ca;
+  std::string tls_cert;
+  std::string tls_key;
+  std::string token;
 };
 
 int ShowStatus(const Global& g);

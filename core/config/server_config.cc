@@ -11,6 +11,13 @@ namespace {
 
 Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("listen", &o->listen_address));
+  auto tls = s.Child("tls");
+  FLEETSLAM_RETURN_IF_ERROR(tls.status());
+  FLEETSLAM_RETURN_IF_ERROR(tls->Get("cert_file", &o->tls.cert_file));
+  FLEETSLAM_RETURN_IF_ERROR(tls->Get("key_file", &o->tls.key_file));
+  FLEETSLAM_RETURN_IF_ERROR(tls->Get("client_ca_file", &o->tls.client_ca_file));
+  FLEETSLAM_RETURN_IF_ERROR(tls->CheckNoUnknownKeys());
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("insecure", &o->insecure));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("ack_every", &o->ack_every, 1, 100000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_message_bytes", &o->max_message_bytes, 1024, 1024 * 1024 * 1024));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("grpc_threads", &o->grpc_threads, 2, 1024));
@@ -257,6 +264,26 @@ StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std
   FLEETSLAM_RETURN_IF_ERROR(ReadEngine(*engine, &config.engine));
   FLEETSLAM_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
   return config;
+}
+
+Status CheckTransportSecurity(const ServerOptions& o) {
+  const TlsOptions& tls = o.tls;
+  if (tls.enabled() && (tls.cert_file.empty() || tls.key_file.empty())) {
+    return FailedPrecondition(std::string("server.tls: ") + (tls.cert_file.empty() ? "cert_file" : "key_file") +
+                              " is missing (TLS needs the certificate and its key; --tls-cert, --tls-key)");
+  }
+  if (tls.mutual() && !tls.enabled()) {
+    return FailedPrecondition("server.tls.client_ca_file (--tls-client-ca) needs server.tls.cert_file and key_file");
+  }
+  if (tls.enabled() && o.insecure) {
+    return FailedPrecondition("server.insecure: true and server.tls both set: choose TLS or plain text");
+  }
+  if (!tls.enabled() && !o.insecure) {
+    return FailedPrecondition(
+        "no transport security: set server.tls.cert_file and key_file (--tls-cert, --tls-key), or server.insecure: "
+        "true (--insecure) to serve plain text (docs/security.md)");
+  }
+  return Status::Ok();
 }
 
 StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {

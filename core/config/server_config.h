@@ -9,8 +9,20 @@
 
 namespace fleetslam {
 
+// Transport security (docs/security.md): the server's certificate chain and key (PEM files), and the CA that
+// client certificates must chain to (mutual TLS; empty: no client certificates asked for).
+struct TlsOptions {
+  std::string cert_file;
+  std::string key_file;
+  std::string client_ca_file;
+  bool enabled() const { return !cert_file.empty() || !key_file.empty(); }
+  bool mutual() const { return !client_ca_file.empty(); }
+};
+
 struct ServerOptions {
   std::string listen_address = "127.0.0.1:50051";  // HOST:PORT; port 0 picks a free port
+  TlsOptions tls;                                  // server.tls
+  bool insecure = false;                           // plain text allowed (only when tls is not configured)
   int ack_every = 32;                              // Ingest acknowledges at least every N messages
   int max_message_bytes = 64 * 1024 * 1024;        // gRPC receive limit per message
   int grpc_threads = 16;                           // upper bound on concurrently served RPCs
@@ -37,5 +49,10 @@ struct ServerConfig {
 // Parses YAML text; `file` names it in error messages. Unknown keys and out-of-range values are errors.
 StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std::string& file);
 StatusOr<ServerConfig> LoadServerConfig(const std::string& path);
+
+// How the server may listen, once the command line has overridden the file: TLS (cert and key both) or
+// `insecure: true` (plain text), not both and not neither; a client CA needs TLS (docs/security.md).
+// FAILED_PRECONDITION naming the keys otherwise.
+Status CheckTransportSecurity(const ServerOptions& options);
 
 }  // namespace fleetslam

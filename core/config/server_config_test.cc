@@ -39,6 +39,45 @@ TEST(ServerConfigTest, ReadsValues) {
   EXPECT_DOUBLE_EQ(config->engine.default_origin.latitude_deg, 57.7);
 }
 
+TEST(ServerConfigTest, ReadsTlsAndInsecure) {
+  const auto config = ParseServerConfig(
+      "server:\n  tls:\n    cert_file: s.pem\n    key_file: s.key\n    client_ca_file: ca.pem\n"
+      "",
+      "tls.yaml");
+  ASSERT_TRUE(config.ok()) << config.status().ToString();
+  EXPECT_EQ(config->server.tls.cert_file, "s.pem");
+  EXPECT_EQ(config->server.tls.key_file, "s.key");
+  EXPECT_EQ(config->server.tls.client_ca_file, "ca.pem");
+  EXPECT_TRUE(config->server.tls.mutual());
+  EXPECT_FALSE(config->server.insecure);
+  EXPECT_TRUE(CheckTransportSecurity(config->server).ok());
+  const auto typo = ParseServerConfig("server:\n  tls:\n    cert: s.pem\n", "typo.yaml");
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.status().message().find("server.tls.cert: unknown key"), std::string::npos) << typo.status().message();
+}
+
+TEST(ServerConfigTest, TransportSecurityNeedsTlsOrAnExplicitInsecure) {
+  ServerOptions o;
+  Status s = CheckTransportSecurity(o);
+  EXPECT_EQ(s.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(s.message().find("server.insecure: true"), std::string::npos) << s.message();
+  o.insecure = true;
+  EXPECT_TRUE(CheckTransportSecurity(o).ok());  // plain text, every caller the operator
+  o.tls.cert_file = "s.pem";
+  s = CheckTransportSecurity(o);
+  EXPECT_NE(s.message().find("key_file is missing"), std::string::npos) << s.message();
+  o.tls.key_file = "s.key";
+  s = CheckTransportSecurity(o);
+  EXPECT_NE(s.message().find("choose TLS or plain text"), std::string::npos) << s.message();
+  o.insecure = false;
+  EXPECT_TRUE(CheckTransportSecurity(o).ok());
+  ServerOptions ca_only;
+  ca_only.tls.client_ca_file = "ca.pem";
+  ca_only.insecure = true;
+  s = CheckTransportSecurity(ca_only);
+  EXPECT_NE(s.message().find("client_ca_file"), std::string::npos) << s.message();
+}
+
 TEST(ServerConfigTest, UnknownKeysAreErrorsWithFileKeyAndLine) {
   const auto config = ParseServerConfig("server:\n  ack_every: 4\nengine:\n  grid:\n    resolutoin_m: 0.5\n", "my.yaml");
   ASSERT_FALSE(config.ok());
