@@ -36,6 +36,8 @@ find_package(PNG REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# libcrypto: SHA-256, RAND_bytes and CRYPTO_memcmp for the tokens file (core/security).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # Debian ships GeographicLib's find module outside CMake's default module path.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)

@@ -12,7 +12,8 @@
 #   store      log and checkpoints (SQLite), group commit    <- common
 #   geo        WGS84 <-> local ENU (GeographicLib)           <- common
 #   eval       scoring against truth                         <- common transform mapping io
+#   security   principals, tokens file, authorization        <- common (OpenSSL libcrypto)
 foreach(module common transform sensor mapping io runtime store geo eval
-               radar ekf boundaries optimization scan_matching merging engine config dataset)
+               radar ekf boundaries optimization scan_matching merging engine config dataset security)
   add_subdirectory(${module})
 endforeach()
