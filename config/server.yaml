@@ -67,6 +67,10 @@ engine:
     # Slack on the mount's field of view and range when validating detections.
     fov_tolerance_rad: 0.02
     range_tolerance_m: 0.5
+    # How far a message's seq may jump ahead of the vehicle's last accepted seq (0 before its first message).
+    # Further is rejected (INVALID_ARGUMENT naming this key) and the stream goes on: without it one message with
+    # seq 2^64-1 would make every later message of the vehicle a duplicate. 0: no limit.
+    max_seq_gap: 1000000
 
   grid:
     # Occupancy grid cell size, metres, and tile edge in cells (memory is allocated per tile).

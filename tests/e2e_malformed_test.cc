@@ -6,6 +6,8 @@
 #include <fstream>
 #include <limits>
 
+#include <nlohmann/json.hpp>
+
 #include "api/translate.h"
 #include "client/fleet_client.h"
 #include "tests/server_process.h"
@@ -206,6 +208,54 @@ TEST_F(MalformedE2eTest, StreamLevelErrors) {
       EXPECT_EQ(v.messages_accepted(), 0u);
     }
   }
+}
+
+TEST_F(MalformedE2eTest, ASeqOfTwoToThe64MinusOneIsRefusedAndTheRealDriveStillReplays) {
+  const std::string dir = testing::MakeTempDir();
+  const std::string log = dir + "/drive.log";
+  ASSERT_EQ(testing::RunCli({"sim", "--scenario", "highway:only=1", "--seed", "2", "--duration", "5", "-o", log})
+                .exit_code,
+            0);
+  ASSERT_EQ(testing::RunCli({"--server", server_->address(), "register", "--from-log", log}).exit_code, 0);
+
+  grpc::ClientContext context;
+  auto stream = client_->stub()->Ingest(&context);
+  v1::IngestRequest open;
+  open.mutable_open()->set_vehicle_id("highway-car-1");
+  ASSERT_TRUE(stream->Write(open));
+  v1::IngestResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  ASSERT_TRUE(stream->Write(Wheel(UINT64_MAX, 1'000'000, 1.0)));
+  ASSERT_TRUE(stream->Read(&response));
+  ASSERT_EQ(response.ack().rejections_size(), 1);
+  EXPECT_EQ(response.ack().rejections(0).seq(), UINT64_MAX);
+  EXPECT_EQ(response.ack().rejections(0).code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(response.ack().rejections(0).message().find("more than engine.limits.max_seq_gap (1000000) ahead"),
+            std::string::npos)
+      << response.ack().rejections(0).message();
+  EXPECT_EQ(response.ack().last_accepted_seq(), 0u);
+  stream->WritesDone();
+  while (stream->Read(&response)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+
+  const auto replay =
+      testing::RunCli({"--server", server_->address(), "replay", log, "--no-progress", "--json"});
+  ASSERT_EQ(replay.exit_code, 0) << replay.out;
+  const auto summary = nlohmann::json::parse(replay.out);
+  EXPECT_EQ(summary["sent"], summary["messages"]);
+  EXPECT_EQ(summary["rejected"], 0);
+  EXPECT_EQ(summary["vehicles"]["highway-car-1"]["duplicates"], 0);
+  const auto status = client_->GetStatus();
+  ASSERT_TRUE(status.ok());
+  bool seen = false;
+  for (const auto& v : status->vehicles()) {
+    if (v.vehicle_id() != "highway-car-1") continue;
+    seen = true;
+    EXPECT_EQ(v.messages_accepted(), summary["messages"].get<uint64_t>());
+    EXPECT_EQ(v.messages_rejected(), 1u);
+  }
+  EXPECT_TRUE(seen);
 }
 
 TEST_F(MalformedE2eTest, UnaryRequestsGetTheirDocumentedCodes) {

@@ -1,6 +1,7 @@
 #include "core/config/server_config.h"
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/config/trajectory_config.h"
@@ -183,6 +184,8 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
                                         std::size_t{1} << 26));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("fov_tolerance_rad", &o->limits.fov_tolerance_rad, 0.0, 1.0));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("range_tolerance_m", &o->limits.range_tolerance_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_seq_gap", &o->limits.max_seq_gap, std::size_t{0},
+                                        std::numeric_limits<std::size_t>::max()));
   FLEETSLAM_RETURN_IF_ERROR(limits->CheckNoUnknownKeys());
 
   auto grid = s.Child("grid");

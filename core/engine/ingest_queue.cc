@@ -4,8 +4,12 @@
 
 namespace fleetslam {
 
-IngestQueue::IngestQueue(std::string vehicle_id, std::size_t capacity, std::chrono::milliseconds enqueue_timeout)
-    : vehicle_id_(std::move(vehicle_id)), capacity_(capacity), enqueue_timeout_(enqueue_timeout) {}
+IngestQueue::IngestQueue(std::string vehicle_id, std::size_t capacity, std::chrono::milliseconds enqueue_timeout,
+                         uint64_t max_seq_gap)
+    : vehicle_id_(std::move(vehicle_id)),
+      capacity_(capacity),
+      enqueue_timeout_(enqueue_timeout),
+      max_seq_gap_(max_seq_gap) {}
 
 StatusOr<uint64_t> IngestQueue::OpenStream() {
   MutexLock lock(&mu_);
@@ -27,6 +31,13 @@ IngestQueue::Offered IngestQueue::Offer(SensorMessage message,
   MutexLock lock(&mu_);
   if (finished_) return {{Kind::kStreamError, FailedPrecondition(Where() + ": trajectory is finished")}};
   if (message.seq != 0 && message.seq <= counters_.last_accepted_seq) return {{Kind::kDuplicate, Status::Ok()}};
+  if (max_seq_gap_ > 0 && message.seq != 0 && message.seq - counters_.last_accepted_seq > max_seq_gap_) {
+    ++counters_.messages_rejected;
+    return {{Kind::kRejected,
+             InvalidArgument("seq " + std::to_string(message.seq) + ": more than engine.limits.max_seq_gap (" +
+                             std::to_string(max_seq_gap_) + ") ahead of the vehicle's last accepted seq " +
+                             std::to_string(counters_.last_accepted_seq))}};
+  }
   Status valid = validate(message);
   const std::string key = SensorKey(message);
   if (valid.ok()) {

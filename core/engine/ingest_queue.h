@@ -22,7 +22,10 @@ namespace fleetslam {
 
 class IngestQueue {
  public:
-  IngestQueue(std::string vehicle_id, std::size_t capacity, std::chrono::milliseconds enqueue_timeout);
+  // `max_seq_gap` (engine.limits.max_seq_gap): how far a message's seq may lie ahead of the last accepted one
+  // (of 0 for the vehicle's first message); 0 = no limit.
+  IngestQueue(std::string vehicle_id, std::size_t capacity, std::chrono::milliseconds enqueue_timeout,
+              uint64_t max_seq_gap = 0);
   IngestQueue(const IngestQueue&) = delete;
   IngestQueue& operator=(const IngestQueue&) = delete;
 
@@ -34,8 +37,9 @@ class IngestQueue {
     AcceptOutcome outcome;
     bool schedule = false;  // accepted into an idle queue: the caller schedules a worker task, which owns it
   };
-  // Duplicate check, then `validate` (content, called with the queue's lock held: keep it pure and cheap),
-  // then time order per sensor (SensorKey), then waiting for space as `backpressure` says.
+  // Duplicate check, then the seq gap (a seq more than max_seq_gap ahead is rejected: one bad seq must not make
+  // every later message a "duplicate"), then `validate` (content, called with the queue's lock held: keep it
+  // pure and cheap), then time order per sensor (SensorKey), then waiting for space as `backpressure` says.
   Offered Offer(SensorMessage message, const std::function<Status(const SensorMessage&)>& validate,
                 Backpressure backpressure) FLEETSLAM_EXCLUDES(mu_);
   void CountRejected() FLEETSLAM_EXCLUDES(mu_);
@@ -69,6 +73,7 @@ class IngestQueue {
   const std::string vehicle_id_;
   const std::size_t capacity_;
   const std::chrono::milliseconds enqueue_timeout_;
+  const uint64_t max_seq_gap_;
   mutable Mutex mu_;
   CondVar changed_;  // space freed or a message processed
   std::deque<SensorMessage> queue_ FLEETSLAM_GUARDED_BY(mu_);

@@ -35,6 +35,27 @@ TEST(IngestQueueTest, DuplicatesAreIgnoredAndBadOrBackwardMessagesRejectedAndCou
   EXPECT_EQ(q.state().depth, 1u);
 }
 
+TEST(IngestQueueTest, ASeqTooFarAheadIsRejectedAndTheVehicleGoesOn) {
+  IngestQueue q("car-1", 16, 1000ms, /*max_seq_gap=*/100);
+  const auto poison = q.Offer(Msg(UINT64_MAX, 1.0), AllValid, Backpressure::kBounded).outcome;
+  EXPECT_EQ(poison.kind, Kind::kRejected) << "the vehicle's first message is limited too (from 0)";
+  EXPECT_EQ(poison.status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(poison.status.message().find("more than engine.limits.max_seq_gap (100) ahead of the vehicle's last "
+                                         "accepted seq 0"),
+            std::string::npos)
+      << poison.status.ToString();
+  EXPECT_EQ(q.Offer(Msg(101, 1.0), AllValid, Backpressure::kBounded).outcome.kind, Kind::kRejected);
+  EXPECT_EQ(q.Offer(Msg(100, 1.0), AllValid, Backpressure::kBounded).outcome.kind, Kind::kAccepted);
+  EXPECT_EQ(q.Offer(Msg(200, 1.1), AllValid, Backpressure::kBounded).outcome.kind, Kind::kAccepted);  // exactly 100
+  EXPECT_EQ(q.Offer(Msg(UINT64_MAX, 1.2), AllValid, Backpressure::kBounded).outcome.kind, Kind::kRejected);
+  EXPECT_EQ(q.Offer(Msg(201, 1.3), AllValid, Backpressure::kBounded).outcome.kind, Kind::kAccepted);
+  EXPECT_EQ(q.counters().last_accepted_seq, 201u);
+  EXPECT_EQ(q.counters().messages_rejected, 3u);
+
+  IngestQueue unlimited("car-2", 16, 1000ms, /*max_seq_gap=*/0);
+  EXPECT_EQ(unlimited.Offer(Msg(UINT64_MAX - 1, 1.0), AllValid, Backpressure::kBounded).outcome.kind, Kind::kAccepted);
+}
+
 TEST(IngestQueueTest, OnlyTheOfferIntoAnIdleQueueSchedulesAWorker) {
   IngestQueue q("car-1", 16, 1000ms);
   EXPECT_TRUE(q.Offer(Msg(1, 1.0), AllValid, Backpressure::kBounded).schedule);

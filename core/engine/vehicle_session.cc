@@ -35,7 +35,7 @@ VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_pt
     : vehicle_(vehicle),
       map_(std::move(map)),
       options_(options),
-      queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options)),
+      queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options), options.limits.max_seq_gap),
       pipeline_(vehicle, std::move(builder), options),
       optimizer_(graph ? std::make_unique<TrajectoryOptimizer>(std::move(graph)) : nullptr),
       merge_(MakeMerge(vehicle, options, optimizer_ != nullptr)) {}
@@ -47,7 +47,7 @@ VehicleSession::VehicleSession(const VehicleDescription& vehicle, std::shared_pt
       map_(std::move(map)),
       options_(options),
       restored_(std::move(record)),
-      queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options)),
+      queue_(vehicle.vehicle_id, options.queue_capacity_per_vehicle, EnqueueTimeout(options), options.limits.max_seq_gap),
       pipeline_(vehicle, std::move(builder), options),
       merge_(vehicle.vehicle_id, "saved") {
   queue_.Restore(counters);

@@ -17,6 +17,10 @@ struct MessageLimits {
   // Tolerance on the field-of-view and range checks, for detections reported right at the edge.
   double fov_tolerance_rad = 0.02;
   double range_tolerance_m = 0.5;
+  // How far a message's seq may lie ahead of the vehicle's last accepted seq (0 before its first message);
+  // further is rejected (INVALID_ARGUMENT naming this limit) and the stream goes on. 0 = no limit. Checked where
+  // seqs are accepted (core/engine/ingest_queue.h), not per message.
+  std::size_t max_seq_gap = 1'000'000;
 
   bool IsValid(std::string* error) const;
 };
