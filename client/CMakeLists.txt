@@ -40,6 +40,9 @@ fleetslam_warnings(fleetslam)
 # `fleetslam dataset ...` and `fleetslam eval doppler`.
 target_sources(fleetslam PRIVATE commands/dataset_command.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_dataset_log)
+# `fleetslam token add|revoke|list`: the server's tokens file (core/security).
+target_sources(fleetslam PRIVATE commands/token_commands.cc)
+target_link_libraries(fleetslam PRIVATE fleetslam_security)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_client_test SOURCES log_file_test.cc DEPS fleetslam_log)

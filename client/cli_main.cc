@@ -312,6 +312,29 @@ int main(int argc, char** argv) {
   dcm->add_flag("--json", g.json, "machine-readable summary");
   dcm->callback([&] { rc = DatasetCarmen(g, dc); });
 
+  TokenOptions tok;
+  auto* token = app.add_subcommand("token", "the server's tokens file: principals, roles, scopes and token hashes "
+                                            "(docs/security.md); SIGHUP the server to reload it");
+  token->require_subcommand(1);
+  auto* token_add = token->add_subcommand("add", "add a principal with a new token, printed once (the file keeps its hash)");
+  token_add->add_option("--file", tok.file, "tokens file (created if missing)")->required();
+  token_add->add_option("--role", tok.role, "vehicle | viewer | operator")
+      ->required()->check(CLI::IsMember({"vehicle", "viewer", "operator"}));
+  token_add->add_option("--name", tok.name, "the principal's name (also a mutual-TLS certificate's common name)")
+      ->required();
+  token_add->add_option("--scope", tok.scope, "vehicle: vehicle-id prefix(es); viewer: map id(s) or '*'; operator: none");
+  token_add->add_flag("--json", g.json, "machine-readable output");
+  token_add->callback([&] { rc = TokenAdd(g, tok); });
+  auto* token_revoke = token->add_subcommand("revoke", "remove a principal (its token stops working on SIGHUP)");
+  token_revoke->add_option("--file", tok.file, "tokens file")->required();
+  token_revoke->add_option("--name", tok.name, "the principal's name")->required();
+  token_revoke->add_flag("--json", g.json, "machine-readable output");
+  token_revoke->callback([&] { rc = TokenRevoke(g, tok); });
+  auto* token_list = token->add_subcommand("list", "the principals of a tokens file (never the tokens)");
+  token_list->add_option("--file", tok.file, "tokens file")->required();
+  token_list->add_flag("--json", g.json, "machine-readable output");
+  token_list->callback([&] { rc = TokenList(g, tok); });
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

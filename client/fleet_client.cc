@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <deque>
 #include <fstream>
+#include <iterator>
 #include <grpcpp/support/client_interceptor.h>
 #include <mutex>
 #include <random>

@@ -16,6 +16,10 @@ server:
     key_file: ""
     client_ca_file: ""
   insecure: false
+  # Principals, roles, scopes and SHA-256 hashes of their bearer tokens (`fleetslam token add --file F ...`;
+  # --tokens overrides it; SIGHUP reloads it). Required with TLS. Empty: every caller is the operator, which
+  # only insecure: true allows.
+  tokens_file: ""
   # The Ingest stream acknowledges at least every N accepted messages (and on every rejection).
   ack_every: 32
   # Largest gRPC message the server accepts, bytes. Larger messages are answered RESOURCE_EXHAUSTED.

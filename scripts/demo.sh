@@ -2,8 +2,8 @@
 # The fleetslam demo, end to end on the embedded defaults:
 #   1. installs what is missing and builds;
 #   2. simulates a two-car drive round a town block (radar rig, wheel speed, IMU, GNSS) into out/drive.log;
-#   3. writes throw-away certificates (scripts/dev-certs.sh) and starts fleetslam-server with TLS on a free
-#      loopback port;
+#   3. writes throw-away certificates (scripts/dev-certs.sh) and an operator token (fleetslam token add), and
+#      starts fleetslam-server with TLS and that tokens file on a free loopback port (docs/security.md);
 #   4. streams the drive through the real CLI client over gRPC and TLS (acknowledged, resumable);
 #   5. queries the results and writes them to out/: map.png, map.pgm + map.yaml, trajectory_<vehicle>.tum,
 #      summary.json, boundaries.geojson, pose_graph.g2o, and the saved state out/state/demo.fsstate (LoadState or
@@ -25,11 +25,14 @@ echo "== simulating the drive"
 echo "== dev certificates (a throw-away CA in $out/certs: for the demo only, docs/security.md)"
 scripts/dev-certs.sh "$out/certs" >/dev/null
 export FLEETSLAM_TLS_CA="$out/certs/ca.pem"  # the CLI verifies the server's certificate against it
+rm -f "$out/tokens.yaml"
+FLEETSLAM_TOKEN=$("$cli" token add --file "$out/tokens.yaml" --role operator --name demo-operator 2>/dev/null)
+export FLEETSLAM_TOKEN                       # sent with every call (the file keeps only its hash)
 
-echo "== starting fleetslam-server (TLS)"
+echo "== starting fleetslam-server (TLS, tokens)"
 build/bin/fleetslam-server --config config/server.yaml --listen 127.0.0.1:0 --ready-file "$out/server.addr" \
   --state-dir "$out/state" --tls-cert "$out/certs/server.pem" --tls-key "$out/certs/server.key" \
-  > "$out/server.log" 2>&1 &
+  --tokens "$out/tokens.yaml" > "$out/server.log" 2>&1 &
 server_pid=$!
 cleanup() { if kill -0 "$server_pid" 2>/dev/null; then kill -TERM "$server_pid"; wait "$server_pid" || true; fi; }
 trap cleanup EXIT

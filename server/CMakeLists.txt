@@ -1,7 +1,8 @@
 # server: the gRPC layer. It translates with the API's library (api/), which the CLI and tools share.
 fleetslam_library(fleetslam_service
-  SOURCES fleetslam_service.cc ingest_handler.cc subscribe_handler.cc
-  DEPS fleetslam_api_translate fleetslam_api_state fleetslam_api_durable fleetslam_config fleetslam_grpc spdlog::spdlog)
+  SOURCES access_guard.cc fleetslam_service.cc ingest_handler.cc subscribe_handler.cc
+  DEPS fleetslam_api_translate fleetslam_api_state fleetslam_api_durable fleetslam_config fleetslam_security fleetslam_grpc
+       spdlog::spdlog)
 target_compile_definitions(fleetslam_service PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 
 add_executable(fleetslam-server server_main.cc)
@@ -10,6 +11,6 @@ target_compile_definitions(fleetslam-server PRIVATE FLEETSLAM_VERSION="${PROJECT
 fleetslam_warnings(fleetslam-server)
 
 if(FLEETSLAM_BUILD_TESTS)
-  fleetslam_test(fleetslam_service_test SOURCES fleetslam_service_test.cc DEPS fleetslam_service)
+  fleetslam_test(fleetslam_service_test SOURCES fleetslam_service_test.cc access_guard_test.cc DEPS fleetslam_service)
   target_compile_definitions(fleetslam_service_test PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 endif()

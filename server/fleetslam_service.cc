@@ -10,8 +10,15 @@
 namespace fleetslam {
 
 FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable,
-                                   v1::RecoveryReport recovery)
-    : engine_(engine), durable_(durable), recovery_(std::move(recovery)), options_(options) {}
+                                   v1::RecoveryReport recovery, AccessGuard* guard)
+    : engine_(engine), durable_(durable), guard_(guard), recovery_(std::move(recovery)), options_(options) {
+  // FleetSlam.Ingest is method 2 of service.proto (RegisterVehicle, ListVehicles, Ingest, ...): its handler reads
+  // raw frames, so that a frame that does not parse ends the stream with an error (ingest_handler.cc).
+  constexpr int kIngestMethodIndex = 2;
+  MarkMethodStreamed(kIngestMethodIndex,
+                     new grpc::internal::BidiStreamingHandler<FleetSlamService, grpc::ByteBuffer, v1::IngestResponse>(
+                         &FleetSlamService::IngestFrames, this));
+}
 
 std::string FleetSlamService::MapOf(const std::string& vehicle_id) const {
   for (const auto& v : engine_->ListVehicles("")) {
@@ -34,8 +41,20 @@ Status FleetSlamService::WaitStored(uint64_t ticket) const {
 
 void FleetSlamService::BeginShutdown() { shutting_down_ = true; }
 
-grpc::Status FleetSlamService::RegisterVehicle(grpc::ServerContext*, const v1::RegisterVehicleRequest* request,
+Status FleetSlamService::Allow(const grpc::ServerContext* context, Action action, const AccessTarget& target) {
+  if (!guard_) return Status::Ok();  // no guard (unit tests): every caller is the operator
+  return guard_->Check(*context, action, target);
+}
+
+AccessTarget FleetSlamService::VehicleTarget(const std::string& vehicle_id) const {
+  return AccessTarget{vehicle_id, "", [this](const std::string& id) { return MapOf(id); }};
+}
+
+AccessTarget FleetSlamService::MapTarget(const std::string& map_id) { return AccessTarget{"", map_id, nullptr}; }
+
+grpc::Status FleetSlamService::RegisterVehicle(grpc::ServerContext* context, const v1::RegisterVehicleRequest* request,
                                                v1::RegisterVehicleResponse* response) {
+  if (Status denied = Allow(context, Action::kRegisterVehicle, VehicleTarget(request->vehicle().vehicle_id())); !denied.ok()) return ToGrpcStatus(denied);
   const auto registration = FromProto(*request);
   if (!registration.ok()) return ToGrpcStatus(registration.status());
   if (durable_) {
@@ -63,14 +82,16 @@ grpc::Status FleetSlamService::RegisterVehicle(grpc::ServerContext*, const v1::R
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::ListVehicles(grpc::ServerContext*, const v1::ListVehiclesRequest* request,
+grpc::Status FleetSlamService::ListVehicles(grpc::ServerContext* context, const v1::ListVehiclesRequest* request,
                                             v1::ListVehiclesResponse* response) {
+  if (Status denied = Allow(context, Action::kListVehicles, MapTarget(request->map_id())); !denied.ok()) return ToGrpcStatus(denied);
   for (const auto& v : engine_->ListVehicles(request->map_id())) *response->add_vehicles() = ToProto(v);
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetPose(grpc::ServerContext*, const v1::GetPoseRequest* request,
+grpc::Status FleetSlamService::GetPose(grpc::ServerContext* context, const v1::GetPoseRequest* request,
                                        v1::GetPoseResponse* response) {
+  if (Status denied = Allow(context, Action::kGetPose, VehicleTarget(request->vehicle_id())); !denied.ok()) return ToGrpcStatus(denied);
   uint64_t last_processed_seq = 0;
   bool optimized = false;
   const auto pose = engine_->GetPose(request->vehicle_id(), &last_processed_seq, &optimized);
@@ -82,8 +103,9 @@ grpc::Status FleetSlamService::GetPose(grpc::ServerContext*, const v1::GetPoseRe
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext*, const v1::GetTrajectoryRequest* request,
+grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext* context, const v1::GetTrajectoryRequest* request,
                                              v1::GetTrajectoryResponse* response) {
+  if (Status denied = Allow(context, Action::kGetTrajectory, VehicleTarget(request->vehicle_id())); !denied.ok()) return ToGrpcStatus(denied);
   bool optimized = false;
   const auto trajectory = engine_->GetTrajectory(request->vehicle_id(), &optimized);
   if (!trajectory.ok()) return ToGrpcStatus(trajectory.status());
@@ -96,8 +118,14 @@ grpc::Status FleetSlamService::GetTrajectory(grpc::ServerContext*, const v1::Get
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetMap(grpc::ServerContext*, const v1::GetMapRequest* request,
+grpc::Status FleetSlamService::GetMap(grpc::ServerContext* context, const v1::GetMapRequest* request,
                                       v1::GetMapResponse* response) {
+  const bool live = request->layer() == v1::MAP_LAYER_LIVE;
+  if (Status denied = Allow(context, live ? Action::kGetLiveMap : Action::kGetMap,
+                            live ? VehicleTarget(request->vehicle_id()) : MapTarget(MapIdOrDefault(request->map_id())));
+      !denied.ok()) {
+    return ToGrpcStatus(denied);
+  }
   StatusOr<GridRaster> raster = InvalidArgument("layer: unknown value " + std::to_string(request->layer()));
   if (request->layer() == v1::MAP_LAYER_LIVE) {
     if (request->vehicle_id().empty()) return ToGrpcStatus(InvalidArgument("vehicle_id: required for MAP_LAYER_LIVE"));
@@ -142,8 +170,14 @@ grpc::Status FleetSlamService::GetMap(grpc::ServerContext*, const v1::GetMapRequ
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetRoadBoundaries(grpc::ServerContext*, const v1::GetRoadBoundariesRequest* request,
+grpc::Status FleetSlamService::GetRoadBoundaries(grpc::ServerContext* context, const v1::GetRoadBoundariesRequest* request,
                                                  v1::GetRoadBoundariesResponse* response) {
+  const bool of_vehicle = !request->vehicle_id().empty();
+  if (Status denied = Allow(context, of_vehicle ? Action::kGetVehicleBoundaries : Action::kGetMapBoundaries,
+                            of_vehicle ? VehicleTarget(request->vehicle_id()) : MapTarget(request->map_id()));
+      !denied.ok()) {
+    return ToGrpcStatus(denied);
+  }
   const bool by_vehicle = !request->vehicle_id().empty(), by_map = !request->map_id().empty();
   if (by_vehicle == by_map) {
     return ToGrpcStatus(InvalidArgument(std::string("vehicle_id, map_id: set exactly one (") +
@@ -176,16 +210,18 @@ grpc::Status FleetSlamService::GetRoadBoundaries(grpc::ServerContext*, const v1:
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetDynamicObjects(grpc::ServerContext*, const v1::GetDynamicObjectsRequest* request,
+grpc::Status FleetSlamService::GetDynamicObjects(grpc::ServerContext* context, const v1::GetDynamicObjectsRequest* request,
                                                  v1::GetDynamicObjectsResponse* response) {
+  if (Status denied = Allow(context, Action::kGetDynamicObjects, VehicleTarget(request->vehicle_id())); !denied.ok()) return ToGrpcStatus(denied);
   const auto objects = engine_->GetDynamicObjects(request->vehicle_id());
   if (!objects.ok()) return ToGrpcStatus(objects.status());
   for (const auto& o : *objects) *response->add_objects() = ToProto(o);
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetMergedView(grpc::ServerContext*, const v1::GetMergedViewRequest* request,
+grpc::Status FleetSlamService::GetMergedView(grpc::ServerContext* context, const v1::GetMergedViewRequest* request,
                                              v1::GetMergedViewResponse* response) {
+  if (Status denied = Allow(context, Action::kGetMergedView, VehicleTarget(request->ego_vehicle_id())); !denied.ok()) return ToGrpcStatus(denied);
   if (request->ego_vehicle_id().empty()) return ToGrpcStatus(InvalidArgument("ego_vehicle_id: required"));
   const auto view = engine_->GetMergedView(request->ego_vehicle_id(), request->radius_m());
   if (!view.ok()) return ToGrpcStatus(view.status());
@@ -201,8 +237,9 @@ grpc::Status FleetSlamService::GetMergedView(grpc::ServerContext*, const v1::Get
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStatusRequest*,
+grpc::Status FleetSlamService::GetStatus(grpc::ServerContext* context, const v1::GetStatusRequest*,
                                          v1::GetStatusResponse* response) {
+  if (Status denied = Allow(context, Action::kGetStatus, AccessTarget{}); !denied.ok()) return ToGrpcStatus(denied);
   response->set_serving(!shutting_down_);
   response->set_version(FLEETSLAM_VERSION);
   response->set_uptime_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count());
@@ -218,11 +255,13 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext*, const v1::GetStat
     durability->set_healthy(true);
   }
   *durability->mutable_recovery() = recovery_;
+  if (guard_) *response->mutable_security() = guard_->ToStatusProto();
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::FinishTrajectoryRequest* request,
+grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext* context, const v1::FinishTrajectoryRequest* request,
                                                 v1::FinishTrajectoryResponse* response) {
+  if (Status denied = Allow(context, Action::kFinishTrajectory, VehicleTarget(request->vehicle_id())); !denied.ok()) return ToGrpcStatus(denied);
   StatusOr<SessionCounters> counters = Unavailable("not finished");
   uint64_t ticket = 0;
   {
@@ -245,8 +284,9 @@ grpc::Status FleetSlamService::FinishTrajectory(grpc::ServerContext*, const v1::
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const v1::RunFinalOptimizationRequest* request,
+grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext* context, const v1::RunFinalOptimizationRequest* request,
                                                     v1::RunFinalOptimizationResponse*) {
+  if (Status denied = Allow(context, Action::kRunFinalOptimization, MapTarget(MapIdOrDefault(request->map_id()))); !denied.ok()) return ToGrpcStatus(denied);
   const std::string map_id = MapIdOrDefault(request->map_id());
   const Status optimized =
       engine_->RunFinalOptimization(map_id, std::chrono::milliseconds(options_.processing_timeout_ms));
@@ -257,8 +297,9 @@ grpc::Status FleetSlamService::RunFinalOptimization(grpc::ServerContext*, const 
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::ExportOctoMapRequest* request,
+grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext* context, const v1::ExportOctoMapRequest* request,
                                              v1::ExportOctoMapResponse* response) {
+  if (Status denied = Allow(context, Action::kExportOctoMap, MapTarget(MapIdOrDefault(request->map_id()))); !denied.ok()) return ToGrpcStatus(denied);
   auto bt = engine_->ExportOctoMap(MapIdOrDefault(request->map_id()));
   if (!bt.ok()) return ToGrpcStatus(bt.status());
   if (bt->size() + 1024 > static_cast<std::size_t>(options_.max_message_bytes)) {
@@ -270,16 +311,18 @@ grpc::Status FleetSlamService::ExportOctoMap(grpc::ServerContext*, const v1::Exp
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::ExportPoseGraph(grpc::ServerContext*, const v1::ExportPoseGraphRequest* request,
+grpc::Status FleetSlamService::ExportPoseGraph(grpc::ServerContext* context, const v1::ExportPoseGraphRequest* request,
                                                v1::ExportPoseGraphResponse* response) {
+  if (Status denied = Allow(context, Action::kExportPoseGraph, MapTarget(MapIdOrDefault(request->map_id()))); !denied.ok()) return ToGrpcStatus(denied);
   auto g2o = engine_->ExportPoseGraph(MapIdOrDefault(request->map_id()));
   if (!g2o.ok()) return ToGrpcStatus(g2o.status());
   response->set_g2o(std::move(*g2o));
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveStateRequest* request,
+grpc::Status FleetSlamService::SaveState(grpc::ServerContext* context, const v1::SaveStateRequest* request,
                                          v1::SaveStateResponse* response) {
+  if (Status denied = Allow(context, Action::kSaveState, AccessTarget{}); !denied.ok()) return ToGrpcStatus(denied);
   const auto path = ResolveStatePath(options_.state_dir, request->path());
   if (!path.ok()) return ToGrpcStatus(path.status());
   auto saved = SaveEngineState(engine_->CaptureState(), *path, FLEETSLAM_VERSION);
@@ -288,8 +331,9 @@ grpc::Status FleetSlamService::SaveState(grpc::ServerContext*, const v1::SaveSta
   return grpc::Status::OK;
 }
 
-grpc::Status FleetSlamService::LoadState(grpc::ServerContext*, const v1::LoadStateRequest* request,
+grpc::Status FleetSlamService::LoadState(grpc::ServerContext* context, const v1::LoadStateRequest* request,
                                          v1::LoadStateResponse* response) {
+  if (Status denied = Allow(context, Action::kLoadState, AccessTarget{}); !denied.ok()) return ToGrpcStatus(denied);
   const auto path = ResolveStatePath(options_.state_dir, request->path());
   if (!path.ok()) return ToGrpcStatus(path.status());
   auto state = ReadStateFile(*path);

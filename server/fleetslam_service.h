@@ -9,9 +9,14 @@
 #include <memory>
 #include <string>
 
+#include <grpcpp/support/byte_buffer.h>
+#include <grpcpp/support/method_handler.h>
+
 #include "api/durable_ingest.h"
+#include "server/access_guard.h"
 #include "core/config/server_config.h"
 #include "core/engine/engine_interface.h"
+#include "core/security/authorization.h"
 #include "fleetslam/v1/service.grpc.pb.h"
 
 namespace fleetslam {
@@ -19,16 +24,20 @@ namespace fleetslam {
 class FleetSlamService final : public v1::FleetSlam::Service {
  public:
   // `durable`: the durable store's writer (server.durability: log), null for `none`; `recovery`: what the
-  // start recovered from it (GetStatus reports both).
+  // start recovered from it (GetStatus reports both). `guard`: who may call what (docs/security.md): every RPC
+  // asks it first, and nothing of a refused call reaches the engine; null: every caller is the operator.
   FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable = nullptr,
-                   v1::RecoveryReport recovery = {});
+                   v1::RecoveryReport recovery = {}, AccessGuard* guard = nullptr);
 
   // After this, new streams and data are refused with UNAVAILABLE and Subscribe streams end.
   void BeginShutdown();
 
   grpc::Status RegisterVehicle(grpc::ServerContext*, const v1::RegisterVehicleRequest*, v1::RegisterVehicleResponse*) override;
   grpc::Status ListVehicles(grpc::ServerContext*, const v1::ListVehiclesRequest*, v1::ListVehiclesResponse*) override;
-  grpc::Status Ingest(grpc::ServerContext*, grpc::ServerReaderWriter<v1::IngestResponse, v1::IngestRequest>*) override;
+  // Ingest, served from raw frames (ingest_handler.cc says why): the constructor installs it as the handler of
+  // FleetSlam.Ingest in place of the generated typed one.
+  using IngestFrameStream = grpc::ServerReaderWriter<v1::IngestResponse, grpc::ByteBuffer>;
+  grpc::Status IngestFrames(grpc::ServerContext* context, IngestFrameStream* stream);
   grpc::Status GetPose(grpc::ServerContext*, const v1::GetPoseRequest*, v1::GetPoseResponse*) override;
   grpc::Status GetTrajectory(grpc::ServerContext*, const v1::GetTrajectoryRequest*, v1::GetTrajectoryResponse*) override;
   grpc::Status GetMap(grpc::ServerContext*, const v1::GetMapRequest*, v1::GetMapResponse*) override;
@@ -50,6 +59,10 @@ class FleetSlamService final : public v1::FleetSlam::Service {
   grpc::Status LoadState(grpc::ServerContext*, const v1::LoadStateRequest*, v1::LoadStateResponse*) override;
 
  private:
+  // OK when the caller may do `action` on `target`; the guard's UNAUTHENTICATED / PERMISSION_DENIED otherwise.
+  Status Allow(const grpc::ServerContext* context, Action action, const AccessTarget& target);
+  AccessTarget VehicleTarget(const std::string& vehicle_id) const;
+  static AccessTarget MapTarget(const std::string& map_id);
   void FillAck(const std::string& vehicle_id, v1::IngestAck* ack) const;
   // The map of a registered vehicle (empty when unknown).
   std::string MapOf(const std::string& vehicle_id) const;
@@ -62,6 +75,7 @@ class FleetSlamService final : public v1::FleetSlam::Service {
 
   EngineInterface* const engine_;  // not owned
   DurableIngest* const durable_;   // not owned; null: server.durability none
+  AccessGuard* const guard_;       // not owned; null: no access control
   const v1::RecoveryReport recovery_;
   const ServerOptions options_;
   const std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();

@@ -1,5 +1,12 @@
-// FleetSlamService::Ingest: one vehicle's bidirectional sensor stream (protocol in service.proto).
+// FleetSlamService::IngestFrames: one vehicle's bidirectional sensor stream (protocol in service.proto).
+//
+// The stream is read as raw frames (grpc::ByteBuffer) and each is parsed here: gRPC's typed Read() answers
+// false for a frame that does not parse, exactly as for a client that half-closed, and the stream would end OK
+// with no answer. A frame that is not an IngestRequest ends the stream with INVALID_ARGUMENT saying so.
+#include <grpcpp/support/proto_buffer_reader.h>
 #include <spdlog/spdlog.h>
+
+#include <optional>
 
 #include "api/translate.h"
 #include "server/fleetslam_service.h"
@@ -8,7 +15,26 @@
 namespace fleetslam {
 namespace {
 
-using Stream = grpc::ServerReaderWriter<v1::IngestResponse, v1::IngestRequest>;
+using Stream = FleetSlamService::IngestFrameStream;
+
+enum class Frame { kRequest, kEnd, kUnparsable };
+
+// The next request of the stream: kEnd when the client half-closed (or the call ended), kUnparsable when the
+// frame is not an IngestRequest.
+Frame ReadRequest(Stream* stream, v1::IngestRequest* request) {
+  grpc::ByteBuffer buffer;
+  if (!stream->Read(&buffer)) return Frame::kEnd;
+  request->Clear();
+  grpc::ProtoBufferReader reader(&buffer);
+  if (!request->ParseFromZeroCopyStream(&reader)) return Frame::kUnparsable;
+  return Frame::kRequest;
+}
+
+grpc::Status Unparsable(uint64_t frame) {
+  return ToGrpcStatus(InvalidArgument("frame " + std::to_string(frame) +
+                                      " of the stream could not be parsed as a fleetslam.v1.IngestRequest; the "
+                                      "stream ends (the frames before it were taken)"));
+}
 
 // Closes the vehicle's stream slot however the handler returns.
 class StreamSlot {
@@ -36,14 +62,35 @@ void FleetSlamService::FillAck(const std::string& vehicle_id, v1::IngestAck* ack
   }
 }
 
-grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stream) {
+grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream* stream) {
   if (shutting_down_) return ToGrpcStatus(Unavailable("the server is shutting down"));
+  // Who is streaming is known before anything is read; what they may stream, once `open` names the vehicle.
+  std::optional<Principal> principal;
+  if (guard_) {
+    auto authenticated = guard_->Authenticate(*context);
+    if (!authenticated.ok()) return ToGrpcStatus(authenticated.status());
+    principal = std::move(*authenticated);
+  }
   v1::IngestRequest request;
-  if (!stream->Read(&request)) return grpc::Status::OK;  // client closed without sending anything
+  uint64_t frames = 1;
+  switch (ReadRequest(stream, &request)) {
+    case Frame::kEnd:
+      return grpc::Status::OK;  // client closed without sending anything
+    case Frame::kUnparsable:
+      return Unparsable(frames);
+    case Frame::kRequest:
+      break;
+  }
   if (!request.has_open()) {
     return ToGrpcStatus(InvalidArgument("the first IngestRequest must be `open` naming the vehicle"));
   }
   const std::string vehicle_id = request.open().vehicle_id();
+  if (principal) {
+    if (Status denied = guard_->Authorize(*context, *principal, Action::kIngest, VehicleTarget(vehicle_id));
+        !denied.ok()) {
+      return ToGrpcStatus(denied);
+    }
+  }
   if (const auto opened = engine_->OpenStream(vehicle_id); !opened.ok()) return ToGrpcStatus(opened.status());
   StreamSlot slot(engine_, vehicle_id);
   spdlog::info("ingest: stream opened for vehicle {} from {}", vehicle_id, context->peer());
@@ -73,7 +120,9 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
     return stored.code() == StatusCode::kDeadlineExceeded ? Status::Ok() : stored;
   };
 
-  while (stream->Read(&request)) {
+  Frame frame;
+  while ((frame = ReadRequest(stream, &request)) == Frame::kRequest) {
+    ++frames;
     if (!request.has_message()) {
       return ToGrpcStatus(InvalidArgument(request.has_open() ? "`open` may only be the first request of a stream"
                                                               : "IngestRequest: neither `open` nor `message` is set"));
@@ -126,6 +175,11 @@ grpc::Status FleetSlamService::Ingest(grpc::ServerContext* context, Stream* stre
       if (!send_pending()) return grpc::Status::OK;
       if (!stored.ok()) return ToGrpcStatus(stored);
     }
+  }
+  if (frame == Frame::kUnparsable) {
+    send_pending();
+    spdlog::warn("ingest: vehicle {} stream ended: frame {} is not an IngestRequest", vehicle_id, frames + 1);
+    return Unparsable(frames + 1);
   }
   if (context->IsCancelled()) return grpc::Status::CANCELLED;
 

@@ -2,11 +2,14 @@
 //
 //   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--state-dir DIR]
 //                    [--durability log|none] [--load-state FILE]
-//                    [--tls-cert F --tls-key F [--tls-client-ca F]] [--insecure]
+//                    [--tls-cert F --tls-key F [--tls-client-ca F]] [--tokens FILE] [--insecure]
 //
 // Transport (docs/security.md): TLS with the server certificate and key of server.tls (mutual TLS with
 // client_ca_file: every client presents a certificate of that CA), or plain text only with server.insecure:
-// true, logged as a warning. Neither: the server does not start.
+// true, logged as a warning. Neither: the server does not start. Callers are authenticated by the tokens file
+// (server.tokens_file: bearer tokens, or a mutual-TLS certificate's name) and their role decides what they may
+// call; without a tokens file (only with insecure: true) every caller is the operator. SIGHUP reloads the tokens
+// file (a bad file keeps the one in use, and the log says why).
 // Start: with server.durability `log` (the default), the durable store under state_dir is opened and
 // recovered (checkpoints restored, the log replayed) before the port is opened (docs/durability.md).
 // SIGTERM / SIGINT: stop accepting, let in-flight RPCs and queued processing finish (up to
@@ -32,14 +35,28 @@
 
 namespace {
 
-int WaitForSignal() {
+// Waits for SIGTERM / SIGINT (returned); every SIGHUP on the way reloads the tokens file.
+int WaitForSignal(fleetslam::AccessGuard* guard, const std::string& tokens_file) {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
-  int sig = 0;
-  sigwait(&set, &sig);
-  return sig;
+  sigaddset(&set, SIGHUP);
+  for (;;) {
+    int sig = 0;
+    sigwait(&set, &sig);
+    if (sig != SIGHUP) return sig;
+    if (tokens_file.empty()) {
+      spdlog::warn("SIGHUP: no server.tokens_file to reload");
+      continue;
+    }
+    const fleetslam::Status reloaded = guard->Reload();
+    if (reloaded.ok()) {
+      spdlog::info("SIGHUP: tokens file {} reloaded ({} principals)", tokens_file, guard->ToStatusProto().principals());
+    } else {
+      spdlog::error("SIGHUP: {}", reloaded.ToString());
+    }
+  }
 }
 
 // The durable store (server.durability: log) and what the start recovered from it. A store that cannot be
@@ -116,6 +133,7 @@ int main(int argc, char** argv) {
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 
   CLI::App app{"fleetslam-server: radar SLAM backend for vehicle fleets (gRPC API fleetslam.v1)"};
@@ -142,6 +160,10 @@ int main(int argc, char** argv) {
                  "mutual TLS: clients must present a certificate of this CA, PEM (overrides server.tls.client_ca_file)")
       ->check(CLI::ExistingFile);
   app.add_flag("--insecure", insecure, "serve plain text (server.insecure: true); not with TLS");
+  std::string tokens_file;
+  app.add_option("--tokens", tokens_file, "tokens file: principals, roles, token hashes (overrides server.tokens_file; "
+                                          "fleetslam token add); SIGHUP reloads it")
+      ->check(CLI::ExistingFile);
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -158,6 +180,7 @@ int main(int argc, char** argv) {
     config->server.insecure = false;
   }
   if (insecure) config->server.insecure = true;
+  if (!tokens_file.empty()) config->server.tokens_file = tokens_file;
   if (const fleetslam::Status secure = fleetslam::CheckTransportSecurity(config->server); !secure.ok()) {
     std::fprintf(stderr, "fleetslam-server: %s\n", secure.ToString().c_str());
     return 2;
@@ -177,6 +200,20 @@ int main(int argc, char** argv) {
     shutdown_state = *path;
   }
   spdlog::set_level(spdlog::level::from_str(config->server.log_level));
+  fleetslam::AccessGuard::Options access;
+  access.transport = config->server.tls.enabled() ? (config->server.tls.mutual() ? "mutual_tls" : "tls") : "plain_text";
+  access.mutual_tls = config->server.tls.mutual();
+  access.tokens_file = config->server.tokens_file;
+  auto guard = fleetslam::AccessGuard::Create(access);
+  if (!guard.ok()) {
+    std::fprintf(stderr, "fleetslam-server: %s\n", guard.status().ToString().c_str());
+    return 2;
+  }
+  if (access.tokens_file.empty()) {
+    spdlog::warn("no server.tokens_file: every caller is the operator (plain text only; docs/security.md)");
+  } else {
+    spdlog::info("tokens file {}: {} principals", access.tokens_file, (*guard)->ToStatusProto().principals());
+  }
 
   fleetslam::FleetEngine engine(config->engine);
   Durability durability;
@@ -202,7 +239,8 @@ int main(int argc, char** argv) {
       }
     }
   }
-  fleetslam::FleetSlamService service(&engine, config->server, durability.ingest.get(), durability.recovery);
+  fleetslam::FleetSlamService service(&engine, config->server, durability.ingest.get(), durability.recovery,
+                                     guard->get());
   if (durability.ingest) {
     durability.ingest->StartCheckpoints(&engine, std::chrono::seconds(config->server.checkpoint_interval_s));
   }
@@ -238,7 +276,7 @@ int main(int argc, char** argv) {
                  "everything (docs/security.md)", bound);
   }
 
-  const int sig = WaitForSignal();
+  const int sig = WaitForSignal(guard->get(), access.tokens_file);
   spdlog::info("received signal {}: draining", sig);
   if (auto* health = server->GetHealthCheckService()) health->SetServingStatus(false);
   service.BeginShutdown();

@@ -5,6 +5,7 @@
 #include "api/translate.h"
 #include "core/common/mutex.h"
 #include "server/fleetslam_service.h"
+#include "server/grpc_status.h"
 
 namespace fleetslam {
 namespace {
@@ -79,6 +80,7 @@ class UpdateQueue final : public EngineListener {
 
 grpc::Status FleetSlamService::Subscribe(grpc::ServerContext* context, const v1::SubscribeRequest* request,
                                          grpc::ServerWriter<v1::Update>* writer) {
+  if (Status denied = Allow(context, Action::kSubscribe, AccessTarget{}); !denied.ok()) return ToGrpcStatus(denied);
   for (int k : request->kinds()) {
     if (k != v1::UPDATE_KIND_POSE && k != v1::UPDATE_KIND_MAP) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "kinds: unknown update kind " + std::to_string(k));

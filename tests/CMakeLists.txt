@@ -16,6 +16,13 @@ fleetslam_test(fleetslam_e2e_test
   LABELS e2e)
 add_dependencies(fleetslam_e2e_test fleetslam-server fleetslam)
 
+# Transport security and roles (docs/security.md): mutual TLS with scripts/dev-certs.sh certificates, tokens.
+fleetslam_test(fleetslam_e2e_security_test
+  SOURCES e2e_security_test.cc
+  DEPS fleetslam_test_support fleetslam_client fleetslam_api_translate fleetslam_sim nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(fleetslam_e2e_security_test fleetslam-server fleetslam)
+
 # Durable ingest: SIGKILL at random moments while two cars stream (FLEETSLAM_CRASH_ROUNDS, bench/crash.sh),
 # and the store's faults (full, unwritable) as a client meets them.
 fleetslam_test(fleetslam_e2e_crash_test

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <limits>
 
+#include <grpcpp/impl/rpc_method.h>
+#include <grpcpp/support/sync_stream.h>
 #include <nlohmann/json.hpp>
 
 #include "api/translate.h"
@@ -208,6 +210,78 @@ TEST_F(MalformedE2eTest, StreamLevelErrors) {
       EXPECT_EQ(v.messages_accepted(), 0u);
     }
   }
+}
+
+// Raw frames on FleetSlam/Ingest, as a client with a broken serializer (or an attacker) would send them.
+class RawIngest {
+ public:
+  explicit RawIngest(const std::string& address)
+      : channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
+        method_("/fleetslam.v1.FleetSlam/Ingest", grpc::internal::RpcMethod::BIDI_STREAMING, channel_),
+        stream_(grpc::internal::ClientReaderWriterFactory<grpc::ByteBuffer, grpc::ByteBuffer>::Create(
+            channel_.get(), method_, &context_)) {}
+  bool Write(const std::string& bytes) {
+    grpc::Slice slice(bytes);
+    grpc::ByteBuffer buffer(&slice, 1);
+    return stream_->Write(buffer);
+  }
+  bool Write(const v1::IngestRequest& request) { return Write(request.SerializeAsString()); }
+  // Half-closes, reads every response, returns the stream's status and how many responses came.
+  grpc::Status Finish(int* responses) {
+    stream_->WritesDone();
+    grpc::ByteBuffer response;
+    *responses = 0;
+    while (stream_->Read(&response)) ++*responses;
+    return stream_->Finish();
+  }
+
+ private:
+  std::shared_ptr<grpc::Channel> channel_;
+  grpc::internal::RpcMethod method_;
+  grpc::ClientContext context_;
+  std::unique_ptr<grpc::ClientReaderWriter<grpc::ByteBuffer, grpc::ByteBuffer>> stream_;
+};
+
+TEST_F(MalformedE2eTest, AFrameThatIsNotAnIngestRequestEndsTheStreamWithAnError) {
+  // Field 1 with wire type 7 (there is none), then an unterminated varint: no protobuf parser takes it.
+  const std::string garbage("\x0f\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff", 12);
+  {  // as the first frame
+    RawIngest raw(server_->address());
+    ASSERT_TRUE(raw.Write(garbage));
+    int responses = 0;
+    const grpc::Status s = raw.Finish(&responses);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(s.error_message().find("frame 1 of the stream could not be parsed as a fleetslam.v1.IngestRequest"),
+              std::string::npos)
+        << s.error_message();
+    EXPECT_EQ(responses, 0);
+  }
+  // After good frames: they are taken, the bad one ends the stream, and the vehicle can stream again.
+  Register("frame-car");
+  RawIngest raw(server_->address());
+  v1::IngestRequest open;
+  open.mutable_open()->set_vehicle_id("frame-car");
+  ASSERT_TRUE(raw.Write(open));
+  ASSERT_TRUE(raw.Write(Wheel(1, 1'000'000'000, 2.0)));
+  ASSERT_TRUE(raw.Write(garbage));
+  int responses = 0;
+  const grpc::Status s = raw.Finish(&responses);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("frame 3 of the stream could not be parsed"), std::string::npos) << s.error_message();
+  EXPECT_GE(responses, 1);  // the ack after `open`
+  const auto counters = client_->GetStatus();
+  ASSERT_TRUE(counters.ok());
+  bool seen = false;
+  for (const auto& v : counters->vehicles()) {
+    if (v.vehicle_id() != "frame-car") continue;
+    seen = true;
+    EXPECT_EQ(v.messages_accepted(), 1u);
+  }
+  EXPECT_TRUE(seen);
+  RawIngest again(server_->address());
+  ASSERT_TRUE(again.Write(open));
+  ASSERT_TRUE(again.Write(Wheel(2, 1'100'000'000, 2.0)));
+  EXPECT_TRUE(again.Finish(&responses).ok());
 }
 
 TEST_F(MalformedE2eTest, ASeqOfTwoToThe64MinusOneIsRefusedAndTheRealDriveStillReplays) {

@@ -114,6 +114,10 @@ void ServerProcess::Kill() {
   pid_ = -1;
 }
 
+void ServerProcess::Signal(int sig) {
+  if (pid_ > 0) kill(pid_, sig);
+}
+
 ServerProcess::~ServerProcess() {
   if (pid_ > 0 && Terminate(30.0) < 0) {
     kill(pid_, SIGKILL);

@@ -25,6 +25,8 @@ class ServerProcess {
   int Terminate(double timeout_s = 30.0);
   // SIGKILL, as a crash or an OOM kill would: no shutdown code runs. Returns once the process is gone.
   void Kill();
+  // Sends `sig` (e.g. SIGHUP: reload the tokens file) to the running server.
+  void Signal(int sig);
   const std::string& state_dir() const { return state_dir_; }
 
  private:

@@ -187,6 +187,18 @@ struct DatasetCarmenOptions {
 };
 int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o);
 
+// `token add|revoke|list --file FILE`: the server's tokens file (core/security/token_store.h). add prints the new
+// token once (stdout; the file keeps only its SHA-256).
+struct TokenOptions {
+  std::string file;
+  std::string role;                // vehicle | viewer | operator
+  std::string name;
+  std::vector<std::string> scope;  // vehicle: id prefixes; viewer: map ids or "*"; operator: none
+};
+int TokenAdd(const Global& g, const TokenOptions& o);
+int TokenRevoke(const Global& g, const TokenOptions& o);
+int TokenList(const Global& g, const TokenOptions& o);
+
 struct OptimizeOptions {
   std::string file;
   std::string init = "chordal";     // chordal | file | odometry

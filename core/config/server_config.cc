@@ -19,6 +19,7 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(tls->Get("client_ca_file", &o->tls.client_ca_file));
   FLEETSLAM_RETURN_IF_ERROR(tls->CheckNoUnknownKeys());
   FLEETSLAM_RETURN_IF_ERROR(s.Get("insecure", &o->insecure));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("tokens_file", &o->tokens_file));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("ack_every", &o->ack_every, 1, 100000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_message_bytes", &o->max_message_bytes, 1024, 1024 * 1024 * 1024));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("grpc_threads", &o->grpc_threads, 2, 1024));
@@ -285,6 +286,11 @@ Status CheckTransportSecurity(const ServerOptions& o) {
     return FailedPrecondition(
         "no transport security: set server.tls.cert_file and key_file (--tls-cert, --tls-key), or server.insecure: "
         "true (--insecure) to serve plain text (docs/security.md)");
+  }
+  if (tls.enabled() && o.tokens_file.empty()) {
+    return FailedPrecondition(
+        "server.tls is set but server.tokens_file (--tokens) is not: no caller could be given a role; without a "
+        "tokens file only server.insecure: true serves, and then every caller is the operator (docs/security.md)");
   }
   return Status::Ok();
 }

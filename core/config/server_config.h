@@ -23,6 +23,7 @@ struct ServerOptions {
   std::string listen_address = "127.0.0.1:50051";  // HOST:PORT; port 0 picks a free port
   TlsOptions tls;                                  // server.tls
   bool insecure = false;                           // plain text allowed (only when tls is not configured)
+  std::string tokens_file;                         // bearer tokens, roles, scopes (core/security/token_store.h)
   int ack_every = 32;                              // Ingest acknowledges at least every N messages
   int max_message_bytes = 64 * 1024 * 1024;        // gRPC receive limit per message
   int grpc_threads = 16;                           // upper bound on concurrently served RPCs
@@ -51,7 +52,8 @@ StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std
 StatusOr<ServerConfig> LoadServerConfig(const std::string& path);
 
 // How the server may listen, once the command line has overridden the file: TLS (cert and key both) or
-// `insecure: true` (plain text), not both and not neither; a client CA needs TLS (docs/security.md).
+// `insecure: true` (plain text), not both and not neither; a client CA needs TLS; TLS needs a tokens file
+// (without one only `insecure: true` may serve, and every caller is then the operator; docs/security.md).
 // FAILED_PRECONDITION naming the keys otherwise.
 Status CheckTransportSecurity(const ServerOptions& options);
 

@@ -39,10 +39,10 @@ TEST(ServerConfigTest, ReadsValues) {
   EXPECT_DOUBLE_EQ(config->engine.default_origin.latitude_deg, 57.7);
 }
 
-TEST(ServerConfigTest, ReadsTlsAndInsecure) {
+TEST(ServerConfigTest, ReadsTlsInsecureAndTokensFile) {
   const auto config = ParseServerConfig(
       "server:\n  tls:\n    cert_file: s.pem\n    key_file: s.key\n    client_ca_file: ca.pem\n"
-      "",
+      "  tokens_file: tokens.yaml\n",
       "tls.yaml");
   ASSERT_TRUE(config.ok()) << config.status().ToString();
   EXPECT_EQ(config->server.tls.cert_file, "s.pem");
@@ -50,6 +50,7 @@ TEST(ServerConfigTest, ReadsTlsAndInsecure) {
   EXPECT_EQ(config->server.tls.client_ca_file, "ca.pem");
   EXPECT_TRUE(config->server.tls.mutual());
   EXPECT_FALSE(config->server.insecure);
+  EXPECT_EQ(config->server.tokens_file, "tokens.yaml");
   EXPECT_TRUE(CheckTransportSecurity(config->server).ok());
   const auto typo = ParseServerConfig("server:\n  tls:\n    cert: s.pem\n", "typo.yaml");
   ASSERT_FALSE(typo.ok());
@@ -63,6 +64,8 @@ TEST(ServerConfigTest, TransportSecurityNeedsTlsOrAnExplicitInsecure) {
   EXPECT_NE(s.message().find("server.insecure: true"), std::string::npos) << s.message();
   o.insecure = true;
   EXPECT_TRUE(CheckTransportSecurity(o).ok());  // plain text, every caller the operator
+  o.tokens_file = "tokens.yaml";
+  EXPECT_TRUE(CheckTransportSecurity(o).ok());  // plain text with tokens
   o.tls.cert_file = "s.pem";
   s = CheckTransportSecurity(o);
   EXPECT_NE(s.message().find("key_file is missing"), std::string::npos) << s.message();
@@ -71,6 +74,9 @@ TEST(ServerConfigTest, TransportSecurityNeedsTlsOrAnExplicitInsecure) {
   EXPECT_NE(s.message().find("choose TLS or plain text"), std::string::npos) << s.message();
   o.insecure = false;
   EXPECT_TRUE(CheckTransportSecurity(o).ok());
+  o.tokens_file.clear();
+  s = CheckTransportSecurity(o);
+  EXPECT_NE(s.message().find("server.tokens_file"), std::string::npos) << s.message();
   ServerOptions ca_only;
   ca_only.tls.client_ca_file = "ca.pem";
   ca_only.insecure = true;
