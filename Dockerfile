@@ -1,7 +1,7 @@
 # fleetslam: gRPC SLAM server + CLI, on Debian bookworm.
 #
 #   docker build -t fleetslam:latest .            (or: podman build / buildah bud)
-#   docker run --rm -p 50051:50051 fleetslam:latest
+#   docker run --rm -p 50051:50051 fleetslam:latest --insecure      (plain text; TLS and tokens: docs/security.md)
 #
 # Two stages: "build" has the whole toolchain and the -dev packages (about 3.2 GB, thrown away);
 # the runtime stage has only the shared libraries the two binaries load, verified with ldd by
@@ -55,6 +55,7 @@ RUN apt-get update \
         liboctomap1.9 \
         libgeographiclib23 \
         libsqlite3-0 \
+        libssl3 \
         libpcl-common1.13 libpcl-kdtree1.13 libpcl-search1.13 libpcl-registration1.13 \
         libpcl-features1.13 libpcl-filters1.13 libpcl-segmentation1.13 \
  && apt-get clean \
