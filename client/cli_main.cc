@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
   app.add_option("--tls-ca", g.tls_ca, "TLS: the CA that signed the server's certificate, PEM ($FLEETSLAM_TLS_CA)");
   app.add_option("--tls-cert", g.tls_cert, "mutual TLS: this client's certificate, PEM ($FLEETSLAM_TLS_CERT)");
   app.add_option("--tls-key", g.tls_key, "mutual TLS: the client certificate's key, PEM ($FLEETSLAM_TLS_KEY)");
-  app.add_option("--token", g.token, "bearer token sent with every call ($FLEETSLAM_TOKEN; preferred: the command "
-                                     "line is visible to other users of the machine)");
+  app.add_option("--token", g.token, "bearer token sent with every call (or $FLEETSLAM_TOKEN, the safer way: a "
+                                     "command line is visible to other users of the machine)");
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   int rc = 0;
 
