@@ -14,6 +14,16 @@ int main(int argc, char** argv) {
   if (const char* env = std::getenv("FLEETSLAM_SERVER")) g.server = env;
   app.add_option("--server", g.server, "server address HOST:PORT (default: $FLEETSLAM_SERVER or 127.0.0.1:50051)");
   app.add_option("--connect-timeout-ms", g.connect_timeout_ms, "how long to wait for the server")->capture_default_str();
+  // Every command that connects uses these (docs/security.md); the environment gives the defaults.
+  if (const char* env = std::getenv("FLEETSLAM_TLS_CA")) g.tls_ca = env;
+  if (const char* env = std::getenv("FLEETSLAM_TLS_CERT")) g.tls_cert = env;
+  if (const char* env = std::getenv("FLEETSLAM_TLS_KEY")) g.tls_key = env;
+  if (const char* env = std::getenv("FLEETSLAM_TOKEN")) g.token = env;
+  app.add_option("--tls-ca", g.tls_ca, "TLS: the CA that signed the server's certificate, PEM ($FLEETSLAM_TLS_CA)");
+  app.add_option("--tls-cert", g.tls_cert, "mutual TLS: this client's certificate, PEM ($FLEETSLAM_TLS_CERT)");
+  app.add_option("--tls-key", g.tls_key, "mutual TLS: the client certificate's key, PEM ($FLEETSLAM_TLS_KEY)");
+  app.add_option("--token", g.token, "bearer token sent with every call (or $FLEETSLAM_TOKEN, the safer way: a "
+                                     "command line is visible to other users of the machine)");
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   int rc = 0;
 
@@ -325,6 +335,29 @@ int main(int argc, char** argv) {
                   "file (fleetslam sim --truth format, for fleetslam eval)");
   dcm->add_flag("--json", g.json, "machine-readable summary");
   dcm->callback([&] { rc = DatasetCarmen(g, dc); });
+
+  TokenOptions tok;
+  auto* token = app.add_subcommand("token", "the server's tokens file: principals, roles, scopes and token hashes "
+                                            "(docs/security.md); SIGHUP the server to reload it");
+  token->require_subcommand(1);
+  auto* token_add = token->add_subcommand("add", "add a principal with a new token, printed once (the file keeps its hash)");
+  token_add->add_option("--file", tok.file, "tokens file (created if missing)")->required();
+  token_add->add_option("--role", tok.role, "vehicle | viewer | operator")
+      ->required()->check(CLI::IsMember({"vehicle", "viewer", "operator"}));
+  token_add->add_option("--name", tok.name, "the principal's name (also a mutual-TLS certificate's common name)")
+      ->required();
+  token_add->add_option("--scope", tok.scope, "vehicle: vehicle-id prefix(es); viewer: map id(s) or '*'; operator: none");
+  token_add->add_flag("--json", g.json, "machine-readable output");
+  token_add->callback([&] { rc = TokenAdd(g, tok); });
+  auto* token_revoke = token->add_subcommand("revoke", "remove a principal (its token stops working on SIGHUP)");
+  token_revoke->add_option("--file", tok.file, "tokens file")->required();
+  token_revoke->add_option("--name", tok.name, "the principal's name")->required();
+  token_revoke->add_flag("--json", g.json, "machine-readable output");
+  token_revoke->callback([&] { rc = TokenRevoke(g, tok); });
+  auto* token_list = token->add_subcommand("list", "the principals of a tokens file (never the tokens)");
+  token_list->add_option("--file", tok.file, "tokens file")->required();
+  token_list->add_flag("--json", g.json, "machine-readable output");
+  token_list->callback([&] { rc = TokenList(g, tok); });
 
   try {
     app.parse(argc, argv);

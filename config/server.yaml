@@ -3,9 +3,23 @@
 # Units are in the key names.
 
 server:
-  # HOST:PORT to listen on (insecure gRPC; TLS arrives with per-client credentials). Port 0 picks a free
-  # port; --listen on the command line overrides this, and --ready-file reports the bound address.
+  # HOST:PORT to listen on. Port 0 picks a free port; --listen on the command line overrides this, and
+  # --ready-file reports the bound address.
   listen: 127.0.0.1:50051
+  # Transport security (docs/security.md). The server starts only with TLS (cert_file and key_file, PEM) or
+  # with insecure: true (plain text, logged as a warning); this file says neither, so give one on the command
+  # line: --tls-cert F --tls-key F [--tls-client-ca F], or --insecure. client_ca_file: mutual TLS, every client
+  # must present a certificate signed by that CA. scripts/dev-certs.sh DIR writes a CA and certificates for
+  # 127.0.0.1 and localhost for tests and the demo.
+  tls:
+    cert_file: ""
+    key_file: ""
+    client_ca_file: ""
+  insecure: false
+  # Principals, roles, scopes and SHA-256 hashes of their bearer tokens (`fleetslam token add --file F ...`;
+  # --tokens overrides it; SIGHUP reloads it). Required with TLS. Empty: every caller is the operator, which
+  # only insecure: true allows.
+  tokens_file: ""
   # The Ingest stream acknowledges at least every N accepted messages (and on every rejection).
   ack_every: 32
   # Largest gRPC message the server accepts, bytes. Larger messages are answered RESOURCE_EXHAUSTED.
@@ -57,6 +71,10 @@ engine:
     # Slack on the mount's field of view and range when validating detections.
     fov_tolerance_rad: 0.02
     range_tolerance_m: 0.5
+    # How far a message's seq may jump ahead of the vehicle's last accepted seq (0 before its first message).
+    # Further is rejected (INVALID_ARGUMENT naming this key) and the stream goes on: without it one message with
+    # seq 2^64-1 would make every later message of the vehicle a duplicate. 0: no limit.
+    max_seq_gap: 1000000
 
   grid:
     # Occupancy grid cell size, metres, and tile edge in cells (memory is allocated per tile).

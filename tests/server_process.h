@@ -10,7 +10,8 @@ namespace fleetslam::testing {
 // Starts fleetslam-server with `config` (and `extra_args`) on 127.0.0.1:0 (unless they name a --listen) and
 // waits for its ready file. Unless
 // `extra_args` name a --state-dir, the server's state (its durable store included) goes to a fresh temporary
-// directory, so tests never share a store or write into the source tree.
+// directory, so tests never share a store or write into the source tree. Unless `extra_args` name --tls-cert or
+// --insecure (or a test's own config says tls: or insecure:), --insecure is passed: plain text on loopback.
 class ServerProcess {
  public:
   explicit ServerProcess(const std::string& config = "config/server.yaml", const std::vector<std::string>& extra_args = {});
@@ -24,6 +25,8 @@ class ServerProcess {
   int Terminate(double timeout_s = 30.0);
   // SIGKILL, as a crash or an OOM kill would: no shutdown code runs. Returns once the process is gone.
   void Kill();
+  // Sends `sig` (e.g. SIGHUP: reload the tokens file) to the running server.
+  void Signal(int sig);
   const std::string& state_dir() const { return state_dir_; }
 
  private:

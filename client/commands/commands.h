@@ -17,6 +17,12 @@ struct Global {
   std::string server = "127.0.0.1:50051";
   int connect_timeout_ms = 5000;
   bool json = false;
+  // How to reach a secured server (client/fleet_client.h ConnectionOptions; docs/security.md): --tls-ca,
+  // --tls-cert, --tls-key, --token or $FLEETSLAM_TLS_CA, $FLEETSLAM_TLS_CERT, $FLEETSLAM_TLS_KEY, $FLEETSLAM_TOKEN.
+  std::string tls_ca;
+  std::string tls_cert;
+  std::string tls_key;
+  std::string token;
 };
 
 int ShowStatus(const Global& g);
@@ -186,6 +192,18 @@ struct DatasetCarmenOptions {
   std::string truth;                 // the fleet's truth file (client/dataset/carmen_truth.h) to write; empty = none
 };
 int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o);
+
+// `token add|revoke|list --file FILE`: the server's tokens file (core/security/token_store.h). add prints the new
+// token once (stdout; the file keeps only its SHA-256).
+struct TokenOptions {
+  std::string file;
+  std::string role;                // vehicle | viewer | operator
+  std::string name;
+  std::vector<std::string> scope;  // vehicle: id prefixes; viewer: map ids or "*"; operator: none
+};
+int TokenAdd(const Global& g, const TokenOptions& o);
+int TokenRevoke(const Global& g, const TokenOptions& o);
+int TokenList(const Global& g, const TokenOptions& o);
 
 struct OptimizeOptions {
   std::string file;

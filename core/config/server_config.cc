@@ -1,6 +1,7 @@
 #include "core/config/server_config.h"
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/config/trajectory_config.h"
@@ -11,6 +12,14 @@ namespace {
 
 Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("listen", &o->listen_address));
+  auto tls = s.Child("tls");
+  FLEETSLAM_RETURN_IF_ERROR(tls.status());
+  FLEETSLAM_RETURN_IF_ERROR(tls->Get("cert_file", &o->tls.cert_file));
+  FLEETSLAM_RETURN_IF_ERROR(tls->Get("key_file", &o->tls.key_file));
+  FLEETSLAM_RETURN_IF_ERROR(tls->Get("client_ca_file", &o->tls.client_ca_file));
+  FLEETSLAM_RETURN_IF_ERROR(tls->CheckNoUnknownKeys());
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("insecure", &o->insecure));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("tokens_file", &o->tokens_file));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("ack_every", &o->ack_every, 1, 100000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_message_bytes", &o->max_message_bytes, 1024, 1024 * 1024 * 1024));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("grpc_threads", &o->grpc_threads, 2, 1024));
@@ -176,6 +185,8 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
                                         std::size_t{1} << 26));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("fov_tolerance_rad", &o->limits.fov_tolerance_rad, 0.0, 1.0));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("range_tolerance_m", &o->limits.range_tolerance_m, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_seq_gap", &o->limits.max_seq_gap, std::size_t{0},
+                                        std::numeric_limits<std::size_t>::max()));
   FLEETSLAM_RETURN_IF_ERROR(limits->CheckNoUnknownKeys());
 
   auto grid = s.Child("grid");
@@ -257,6 +268,31 @@ StatusOr<ServerConfig> ParseServerConfig(const std::string& yaml_text, const std
   FLEETSLAM_RETURN_IF_ERROR(ReadEngine(*engine, &config.engine));
   FLEETSLAM_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
   return config;
+}
+
+Status CheckTransportSecurity(const ServerOptions& o) {
+  const TlsOptions& tls = o.tls;
+  if (tls.enabled() && (tls.cert_file.empty() || tls.key_file.empty())) {
+    return FailedPrecondition(std::string("server.tls: ") + (tls.cert_file.empty() ? "cert_file" : "key_file") +
+                              " is missing (TLS needs the certificate and its key; --tls-cert, --tls-key)");
+  }
+  if (tls.mutual() && !tls.enabled()) {
+    return FailedPrecondition("server.tls.client_ca_file (--tls-client-ca) needs server.tls.cert_file and key_file");
+  }
+  if (tls.enabled() && o.insecure) {
+    return FailedPrecondition("server.insecure: true and server.tls both set: choose TLS or plain text");
+  }
+  if (!tls.enabled() && !o.insecure) {
+    return FailedPrecondition(
+        "no transport security: set server.tls.cert_file and key_file (--tls-cert, --tls-key), or server.insecure: "
+        "true (--insecure) to serve plain text (docs/security.md)");
+  }
+  if (tls.enabled() && o.tokens_file.empty()) {
+    return FailedPrecondition(
+        "server.tls is set but server.tokens_file (--tokens) is not: no caller could be given a role; without a "
+        "tokens file only server.insecure: true serves, and then every caller is the operator (docs/security.md)");
+  }
+  return Status::Ok();
 }
 
 StatusOr<ServerConfig> LoadServerConfig(const std::string& path) {
