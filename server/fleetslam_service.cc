@@ -12,10 +12,15 @@ namespace fleetslam {
 FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable,
                                    v1::RecoveryReport recovery, AccessGuard* guard)
     : engine_(engine), durable_(durable), guard_(guard), recovery_(std::move(recovery)), options_(options) {
-  // FleetSlam.Ingest is method 2 of service.proto (RegisterVehicle, ListVehicles, Ingest, ...): its handler reads
-  // raw frames, so that a frame that does not parse ends the stream with an error (ingest_handler.cc).
-  constexpr int kIngestMethodIndex = 2;
-  MarkMethodStreamed(kIngestMethodIndex,
+  // FleetSlam.Ingest's handler reads raw frames, so that a frame that does not parse ends the stream with an
+  // error (ingest_handler.cc). The method's index comes from the service's descriptor, not from its place in
+  // service.proto written down here.
+  const int ingest_method_index = v1::IngestRequest::descriptor()
+                                      ->file()
+                                      ->FindServiceByName("FleetSlam")
+                                      ->FindMethodByName("Ingest")
+                                      ->index();
+  MarkMethodStreamed(ingest_method_index,
                      new grpc::internal::BidiStreamingHandler<FleetSlamService, grpc::ByteBuffer, v1::IngestResponse>(
                          &FleetSlamService::IngestFrames, this));
 }

@@ -67,7 +67,7 @@ class Server:
         self.log_path = os.path.join(directory, "server.log")
         ready = os.path.join(directory, "ready")
         command = [ARGS.server_bin, "--config", os.path.join(REPO, "config", "server.yaml")]
-        command += ["--listen", listen, "--ready-file", ready]
+        command += ["--insecure", "--listen", listen, "--ready-file", ready]  # loopback only
         command += ["--state-dir", state_dir or os.path.join(directory, "state")]
         with open(self.log_path, "wb") as log:
             self.process = subprocess.Popen(
