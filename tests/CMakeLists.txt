@@ -46,6 +46,14 @@ fleetslam_test(fleetslam_e2e_carmen_test
   DEPS fleetslam_test_support fleetslam_common nlohmann_json::nlohmann_json
   LABELS slow)
 add_dependencies(fleetslam_e2e_carmen_test fleetslam)
+
+# Whole radar drives (../shared/data: nuScenes sweeps, RadarScenes 105) through dataset, run and eval
+# trajectory (docs/radar-frontend.md); slow, as above.
+fleetslam_test(fleetslam_e2e_radar_drives_test
+  SOURCES e2e_radar_drives_test.cc
+  DEPS fleetslam_test_support fleetslam_common nlohmann_json::nlohmann_json
+  LABELS slow)
+add_dependencies(fleetslam_e2e_radar_drives_test fleetslam)
 # Merging vehicles without a shared frame on the Intel log split in two (docs/fleet.md); slow, as above.
 fleetslam_test(fleetslam_e2e_fleet_merge_test
   SOURCES e2e_fleet_merge_test.cc
