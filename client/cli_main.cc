@@ -271,6 +271,8 @@ int main(int argc, char** argv) {
   ed->add_option("--eval-range", evd.eval_range_m, "score labels within this range of the vehicle, metres")
       ->check(CLI::PositiveNumber)->capture_default_str();
   ed->add_flag("--per-radar", evd.per_radar, "one cycle per radar scan (default: all radars of a dataset cycle)");
+  ed->add_option("--detections-csv", evd.detections_csv,
+                 "write every scored detection (cycle, sweep, range, truth, prediction, residual) to this CSV");
   ed->add_option("--config", evd.config, "server configuration whose engine.frontend to evaluate (default: built-in)")
       ->check(CLI::ExistingFile);
   ed->add_flag("--json", g.json, "machine-readable output");

@@ -7,7 +7,9 @@
 // 0.18 m). Label `slow`: needs ../shared/data, skips without it (fails under CI=true); about two minutes.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/common/testing/shared_data.h"
 #include "tests/server_process.h"
@@ -48,6 +50,39 @@ TEST(RadarDrivesE2eTest, RadarScenesRadarOnlyIsNoWorseThanRecorded) {
   FLEETSLAM_REQUIRE_SHARED_DATA(dir);
   const auto e = RunDrive("radarscenes", dir, "radarscenes-105", true);
   EXPECT_LT(e["segment_drift_pct"].get<double>(), 30.0) << e.dump();
+}
+
+// eval doppler scores the front end against RadarScenes' own per-detection labels (docs/radar-frontend.md:
+// recall 0.96, precision 0.21 clustered within 50 m; yaw-rate RMSE 1.91 deg/s), and writes every scored
+// detection with --detections-csv.
+TEST(RadarDrivesE2eTest, RadarScenesDopplerAgainstItsLabels) {
+  const std::string dir = testing::SharedDataPath("radarscenes/105");
+  FLEETSLAM_REQUIRE_SHARED_DATA(dir);
+  const std::string work = testing::MakeTempDir();
+  const auto convert = RunCli({"dataset", "radarscenes", dir, "-o", work + "/drive.log", "--radar-only"});
+  ASSERT_EQ(convert.exit_code, 0) << convert.out;
+  const auto eval =
+      RunCli({"eval", "doppler", work + "/drive.log", "--json", "--detections-csv", work + "/detections.csv"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.out;
+  const auto e = nlohmann::json::parse(eval.out);
+  EXPECT_EQ(e["cycle_mode"], "engine_cycles");
+  EXPECT_GT(e["dynamic_recall"].get<double>(), 0.9) << e.dump();
+  EXPECT_GT(e["dynamic_precision"].get<double>(), 0.15) << e.dump();
+  EXPECT_LT(e["yaw_rate_rmse_dps"].get<double>(), 2.1) << e.dump();
+  std::ifstream csv(work + "/detections.csv");
+  std::string line;
+  size_t rows = 0, moving = 0;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("cycle,sweep,detection,sensor_id,range_m,truly_moving", 0), 0u) << line;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::istringstream fields(line);
+    std::string field;
+    for (int column = 0; column <= 5; ++column) std::getline(fields, field, ',');  // column 5: truly_moving
+    moving += field == "1";
+  }
+  EXPECT_GT(rows, 1'000'000u);
+  EXPECT_NEAR(static_cast<double>(moving), 22061.0, 500.0);
 }
 
 TEST(RadarDrivesE2eTest, NuScenesSweepsWithCanInputs) {

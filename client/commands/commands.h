@@ -157,6 +157,7 @@ struct EvalDopplerOptions {
   double eval_range_m = 50.0;  // labels scored within this range of the vehicle
   bool per_radar = false;      // one cycle per radar scan instead of all radars of a dataset cycle
   std::string config;          // server configuration whose engine.frontend (and cycle span) to evaluate
+  std::string detections_csv;  // write every scored detection (truth, prediction, residual) to this CSV
 };
 int EvalDoppler(const Global& g, const EvalDopplerOptions& o);
 

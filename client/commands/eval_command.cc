@@ -422,6 +422,7 @@ int EvalDoppler(const Global& g, const EvalDopplerOptions& o) {
     options.max_cycle_span_s = config->engine.trajectory.max_cycle_span_s;
   }
   options.eval_range_m = o.eval_range_m;
+  options.keep_detection_records = !o.detections_csv.empty();
   // Whole-drive logs (dataset nuscenes-sweeps, radarscenes) have no dataset cycles: the engine's are used.
   options.cycle_mode = o.per_radar                       ? DopplerCycleMode::kPerRadarScan
                        : scene->sensor_data.samples.empty() ? DopplerCycleMode::kEngineCycles
@@ -431,6 +432,19 @@ int EvalDoppler(const Global& g, const EvalDopplerOptions& o) {
   nlohmann::json j = DopplerReportJson(*r, options.eval_range_m);
   j["log"] = o.log;
   j["scans_without_reference"] = scene->ground_truth.sweeps_without_pose;
+  if (!o.detections_csv.empty()) {
+    std::string csv = "cycle,sweep,detection,sensor_id,range_m,truly_moving,predicted_dynamic,clustered,"
+                      "radial_speed_mps,static_threshold_mps\n";
+    char line[256];
+    for (const DopplerDetectionRecord& d : r->detections) {
+      std::snprintf(line, sizeof(line), "%d,%d,%d,%s,%.3f,%d,%d,%d,%.4f,%.4f\n", d.cycle, d.sweep, d.detection,
+                    scene->sensor_data.sweeps[static_cast<size_t>(d.sweep)].channel.c_str(), d.range_m,
+                    d.truly_moving ? 1 : 0, d.predicted_dynamic ? 1 : 0, d.clustered ? 1 : 0, d.radial_speed_mps,
+                    r->cycles[static_cast<size_t>(d.cycle)].static_threshold_mps);
+      csv += line;
+    }
+    if (const Status s = WriteFile(o.detections_csv, csv); !s.ok()) return Fail("eval doppler", s);
+  }
   if (g.json) {
     PrintJson(j);
     return 0;
