@@ -36,6 +36,8 @@ find_package(PNG REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(gRPC REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# The server's metrics endpoint (server/metrics.h): Debian's prometheus-cpp-dev (core, and pull for its HTTP exposer).
+find_package(prometheus-cpp CONFIG REQUIRED)
 # libcrypto: SHA-256, RAND_bytes and CRYPTO_memcmp for the tokens file (core/security).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # Debian ships GeographicLib's find module outside CMake's default module path.

@@ -56,6 +56,7 @@ RUN apt-get update \
         libgeographiclib23 \
         libsqlite3-0 \
         libssl3 \
+        libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 \
         libpcl-common1.13 libpcl-kdtree1.13 libpcl-search1.13 libpcl-registration1.13 \
         libpcl-features1.13 libpcl-filters1.13 libpcl-segmentation1.13 \
  && apt-get clean \

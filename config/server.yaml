@@ -53,6 +53,10 @@ server:
   checkpoint_interval_s: 60
   # How long an acknowledgement waits for its commit before it is sent with what is durable so far.
   commit_wait_ms: 1000
+  # Prometheus metrics (docs/operations.md lists them) on http://HOST:PORT/metrics; --metrics-listen overrides
+  # this. Plain HTTP without authentication: bind it to loopback or a private network (docs/security.md).
+  # Empty: no metrics endpoint.
+  # metrics_listen: 127.0.0.1:9464
 
 engine:
   # Worker threads processing vehicles' data; each vehicle is processed by one worker at a time, in order.

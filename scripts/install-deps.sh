@@ -13,7 +13,7 @@ packages=(
   libceres-dev libsuitesparse-dev libeigen3-dev
   liboctomap-dev libpcl-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
-  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev
+  libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev prometheus-cpp-dev
   libgeographiclib-dev libpng-dev libsqlite3-dev libssl-dev openssl
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang-format-14
   python3

@@ -11,7 +11,12 @@ namespace fleetslam {
 
 FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable,
                                    v1::RecoveryReport recovery, AccessGuard* guard)
-    : engine_(engine), durable_(durable), guard_(guard), recovery_(std::move(recovery)), options_(options) {
+    : engine_(engine),
+      durable_(durable),
+      guard_(guard),
+      metrics_(std::make_shared<ServerMetrics>(engine, guard)),
+      recovery_(std::move(recovery)),
+      options_(options) {
   // FleetSlam.Ingest's handler reads raw frames, so that a frame that does not parse ends the stream with an
   // error (ingest_handler.cc). The method's index comes from the service's descriptor, not from its place in
   // service.proto written down here.

@@ -14,6 +14,7 @@
 
 #include "api/durable_ingest.h"
 #include "server/access_guard.h"
+#include "server/metrics.h"
 #include "core/config/server_config.h"
 #include "core/engine/engine_interface.h"
 #include "core/security/authorization.h"
@@ -28,6 +29,9 @@ class FleetSlamService final : public v1::FleetSlam::Service {
   // asks it first, and nothing of a refused call reaches the engine; null: every caller is the operator.
   FleetSlamService(EngineInterface* engine, const ServerOptions& options, DurableIngest* durable = nullptr,
                    v1::RecoveryReport recovery = {}, AccessGuard* guard = nullptr);
+
+  // The service's Prometheus metrics (server/metrics.h), counted whether or not server.metrics_listen serves them.
+  const std::shared_ptr<ServerMetrics>& metrics() const { return metrics_; }
 
   // After this, new streams and data are refused with UNAVAILABLE and Subscribe streams end.
   void BeginShutdown();
@@ -76,6 +80,7 @@ class FleetSlamService final : public v1::FleetSlam::Service {
   EngineInterface* const engine_;  // not owned
   DurableIngest* const durable_;   // not owned; null: server.durability none
   AccessGuard* const guard_;       // not owned; null: no access control
+  const std::shared_ptr<ServerMetrics> metrics_;
   const v1::RecoveryReport recovery_;
   const ServerOptions options_;
   const std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <grpcpp/support/proto_buffer_reader.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <optional>
 
 #include "api/translate.h"
@@ -36,16 +37,23 @@ grpc::Status Unparsable(uint64_t frame) {
                                       "stream ends (the frames before it were taken)"));
 }
 
-// Closes the vehicle's stream slot however the handler returns.
+// Closes the vehicle's stream slot however the handler returns (and counts the stream while it is open).
 class StreamSlot {
  public:
-  StreamSlot(EngineInterface* engine, std::string vehicle_id) : engine_(engine), vehicle_id_(std::move(vehicle_id)) {}
-  ~StreamSlot() { engine_->CloseStream(vehicle_id_); }
+  StreamSlot(EngineInterface* engine, ServerMetrics* metrics, std::string vehicle_id)
+      : engine_(engine), metrics_(metrics), vehicle_id_(std::move(vehicle_id)) {
+    metrics_->StreamOpened();
+  }
+  ~StreamSlot() {
+    engine_->CloseStream(vehicle_id_);
+    metrics_->StreamClosed();
+  }
   StreamSlot(const StreamSlot&) = delete;
   StreamSlot& operator=(const StreamSlot&) = delete;
 
  private:
   EngineInterface* engine_;
+  ServerMetrics* metrics_;
   std::string vehicle_id_;
 };
 
@@ -92,7 +100,7 @@ grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream
     }
   }
   if (const auto opened = engine_->OpenStream(vehicle_id); !opened.ok()) return ToGrpcStatus(opened.status());
-  StreamSlot slot(engine_, vehicle_id);
+  StreamSlot slot(engine_, metrics_.get(), vehicle_id);
   spdlog::info("ingest: stream opened for vehicle {} from {}", vehicle_id, context->peer());
 
   v1::IngestResponse response;
@@ -104,10 +112,16 @@ grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream
   v1::IngestAck pending;
   int since_ack = 0;
   uint64_t last_ticket = 0;  // the latest message logged on this stream
+  // When the frame of the latest message not yet covered by an ack was read (the ack latency's start).
+  std::optional<std::chrono::steady_clock::time_point> unacked_read;
   const auto send_pending = [&]() -> bool {
     v1::IngestResponse r;
     *r.mutable_ack() = pending;
     FillAck(vehicle_id, r.mutable_ack());
+    if (unacked_read) {
+      metrics_->ObserveAckLatency(std::chrono::steady_clock::now() - *unacked_read, pending.final());
+      unacked_read.reset();
+    }
     pending.Clear();
     since_ack = 0;
     return stream->Write(r);
@@ -127,9 +141,11 @@ grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream
       return ToGrpcStatus(InvalidArgument(request.has_open() ? "`open` may only be the first request of a stream"
                                                               : "IngestRequest: neither `open` nor `message` is set"));
     }
+    unacked_read = std::chrono::steady_clock::now();
     if (durable_) {
       // Nothing is taken in that cannot be made durable (RESOURCE_EXHAUSTED for a full store, UNAVAILABLE...).
       if (Status h = durable_->health(); !h.ok()) {
+        metrics_->CountRejected(h.code());
         send_pending();
         spdlog::warn("ingest: vehicle {} refused: {}", vehicle_id, h.ToString());
         return ToGrpcStatus(h.WithContext("the durable store takes no data"));
@@ -150,13 +166,16 @@ grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream
     }
     switch (outcome.kind) {
       case AcceptOutcome::Kind::kAccepted:
+        metrics_->CountAccepted();
         ++since_ack;
         break;
       case AcceptOutcome::Kind::kDuplicate:
+        metrics_->CountDuplicate();
         pending.set_duplicates(pending.duplicates() + 1);
         ++since_ack;
         break;
       case AcceptOutcome::Kind::kRejected: {
+        metrics_->CountRejected(outcome.status.code());
         auto* r = pending.add_rejections();
         r->set_seq(seq);
         r->set_code(static_cast<int>(outcome.status.code()));
@@ -166,6 +185,7 @@ grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream
         break;
       }
       case AcceptOutcome::Kind::kStreamError:
+        metrics_->CountRejected(outcome.status.code());
         send_pending();
         spdlog::warn("ingest: vehicle {} stream ended: {}", vehicle_id, outcome.status.ToString());
         return ToGrpcStatus(outcome.status);

@@ -3,6 +3,7 @@
 //   fleetslam-server --config config/server.yaml [--listen HOST:PORT] [--ready-file PATH] [--state-dir DIR]
 //                    [--durability log|none] [--load-state FILE]
 //                    [--tls-cert F --tls-key F [--tls-client-ca F]] [--tokens FILE] [--insecure]
+//                    [--metrics-listen HOST:PORT]
 //
 // Transport (docs/security.md): TLS with the server certificate and key of server.tls (mutual TLS with
 // client_ca_file: every client presents a certificate of that CA), or plain text only with server.insecure:
@@ -14,9 +15,12 @@
 // recovered (checkpoints restored, the log replayed) before the port is opened (docs/durability.md).
 // SIGTERM / SIGINT: stop accepting, let in-flight RPCs and queued processing finish (up to
 // server.shutdown_grace_s), checkpoint settled maps, exit 0. SIGKILL loses nothing acknowledged.
+// Metrics: with server.metrics_listen (--metrics-listen), Prometheus text on http://HOST:PORT/metrics
+// (server/metrics.h, docs/operations.md): plain HTTP without authentication, for loopback or a private network.
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <prometheus/exposer.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -164,6 +168,10 @@ int main(int argc, char** argv) {
   app.add_option("--tokens", tokens_file, "tokens file: principals, roles, token hashes (overrides server.tokens_file; "
                                           "fleetslam token add); SIGHUP reloads it")
       ->check(CLI::ExistingFile);
+  std::string metrics_listen;
+  app.add_option("--metrics-listen", metrics_listen,
+                 "HOST:PORT of the Prometheus endpoint /metrics, plain HTTP without auth (overrides "
+                 "server.metrics_listen; port 0 = any free port, logged)");
   app.set_version_flag("--version", FLEETSLAM_VERSION);
   CLI11_PARSE(app, argc, argv);
 
@@ -181,6 +189,7 @@ int main(int argc, char** argv) {
   }
   if (insecure) config->server.insecure = true;
   if (!tokens_file.empty()) config->server.tokens_file = tokens_file;
+  if (!metrics_listen.empty()) config->server.metrics_listen = metrics_listen;
   if (const fleetslam::Status secure = fleetslam::CheckTransportSecurity(config->server); !secure.ok()) {
     std::fprintf(stderr, "fleetslam-server: %s\n", secure.ToString().c_str());
     return 2;
@@ -243,6 +252,20 @@ int main(int argc, char** argv) {
                                      guard->get());
   if (durability.ingest) {
     durability.ingest->StartCheckpoints(&engine, std::chrono::seconds(config->server.checkpoint_interval_s));
+  }
+  // The metrics endpoint opens before the gRPC port, so a server that says it is ready is scrapable.
+  std::unique_ptr<prometheus::Exposer> exposer;
+  if (!config->server.metrics_listen.empty()) {
+    try {
+      exposer = std::make_unique<prometheus::Exposer>(config->server.metrics_listen, /*num_threads=*/2);
+    } catch (const std::exception& e) {
+      spdlog::error("server.metrics_listen {}: cannot listen: {}", config->server.metrics_listen, e.what());
+      return 1;
+    }
+    exposer->RegisterCollectable(service.metrics());
+    const std::vector<int> ports = exposer->GetListeningPorts();
+    spdlog::info("metrics on http://{}:{}/metrics: plain HTTP without authentication (docs/security.md)",
+                 HostOf(config->server.metrics_listen), ports.empty() ? 0 : ports.front());
   }
 
   grpc::EnableDefaultHealthCheckService(true);

@@ -39,6 +39,11 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("store_max_mb", &o->store_max_mb, 0, 1024 * 1024));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("checkpoint_interval_s", &o->checkpoint_interval_s, 1, 7 * 24 * 3600));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("commit_wait_ms", &o->commit_wait_ms, 1, 600 * 1000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("metrics_listen", &o->metrics_listen));
+  if (!o->metrics_listen.empty() && o->metrics_listen.find(':') == std::string::npos) {
+    return InvalidArgument("server.metrics_listen: \"" + o->metrics_listen +
+                           "\" is not HOST:PORT (e.g. 127.0.0.1:9464; empty: no metrics endpoint)");
+  }
   static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error"};
   if (kLevels.count(o->log_level) == 0) {
     return InvalidArgument("server.log_level: \"" + o->log_level + "\" is not one of trace, debug, info, warn, error");

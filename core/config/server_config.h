@@ -40,6 +40,9 @@ struct ServerOptions {
   int store_max_mb = 0;                            // the store's size limit (RESOURCE_EXHAUSTED beyond); 0 = none
   int checkpoint_interval_s = 60;                  // how often settled maps are checkpointed (and their log cut)
   int commit_wait_ms = 1000;                       // how long an acknowledgement waits for its commit
+  // HOST:PORT of the Prometheus endpoint (plain HTTP, no auth: loopback or a private network;
+  // docs/operations.md); empty = no metrics endpoint.
+  std::string metrics_listen;
 };
 
 struct ServerConfig {

@@ -57,6 +57,17 @@ TEST(ServerConfigTest, ReadsTlsInsecureAndTokensFile) {
   EXPECT_NE(typo.status().message().find("server.tls.cert: unknown key"), std::string::npos) << typo.status().message();
 }
 
+TEST(ServerConfigTest, MetricsListenIsOffByDefaultAndMustBeHostPort) {
+  EXPECT_EQ(ParseServerConfig("", "empty.yaml")->server.metrics_listen, "");
+  const auto on = ParseServerConfig("server:\n  metrics_listen: 127.0.0.1:9464\n", "m.yaml");
+  ASSERT_TRUE(on.ok()) << on.status().ToString();
+  EXPECT_EQ(on->server.metrics_listen, "127.0.0.1:9464");
+  const auto bad = ParseServerConfig("server:\n  metrics_listen: 9464\n", "m.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("server.metrics_listen: \"9464\" is not HOST:PORT"), std::string::npos)
+      << bad.status().message();
+}
+
 TEST(ServerConfigTest, TransportSecurityNeedsTlsOrAnExplicitInsecure) {
   ServerOptions o;
   Status s = CheckTransportSecurity(o);
@@ -187,6 +198,7 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(shipped->server.store_max_mb, server.store_max_mb);
   EXPECT_EQ(shipped->server.checkpoint_interval_s, server.checkpoint_interval_s);
   EXPECT_EQ(shipped->server.commit_wait_ms, server.commit_wait_ms);
+  EXPECT_EQ(shipped->server.metrics_listen, server.metrics_listen);
   const TrajectoryBuilderOptions& s = shipped->engine.trajectory;
   const TrajectoryBuilderOptions d;
   EXPECT_EQ(s.max_cycle_span_s, d.max_cycle_span_s);
