@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -80,11 +81,19 @@ TEST(MetricsE2eTest, AScrapeCountsEveryReplayedMessageAndItsAcks) {
   const std::string log = dir + "/drive.log";
   const auto sim = RunCli({"sim", "--scenario", "demo-loop", "--seed", "3", "--duration", "4", "-o", log});
   ASSERT_EQ(sim.exit_code, 0) << sim.out;
-  const int port = FreeLoopbackPort();
-  ASSERT_GT(port, 0);
-  testing::ServerProcess server("config/server.yaml",
-                                {"--insecure", "--metrics-listen", "127.0.0.1:" + std::to_string(port)});
-  ASSERT_TRUE(server.ready()) << "fleetslam-server did not start";
+  // The port is free when picked, not reserved: another process may take it before the server binds it, and
+  // then the server does not start (the test below), so a few picks are tried.
+  int port = 0;
+  std::unique_ptr<testing::ServerProcess> started;
+  for (int attempt = 0; attempt < 3 && !(started && started->ready()); ++attempt) {
+    port = FreeLoopbackPort();
+    ASSERT_GT(port, 0);
+    started = std::make_unique<testing::ServerProcess>(
+        "config/server.yaml",
+        std::vector<std::string>{"--insecure", "--metrics-listen", "127.0.0.1:" + std::to_string(port)});
+  }
+  ASSERT_TRUE(started->ready()) << "fleetslam-server did not start";
+  testing::ServerProcess& server = *started;
 
   auto before = Scrape(port);  // the endpoint is up with the server, before any data
   EXPECT_EQ(before[R"(fleetslam_ingest_messages_total{result="accepted"})"], 0);
