@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "client/fleet_client.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -124,6 +125,36 @@ TEST(MetricsE2eTest, AScrapeCountsEveryReplayedMessageAndItsAcks) {
   }
   // Plain text without tokens: no one is refused.
   EXPECT_EQ(after.at(R"(fleetslam_rpc_refused_total{code="unauthenticated"})"), 0);
+
+  // One stream more for demo-car: its seq 1 again (a duplicate), then a seq far beyond engine.limits.max_seq_gap
+  // (rejected in the ack, INVALID_ARGUMENT).
+  auto client = FleetClient::Connect(server.address(), std::chrono::seconds(5));
+  ASSERT_TRUE(client.ok()) << client.status().ToString();
+  grpc::ClientContext context;
+  auto stream = (*client)->stub()->Ingest(&context);
+  v1::IngestRequest request;
+  request.mutable_open()->set_vehicle_id("demo-car");
+  ASSERT_TRUE(stream->Write(request));
+  for (const uint64_t seq : {uint64_t{1}, UINT64_MAX}) {
+    request.Clear();
+    request.mutable_message()->set_seq(seq);
+    request.mutable_message()->set_stamp_ns(1'000'000);
+    request.mutable_message()->mutable_wheel_speed()->set_speed_mps(1.0);
+    ASSERT_TRUE(stream->Write(request));
+  }
+  stream->WritesDone();
+  v1::IngestResponse response;
+  while (stream->Read(&response)) {}
+  ASSERT_TRUE(stream->Finish().ok());
+  const auto last = Scrape(port);
+  EXPECT_EQ(last.at(R"(fleetslam_ingest_messages_total{result="accepted"})"), messages);
+  EXPECT_EQ(last.at(R"(fleetslam_ingest_messages_total{result="duplicate"})"), 1);
+  EXPECT_EQ(last.at(R"(fleetslam_ingest_messages_total{reason="invalid_argument",result="rejected"})"), 1);
+  EXPECT_EQ(last.at(R"(fleetslam_ingest_ack_latency_seconds_count{ack="stream"})") +
+                last.at(R"(fleetslam_ingest_ack_latency_seconds_count{ack="final"})"),
+            after.at(R"(fleetslam_ingest_ack_latency_seconds_count{ack="stream"})") +
+                after.at(R"(fleetslam_ingest_ack_latency_seconds_count{ack="final"})") + 1)
+      << "the rejection's ack covers both messages; the final ack then covers none";
   EXPECT_EQ(server.Terminate(), 0);
 }
 
