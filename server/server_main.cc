@@ -224,6 +224,20 @@ int main(int argc, char** argv) {
     spdlog::info("tokens file {}: {} principals", access.tokens_file, (*guard)->ToStatusProto().principals());
   }
 
+  // The metrics endpoint is bound first: an address that cannot be bound stops the start before anything runs.
+  std::unique_ptr<prometheus::Exposer> exposer;
+  if (!config->server.metrics_listen.empty()) {
+    try {
+      exposer = std::make_unique<prometheus::Exposer>(config->server.metrics_listen, /*num_threads=*/2);
+    } catch (const std::exception& e) {
+      spdlog::error("server.metrics_listen {}: cannot listen: {}", config->server.metrics_listen, e.what());
+      return 1;
+    }
+    const std::vector<int> ports = exposer->GetListeningPorts();
+    spdlog::info("metrics on http://{}:{}/metrics: plain HTTP without authentication (docs/security.md)",
+                 HostOf(config->server.metrics_listen), ports.empty() ? 0 : ports.front());
+  }
+
   fleetslam::FleetEngine engine(config->engine);
   Durability durability;
   if (config->server.durability == "log") {
@@ -253,20 +267,14 @@ int main(int argc, char** argv) {
   if (durability.ingest) {
     durability.ingest->StartCheckpoints(&engine, std::chrono::seconds(config->server.checkpoint_interval_s));
   }
-  // The metrics endpoint opens before the gRPC port, so a server that says it is ready is scrapable.
-  std::unique_ptr<prometheus::Exposer> exposer;
-  if (!config->server.metrics_listen.empty()) {
-    try {
-      exposer = std::make_unique<prometheus::Exposer>(config->server.metrics_listen, /*num_threads=*/2);
-    } catch (const std::exception& e) {
-      spdlog::error("server.metrics_listen {}: cannot listen: {}", config->server.metrics_listen, e.what());
-      return 1;
-    }
-    exposer->RegisterCollectable(service.metrics());
-    const std::vector<int> ports = exposer->GetListeningPorts();
-    spdlog::info("metrics on http://{}:{}/metrics: plain HTTP without authentication (docs/security.md)",
-                 HostOf(config->server.metrics_listen), ports.empty() ? 0 : ports.front());
-  }
+  // The service's metrics are served before the gRPC port opens, so a server that says it is ready is scrapable.
+  if (exposer) exposer->RegisterCollectable(service.metrics());
+  // A scrape reads the engine: the endpoint stops (its threads joined) before the service and the engine go,
+  // whichever way main returns.
+  struct StopExposer {
+    std::unique_ptr<prometheus::Exposer>* exposer;
+    ~StopExposer() { exposer->reset(); }
+  } stop_exposer{&exposer};
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
