@@ -94,6 +94,9 @@ engine:
     p_free: 0.45         # probability given to cells the ray passed through (< 0.5)
     min_range_sigma_m: 0.2
     max_free_ray_m: 80.0 # free space is traced at most this far back from a detection
+    # A ray stops clearing at a cell already occupied with at least this probability (0 = never): what lies
+    # behind a confident wall is not free because a ghost or a return through a gap was seen beyond it.
+    stop_free_at_probability: 0.0
 
   map_query:
     # Largest map answer, in cells; larger requests get RESOURCE_EXHAUSTED (ask for a coarser resolution).

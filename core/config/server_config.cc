@@ -208,6 +208,8 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(ins->Get("p_free", &o->insertion.p_free, 0.01, 0.5));
   FLEETSLAM_RETURN_IF_ERROR(ins->Get("min_range_sigma_m", &o->insertion.min_range_sigma_m, 0.0, 10.0));
   FLEETSLAM_RETURN_IF_ERROR(ins->Get("max_free_ray_m", &o->insertion.max_free_ray_m, 0.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(
+      ins->Get("stop_free_at_probability", &o->insertion.stop_free_at_probability, 0.0, 0.999));
   FLEETSLAM_RETURN_IF_ERROR(ins->CheckNoUnknownKeys());
 
   auto query = s.Child("map_query");

@@ -89,11 +89,14 @@ void LiveGrid::Update(int64_t stamp_ns, const Eigen::Vector2d& centre_world_m, c
   MoveTo({c.x - size_ / 2, c.y - size_ / 2});
   const auto cell_of = [this](const Eigen::Vector2d& p) { return CellOf(p); };
   for (const Ray& ray : rays_world) {
-    TraceRay(ray, options_.sensor, options_.resolution_m, cell_of, [&](const CellIndex& cell, float update) {
-      if (!Contains(cell)) return;
-      float& l = log_odds_[Slot(cell)];
-      l = std::clamp(l + update, options_.min_log_odds, options_.max_log_odds);
-    });
+    TraceRay(
+        ray, options_.sensor, options_.resolution_m, cell_of,
+        [&](const CellIndex& cell, float update) {
+          if (!Contains(cell)) return;
+          float& l = log_odds_[Slot(cell)];
+          l = std::clamp(l + update, options_.min_log_odds, options_.max_log_odds);
+        },
+        [this](const CellIndex& cell) { return Contains(cell) ? log_odds_[Slot(cell)] : 0.0f; });
   }
 }
 

@@ -14,6 +14,7 @@ bool RayInsertionOptions::IsValid(std::string* error) const {
       .InOpen("p_free", p_free, 0.0, 0.5)
       .NonNegative("min_range_sigma_m", min_range_sigma_m)
       .NonNegative("max_free_ray_m", max_free_ray_m)
+      .InClosed("stop_free_at_probability", stop_free_at_probability, 0.0, 1.0)
       .ok();
 }
 namespace {
@@ -34,10 +35,13 @@ std::optional<CellBounds> InsertRays(const std::vector<Ray>& rays, const RayInse
   std::optional<CellBounds> touched;
   const auto cell_of = [grid](const Eigen::Vector2d& p) { return grid->CellOf(p); };
   for (const Ray& ray : rays) {
-    TraceRay(ray, options, grid->resolution_m(), cell_of, [&](const CellIndex& cell, float update) {
-      grid->AddLogOdds(cell, update);
-      Extend(cell, &touched);
-    });
+    TraceRay(
+        ray, options, grid->resolution_m(), cell_of,
+        [&](const CellIndex& cell, float update) {
+          grid->AddLogOdds(cell, update);
+          Extend(cell, &touched);
+        },
+        [grid](const CellIndex& cell) { return grid->LogOdds(cell).value_or(0.0f); });
   }
   return touched;
 }

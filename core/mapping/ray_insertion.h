@@ -20,6 +20,11 @@ struct RayInsertionOptions {
   double p_free = 0.45;           // probability for cells the ray passed through
   double min_range_sigma_m = 0.2; // floor on sigma_r (sensor rms below the cell size is not resolvable)
   double max_free_ray_m = 80.0;   // free space is traced at most this far back from the detection
+  // A ray stops clearing at the first cell already occupied with at least this probability, before its own
+  // hit: what lies behind a confidently occupied cell (a wall) is not seen to be free by a detection beyond
+  // it (multipath, a ghost, a return through glass or a gap too narrow for the grid). Those rays hatched the
+  // inside of buildings with free space. The detection's own hit is still inserted. 0 = no limit.
+  double stop_free_at_probability = 0.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -36,9 +41,10 @@ struct Ray {
 // Walks one ray through the sensor model above: calls visit(cell, log_odds_update) once for each distinct cell
 // the ray touches, from the free end (at most max_free_ray_m before the detection) to two sigma beyond it.
 // `cell_of` maps a world point to its cell; any grid with the CellIndex convention of ProbabilityGrid works.
-template <typename CellOf, typename Visit>
+// `occupied_log_odds(cell)` gives a cell's present log-odds (for stop_free_at_probability).
+template <typename CellOf, typename Visit, typename OccupiedLogOdds>
 void TraceRay(const Ray& ray, const RayInsertionOptions& options, double resolution_m, const CellOf& cell_of,
-              const Visit& visit) {
+              const Visit& visit, const OccupiedLogOdds& occupied_log_odds) {
   const Eigen::Vector2d delta = ray.hit_m - ray.origin_m;
   const double range_m = delta.norm();
   if (!(range_m > 1e-6)) return;
@@ -47,6 +53,9 @@ void TraceRay(const Ray& ray, const RayInsertionOptions& options, double resolut
   const double start_m = std::max(0.0, range_m - options.max_free_ray_m);
   const double end_m = range_m + 2.0 * sigma;
   const float free_log_odds = ProbabilityToLogOdds(options.p_free);
+  const bool stop_at_occupied = options.stop_free_at_probability > 0.0;
+  const float stop_log_odds = stop_at_occupied ? ProbabilityToLogOdds(options.stop_free_at_probability) : 0.0f;
+  bool blocked = false;
   // Half-cell steps; each distinct cell takes the model value at the first sample that entered it.
   CellIndex last{INT64_MIN, INT64_MIN};
   const double step = 0.5 * resolution_m;
@@ -56,12 +65,24 @@ void TraceRay(const Ray& ray, const RayInsertionOptions& options, double resolut
     last = cell;
     const double d = r - range_m;
     if (d < -2.0 * sigma) {
+      if (blocked) continue;
+      if (stop_at_occupied && occupied_log_odds(cell) >= stop_log_odds) {
+        blocked = true;
+        continue;
+      }
       visit(cell, free_log_odds);
     } else {
       const double p = 0.5 + (options.p_hit - 0.5) * std::exp(-d * d / (2.0 * sigma * sigma));
       visit(cell, ProbabilityToLogOdds(p));
     }
   }
+}
+
+// TraceRay without a grid to look at: stop_free_at_probability does not apply.
+template <typename CellOf, typename Visit>
+void TraceRay(const Ray& ray, const RayInsertionOptions& options, double resolution_m, const CellOf& cell_of,
+              const Visit& visit) {
+  TraceRay(ray, options, resolution_m, cell_of, visit, [](const CellIndex&) { return 0.0f; });
 }
 
 // Applies every ray; returns the bounding box of the touched cells (nullopt when nothing was touched).
