@@ -49,10 +49,10 @@ for entry in "${drives[@]}"; do
     "$cli" run "$work/$tag.log" --out "$work/run-$tag" "${config_args[@]}" --json > "$work/run-$tag.json"
     estimate=$(ls "$work/run-$tag"/trajectory_*.tum | head -1)
     "$cli" eval trajectory --reference "$work/$name.tum" --estimate "$estimate" --json > "$work/eval-$tag.json"
-    /usr/bin/python3 - "$tag" "$inputs" "$work/run-$tag.json" "$work/eval-$tag.json" >> "$results" <<'PY'
+    /usr/bin/python3 - "$name" "$inputs" "$work/run-$tag.json" "$work/eval-$tag.json" >> "$results" <<'PY'
 import json, sys
-tag, inputs, run, ev = sys.argv[1], sys.argv[2], json.load(open(sys.argv[3])), json.load(open(sys.argv[4]))
-print(json.dumps({"drive": tag.rsplit("-", 2 if inputs == "radar-only" else 1)[0], "inputs": inputs,
+drive, inputs, run, ev = sys.argv[1], sys.argv[2], json.load(open(sys.argv[3])), json.load(open(sys.argv[4]))
+print(json.dumps({"drive": drive, "inputs": inputs,
                   "length_m": ev["reference_length_m"], "ate_m": ev["ate_rmse_m"],
                   "ate_pct": 100 * ev["ate_rmse_m"] / max(ev["reference_length_m"], 1e-9),
                   "drift_pct": ev["drift_pct"], "segment_drift_pct": ev["segment_drift_pct"],

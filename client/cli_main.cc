@@ -289,28 +289,28 @@ int main(int argc, char** argv) {
   dn->add_option("--scene", ds.scene, "scene name when the tables hold several");
   dn->add_flag("--json", g.json, "machine-readable summary");
   dn->callback([&] { rc = DatasetNuScenes(g, ds); });
-  DatasetOptions dsw;
-  auto* dnw = dataset->add_subcommand("nuscenes-sweeps", "a nuScenes scene with every radar sweep and the CAN bus "
-                                                         "(wheel speeds, IMU; gt_pose as ground truth); exit 3 when a "
-                                                         "server would reject some records");
-  dnw->add_option("dir", dsw.dir, "scene folder: radar/<name>/N.csv, radar/<name>_calib_extrinsic.csv, can/*.csv")
-      ->required()->check(CLI::ExistingDirectory);
-  dnw->add_option("-o,--out", dsw.out, "output log")->required();
-  dnw->add_option("--reference", dsw.reference, "also write the ground-truth trajectory (TUM, 3D)");
-  dnw->add_flag("--radar-only", dsw.radar_only, "leave the odometry inputs (wheel speed, IMU) out of the log");
-  dnw->add_flag("--json", g.json, "machine-readable summary");
-  dnw->callback([&] { rc = DatasetNuScenesSweeps(g, dsw); });
-  DatasetOptions drs;
-  auto* drsc = dataset->add_subcommand("radarscenes", "a RadarScenes sequence (4 corner radars, the car's speed and "
-                                                      "yaw rate; reference poses and per-detection labels as ground "
-                                                      "truth); exit 3 when a server would reject some records");
-  drsc->add_option("dir", drs.dir, "sequence folder: radar1/ .. radar4/ with N.csv and timestamp_and_odom.csv")
-      ->required()->check(CLI::ExistingDirectory);
-  drsc->add_option("-o,--out", drs.out, "output log")->required();
-  drsc->add_option("--reference", drs.reference, "also write the ground-truth trajectory (TUM, 3D)");
-  drsc->add_flag("--radar-only", drs.radar_only, "leave the odometry inputs (wheel speed, IMU) out of the log");
-  drsc->add_flag("--json", g.json, "machine-readable summary");
-  drsc->callback([&] { rc = DatasetRadarScenes(g, drs); });
+  // Whole drives (core/dataset/recorded_drive.h): the same options for every format.
+  const auto add_drive_dataset = [&](const char* name, const std::string& description, const char* dir_help,
+                                     DatasetOptions* o, int (*convert)(const Global&, const DatasetOptions&)) {
+    auto* c = dataset->add_subcommand(name, description + "; exit 3 when a server would reject some records");
+    c->add_option("dir", o->dir, dir_help)->required()->check(CLI::ExistingDirectory);
+    c->add_option("-o,--out", o->out, "output log")->required();
+    c->add_option("--reference", o->reference, "also write the ground-truth trajectory (TUM, 3D)");
+    c->add_flag("--radar-only", o->radar_only, "leave the odometry inputs (wheel speed, IMU) out of the log");
+    c->add_flag("--json", g.json, "machine-readable summary");
+    c->callback([&g, &rc, o, convert] { rc = convert(g, *o); });
+  };
+  DatasetOptions dsw, drs;
+  add_drive_dataset("nuscenes-sweeps",
+                    "a nuScenes scene with every radar sweep and the CAN bus (wheel speeds, IMU; gt_pose as ground "
+                    "truth)",
+                    "scene folder: radar/<name>/N.csv, radar/<name>_calib_extrinsic.csv, can/*.csv", &dsw,
+                    &DatasetNuScenesSweeps);
+  add_drive_dataset("radarscenes",
+                    "a RadarScenes sequence (4 corner radars, the car's speed and yaw rate; reference poses and "
+                    "per-detection labels as ground truth)",
+                    "sequence folder: radar1/ .. radar4/ with N.csv and timestamp_and_odom.csv", &drs,
+                    &DatasetRadarScenes);
   DatasetCarmenOptions dc;
   auto* dcm = dataset->add_subcommand("carmen", "a CARMEN laser log (real scans as a generic range sensor, odometry "
                                                 "from the reference poses plus seeded drift); exit 3 when a server "

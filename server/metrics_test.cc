@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/common/testing/prometheus_text.h"
 #include "server/testing/mock_engine.h"
 
 namespace fleetslam {
@@ -19,18 +20,7 @@ namespace {
 using ::testing::NiceMock;
 using ::testing::Return;
 
-// The samples of a Prometheus text exposition: `name{labels}` -> value (comments left out).
-std::map<std::string, double> Samples(const std::string& text) {
-  std::map<std::string, double> samples;
-  std::istringstream lines(text);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const auto space = line.rfind(' ');
-    samples[line.substr(0, space)] = std::stod(line.substr(space + 1));
-  }
-  return samples;
-}
+using testing::PrometheusSamples;
 
 VehicleStatusInfo Vehicle(const std::string& id, std::size_t queue_depth) {
   VehicleStatusInfo v;
@@ -51,7 +41,7 @@ TEST_F(ServerMetricsTest, IngestResultsAreCountedByResultAndRejectionsByReason) 
   metrics.CountRejected(StatusCode::kInvalidArgument);
   metrics.CountRejected(StatusCode::kInvalidArgument);
   metrics.CountRejected(StatusCode::kOutOfRange);
-  const auto s = Samples(metrics.ToText());
+  const auto s = PrometheusSamples(metrics.ToText());
   EXPECT_EQ(s.at(R"(fleetslam_ingest_messages_total{result="accepted"})"), 3);
   EXPECT_EQ(s.at(R"(fleetslam_ingest_messages_total{result="duplicate"})"), 1);
   EXPECT_EQ(s.at(R"(fleetslam_ingest_messages_total{reason="invalid_argument",result="rejected"})"), 2);
@@ -67,7 +57,7 @@ TEST_F(ServerMetricsTest, StreamsAreCountedWhileOpenAndAckLatenciesSeparateTheFi
   metrics.ObserveAckLatency(std::chrono::microseconds(2000), /*final_ack=*/false);
   metrics.ObserveAckLatency(std::chrono::microseconds(40), false);
   metrics.ObserveAckLatency(std::chrono::milliseconds(1500), /*final_ack=*/true);
-  const auto s = Samples(metrics.ToText());
+  const auto s = PrometheusSamples(metrics.ToText());
   EXPECT_EQ(s.at("fleetslam_ingest_active_streams"), 1);
   EXPECT_EQ(s.at(R"(fleetslam_ingest_ack_latency_seconds_count{ack="stream"})"), 2);
   EXPECT_NEAR(s.at(R"(fleetslam_ingest_ack_latency_seconds_sum{ack="stream"})"), 0.00204, 1e-9);
@@ -96,7 +86,7 @@ TEST_F(ServerMetricsTest, EngineStatusIsReadAtEachScrape) {
   EXPECT_CALL(engine_, GetMapStatus()).WillRepeatedly(Return(std::vector<MapStatusInfo>{map}));
   ServerMetrics metrics(&engine_, nullptr);
 
-  auto s = Samples(metrics.ToText());
+  auto s = PrometheusSamples(metrics.ToText());
   EXPECT_EQ(s.at("fleetslam_vehicles"), 2);
   EXPECT_EQ(s.at(R"(fleetslam_queue_depth_messages{vehicle_id="car-a"})"), 7);
   EXPECT_EQ(s.at(R"(fleetslam_queue_depth_messages{vehicle_id="car-b"})"), 0);
@@ -108,7 +98,7 @@ TEST_F(ServerMetricsTest, EngineStatusIsReadAtEachScrape) {
   EXPECT_EQ(s.at(R"(fleetslam_map_memory_bytes{map_id="city"})"), 49152);
   EXPECT_EQ(s.count(R"(fleetslam_rpc_refused_total{code="unauthenticated"})"), 0u);  // no guard
 
-  s = Samples(metrics.ToText());  // the engine changed since: the scrape says so
+  s = PrometheusSamples(metrics.ToText());  // the engine changed since: the scrape says so
   EXPECT_EQ(s.at("fleetslam_vehicles"), 1);
   EXPECT_EQ(s.at(R"(fleetslam_queue_depth_messages{vehicle_id="car-a"})"), 2);
   EXPECT_EQ(s.count(R"(fleetslam_queue_depth_messages{vehicle_id="car-b"})"), 0u);
@@ -134,7 +124,7 @@ TEST_F(ServerMetricsTest, RefusedCallsComeFromTheAccessGuardsCounts) {
     if (!authorization.empty()) spouse.AddClientMetadata("authorization", authorization);
     EXPECT_FALSE((*guard)->Check(context, Action::kSaveState, AccessTarget{}).ok());
   }
-  const auto s = Samples(metrics.ToText());
+  const auto s = PrometheusSamples(metrics.ToText());
   EXPECT_EQ(s.at(R"(fleetslam_rpc_refused_total{code="unauthenticated"})"), 2);
   EXPECT_EQ(s.at(R"(fleetslam_rpc_refused_total{code="permission_denied"})"), 1);
   std::filesystem::remove_all(dir);

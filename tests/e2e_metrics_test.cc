@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "client/fleet_client.h"
+#include "core/common/testing/prometheus_text.h"
 #include "tests/server_process.h"
 
 namespace fleetslam {
@@ -61,20 +62,12 @@ std::string HttpGet(int port, const std::string& path) {
 // GET /metrics: `name{labels}` -> value, or an empty map (with a test failure) when the scrape fails.
 std::map<std::string, double> Scrape(int port) {
   const std::string answer = HttpGet(port, "/metrics");
-  std::map<std::string, double> samples;
   const auto body = answer.find("\r\n\r\n");
   if (answer.rfind("HTTP/1.1 200", 0) != 0 && answer.rfind("HTTP/1.0 200", 0) != 0) {
     ADD_FAILURE() << "GET http://127.0.0.1:" << port << "/metrics: " << answer.substr(0, answer.find("\r\n"));
-    return samples;
+    return {};
   }
-  std::istringstream lines(answer.substr(body + 4));
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const auto space = line.rfind(' ');
-    samples[line.substr(0, space)] = std::stod(line.substr(space + 1));
-  }
-  return samples;
+  return testing::PrometheusSamples(answer.substr(body + 4));
 }
 
 TEST(MetricsE2eTest, AScrapeCountsEveryReplayedMessageAndItsAcks) {

@@ -14,7 +14,6 @@ that is a failure too.
 """
 
 import argparse
-import importlib
 import json
 import os
 import signal
@@ -24,9 +23,7 @@ import tempfile
 import threading
 import time
 import unittest
-from typing import Optional
 
-SKIPPED = 77
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 VEHICLES = ("demo-car", "demo-car-2")
 # Poses are compared to this (metres, radians): the servers run the same deterministic pipeline on
@@ -39,24 +36,6 @@ POSE_TOLERANCE = 1e-9
 ARGS = argparse.Namespace()
 
 
-def check_environment() -> Optional[int]:
-    """None when the test can run, else the exit code: skipped only without grpc itself."""
-    try:
-        import grpc  # noqa: F401
-    except ImportError:
-        problem = f"{sys.executable} cannot import grpc (python3-grpcio; scripts/install-deps.sh)"
-        if os.environ.get("CI") == "true":
-            print(f"FAILED (CI=true, so not skipped): {problem}")
-            return 1
-        print(f"SKIPPED: {problem}")
-        return SKIPPED
-    for module in ("google.protobuf", "numpy", "matplotlib", "yaml", "fleetslam.v1.service_pb2"):
-        try:
-            importlib.import_module(module)
-        except ImportError as e:
-            print(f"FAILED: {e} (scripts/install-deps.sh; the stubs: target fleetslam_python)")
-            return 1
-    return None
 
 
 class Server:
@@ -406,7 +385,13 @@ def main() -> int:
     parser.add_argument("--server-bin", required=True)
     parser.add_argument("--cli-bin", required=True)
     parser.parse_args(namespace=ARGS)
-    code = check_environment()
+    sys.path.insert(0, os.path.join(REPO, "client", "python", "tests"))
+    from environment import check_environment
+
+    code = check_environment(
+        ("google.protobuf", "numpy", "matplotlib", "yaml", "fleetslam.v1.service_pb2"),
+        "scripts/install-deps.sh; the stubs: target fleetslam_python",
+    )
     if code is not None:
         return code
     suite = unittest.defaultTestLoader.loadTestsFromTestCase(PythonClientE2eTest)

@@ -21,17 +21,7 @@ namespace {
 using testing::RunCli;
 
 // Runs a shell command from the repository root; its exit status and its output (stdout and stderr).
-testing::CommandResult Shell(const std::string& command) {
-  testing::CommandResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) result.out.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+testing::CommandResult Shell(const std::string& command) { return testing::RunShell(command + " 2>&1"); }
 
 // The token `fleetslam token add` printed (its only line on stdout).
 std::string AddToken(const std::string& file, const std::string& role, const std::string& name,

@@ -128,8 +128,12 @@ ServerProcess::~ServerProcess() {
 CommandResult RunCli(const std::vector<std::string>& args) {
   std::string cmd = Quote(FLEETSLAM_CLI_BIN);
   for (const auto& a : args) cmd += " " + Quote(a);
+  return RunShell(cmd);
+}
+
+CommandResult RunShell(const std::string& command) {
   CommandResult result;
-  FILE* pipe = popen(cmd.c_str(), "r");
+  FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
   char buffer[4096];
   std::size_t n;

@@ -41,6 +41,9 @@ struct CommandResult {
   std::string out;  // standard output (standard error goes to the test's log)
 };
 
+// Runs a shell command line (from the working directory) and returns its exit code and standard output.
+CommandResult RunShell(const std::string& command);
+
 // Runs the fleetslam CLI with `args` and returns its exit code and standard output.
 CommandResult RunCli(const std::vector<std::string>& args);
 

@@ -58,7 +58,7 @@ StatusOr<RecordedDriveLog> RecordedDriveToLog(const RecordedDrive& drive) {
     StatusOr<SensorMessage> sent = FromProto(record.message());
     const Status valid = sent.ok() ? ValidateSensorMessage(vehicle.rig, *sent, limits) : sent.status();
     if (!valid.ok() && ++log.invalid_records <= kMaxListedInvalidRecords) {
-      log.invalid_record_messages.push_back(std::string(SensorKey(message)) + " seq " + std::to_string(seq) + ": " +
+      log.invalid_record_messages.push_back(SensorKey(message) + " seq " + std::to_string(seq) + ": " +
                                             valid.message());
     }
     if (const auto* scan = std::get_if<RadarScan>(&m.payload)) {
