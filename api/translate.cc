@@ -431,6 +431,33 @@ v1::MergedObject ToProto(const MergedObject& object) {
   return o;
 }
 
+v1::WarningLevel ToProto(WarningLevel level) {
+  switch (level) {
+    case WarningLevel::kNone: return v1::WARNING_LEVEL_NONE;
+    case WarningLevel::kCaution: return v1::WARNING_LEVEL_CAUTION;
+    case WarningLevel::kWarning: return v1::WARNING_LEVEL_WARNING;
+  }
+  return v1::WARNING_LEVEL_UNSPECIFIED;
+}
+
+v1::WarningUpdate ToWarningUpdate(const WarningEvent& event) {
+  v1::WarningUpdate u;
+  u.set_ego_vehicle_id(event.ego_vehicle_id);
+  u.set_map_id(event.map_id);
+  u.set_stamp_ns(event.stamp_ns);
+  WarningLevel level = WarningLevel::kNone;
+  for (const CollisionWarning& w : event.cooperative.warnings) {
+    if (w.level == WarningLevel::kNone) continue;
+    level = std::max(level, w.level);
+    v1::CollisionWarning* out = u.add_warnings();
+    *out = ToProto(w);
+    out->set_object_index(static_cast<uint32_t>(u.objects_size()));
+    *u.add_objects() = ToProto(event.cooperative.objects.at(w.object_index));
+  }
+  u.set_level(ToProto(level));
+  return u;
+}
+
 v1::CollisionWarning ToProto(const CollisionWarning& warning) {
   v1::CollisionWarning w;
   w.set_object_id(warning.object_id);
@@ -438,11 +465,7 @@ v1::CollisionWarning ToProto(const CollisionWarning& warning) {
   if (warning.time_to_collision_s) w.set_time_to_collision_s(*warning.time_to_collision_s);
   w.set_distance_m(warning.gap_m);
   w.set_occluded_from_ego(warning.occluded_from_ego);
-  switch (warning.level) {
-    case WarningLevel::kNone: w.set_level(v1::WARNING_LEVEL_NONE); break;
-    case WarningLevel::kCaution: w.set_level(v1::WARNING_LEVEL_CAUTION); break;
-    case WarningLevel::kWarning: w.set_level(v1::WARNING_LEVEL_WARNING); break;
-  }
+  w.set_level(ToProto(warning.level));
   w.set_safe_gap_m(warning.safe_gap_m);
   w.set_closing_speed_mps(warning.closing_speed_mps);
   w.set_object_index(static_cast<uint32_t>(warning.object_index));

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/common/status.h"
+#include "core/engine/engine_listener.h"
 #include "core/engine/engine_options.h"
 #include "core/engine/engine_types.h"
 #include "core/engine/merged_view_types.h"
@@ -63,6 +64,9 @@ v1::CollisionWarning ToProto(const CollisionWarning& warning);
 v1::LeftOutVehicle ToProto(const LeftOutVehicle& vehicle);
 v1::MergedVehicle ToProto(const MergedVehicle& vehicle);
 v1::GetMergedViewResponse ToProto(const MergedView& view);  // the grid with its cells
+v1::WarningLevel ToProto(WarningLevel level);
+// Subscribe's warning update: the cooperative warnings at CAUTION or above and the objects they name.
+v1::WarningUpdate ToWarningUpdate(const WarningEvent& event);
 
 // Status: every field of the engine's status structs, translated here and nowhere else (service.proto's
 // VehicleStatus and MapStatus document them; `fleetslam status --json` prints these messages).

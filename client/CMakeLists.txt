@@ -16,6 +16,8 @@ fleetslam_library(fleetslam_dataset_log SOURCES dataset/nuscenes_log.cc dataset/
 # merges.json of a run, for `fleetslam eval merge --run` (the metric itself is core/eval/fleet_merge_metrics.h).
 fleetslam_library(fleetslam_merges_file SOURCES merges_file.cc
                   DEPS fleetslam_common fleetslam_transform fleetslam_eval nlohmann_json::nlohmann_json)
+# warnings.json of a run, for `fleetslam eval warnings --run`.
+fleetslam_library(fleetslam_warnings_file SOURCES warnings_file.cc DEPS fleetslam_engine nlohmann_json::nlohmann_json)
 # `fleetslam eval map-agreement`'s two maps from a log's scans (the metric itself is core/eval/map_agreement.h).
 fleetslam_library(fleetslam_map_agreement SOURCES map_agreement_maps.cc
                   DEPS fleetslam_log fleetslam_api_translate fleetslam_eval fleetslam_mapping fleetslam_io fleetslam_sensor)
@@ -32,10 +34,12 @@ add_executable(fleetslam
   commands/optimize_command.cc
   commands/state_commands.cc
   commands/merges_command.cc
-  commands/merged_view_command.cc)
+  commands/merged_view_command.cc
+  commands/warnings_command.cc
+  commands/warning_text.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_log_source fleetslam_products fleetslam_debug_products fleetslam_api_translate fleetslam_api_state
                                         fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement fleetslam_merges_file
-                                        fleetslam_merged_view_image CLI11::CLI11)
+                                        fleetslam_merged_view_image fleetslam_warnings_file CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)
 # `fleetslam dataset ...` and `fleetslam eval doppler`.
@@ -53,6 +57,7 @@ if(FLEETSLAM_BUILD_TESTS)
             dataset/recorded_drive_log_test.cc
     DEPS fleetslam_dataset_log fleetslam_sim)
   fleetslam_test(fleetslam_merges_file_test SOURCES merges_file_test.cc DEPS fleetslam_merges_file)
+  fleetslam_test(fleetslam_warnings_file_test SOURCES warnings_file_test.cc DEPS fleetslam_warnings_file)
   fleetslam_test(fleetslam_merged_view_image_test SOURCES merged_view_image_test.cc DEPS fleetslam_merged_view_image)
   fleetslam_test(fleetslam_map_agreement_test SOURCES map_agreement_maps_test.cc DEPS fleetslam_map_agreement)
 endif()

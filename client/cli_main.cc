@@ -113,6 +113,20 @@ int main(int argc, char** argv) {
   mv->add_flag("--json", g.json, "machine-readable output (the response; the grid's cells left out)");
   mv->callback([&] { rc = ShowMergedView(g, merged_view); });
 
+  WarningsCommandOptions warnings;
+  auto* wc = app.add_subcommand(
+      "warnings",
+      "a vehicle's forward collision warnings (TTC, safe gap; also of objects only other vehicles see): now, or "
+      "with --follow every one as it arises, changes level or clears (docs/fleet.md \"Warnings as they arise\")");
+  wc->add_option("ego", warnings.ego_vehicle_id, "the ego vehicle's id")->required();
+  wc->add_flag("--follow", warnings.follow, "keep printing each change until interrupted (Subscribe)");
+  wc->add_option("--radius", warnings.radius_m, "without --follow: the merged view's radius, metres")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  wc->add_option("--max-updates", warnings.max_updates, "with --follow: stop after this many updates (0: never)")
+      ->capture_default_str();
+  wc->add_flag("--json", g.json, "machine-readable output (with --follow: one WarningUpdate per line)");
+  wc->callback([&] { rc = Warnings(g, warnings); });
+
   auto* traj = app.add_subcommand("trajectory", "a vehicle's trajectory");
   traj->add_option("vehicle", vehicle_id, "vehicle id")->required();
   traj->add_option("--format", format, "tum | json")->check(CLI::IsMember({"tum", "json"}))->capture_default_str();

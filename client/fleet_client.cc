@@ -167,6 +167,26 @@ StatusOr<v1::GetMergedViewResponse> FleetClient::GetMergedView(const std::string
       [&](grpc::ClientContext* c, v1::GetMergedViewResponse* r) { return stub_->GetMergedView(c, request, r); });
 }
 
+Status FleetClient::Subscribe(const v1::SubscribeRequest& request,
+                              const std::function<bool(const v1::Update&)>& on_update,
+                              const std::function<void()>& on_live) {
+  grpc::ClientContext context;
+  auto reader = stub_->Subscribe(&context, request);
+  reader->WaitForInitialMetadata();  // the server sends it once the subscription is registered
+  if (on_live) on_live();
+  v1::Update update;
+  while (reader->Read(&update)) {
+    if (!on_update(update)) {
+      context.TryCancel();
+      while (reader->Read(&update)) {
+      }
+      (void)reader->Finish();
+      return Status::Ok();
+    }
+  }
+  return FromGrpcStatus(reader->Finish());
+}
+
 StatusOr<v1::ExportOctoMapResponse> FleetClient::ExportOctoMap(const std::string& map_id) {
   v1::ExportOctoMapRequest request;
   request.set_map_id(map_id);

@@ -108,6 +108,11 @@ class FleetClient {
   StatusOr<v1::LoadStateResponse> LoadState(const std::string& path);
   // The map's OctoMap `.bt` file (empty map_id: kDefaultMapId).
   StatusOr<v1::ExportOctoMapResponse> ExportOctoMap(const std::string& map_id);
+  // Subscribe: hands every update to `on_update` until it returns false (OK), the server ends the stream (its
+  // status: UNAVAILABLE when it shuts down), or the connection fails. `on_live` is called once the server has
+  // registered the subscription (every update after it is delivered); may be empty.
+  Status Subscribe(const v1::SubscribeRequest& request, const std::function<bool(const v1::Update&)>& on_update,
+                   const std::function<void()>& on_live = {});
   // The standard grpc.health.v1 check of the whole server: true when SERVING.
   StatusOr<bool> CheckHealth();
 

@@ -445,6 +445,12 @@ engine:
     # oncoming_speed_mps along its path are oncoming traffic and not assessed (no head-on warnings).
     min_closing_speed_mps: 0.5
     oncoming_speed_mps: 1.0
+    # Warnings the engine assesses by itself for Subscribe (UPDATE_KIND_WARNINGS) and `fleetslam run`
+    # (warnings.json): every warning_interval_s of each map-frame vehicle's data time (0: never), over the objects
+    # within warning_radius_m (at most max_radius_m), with the fleet's data and with the ego's radars alone. Only
+    # while somebody listens: a server with no warning subscriber assesses nothing.
+    warning_interval_s: 0.1
+    warning_radius_m: 100.0
 
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.

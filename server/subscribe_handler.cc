@@ -1,4 +1,4 @@
-// FleetSlamService::Subscribe: pushes pose and map updates until the client cancels or the server stops.
+// FleetSlamService::Subscribe: pushes pose, map and warning updates until the client cancels or the server stops.
 #include <deque>
 #include <set>
 
@@ -36,6 +36,16 @@ class UpdateQueue final : public EngineListener {
     m->set_map_id(e.map_id);
     *m->mutable_changed_region() = ToProto(e.changed_region);
     m->set_map_version(e.map_version);
+    Push(std::move(u));
+  }
+
+  bool WantsWarnings() const override { return Wants(v1::UPDATE_KIND_WARNINGS); }
+
+  // Only changes are delivered: a warning that arose, changed level or cleared.
+  void OnWarnings(const WarningEvent& e) override {
+    if (!e.changed || (!vehicles_.empty() && vehicles_.count(e.ego_vehicle_id) == 0)) return;
+    v1::Update u;
+    *u.mutable_warnings() = ToWarningUpdate(e);
     Push(std::move(u));
   }
 
@@ -82,7 +92,7 @@ grpc::Status FleetSlamService::Subscribe(grpc::ServerContext* context, const v1:
                                          grpc::ServerWriter<v1::Update>* writer) {
   if (Status denied = Allow(context, Action::kSubscribe, AccessTarget{}); !denied.ok()) return ToGrpcStatus(denied);
   for (int k : request->kinds()) {
-    if (k != v1::UPDATE_KIND_POSE && k != v1::UPDATE_KIND_MAP) {
+    if (k != v1::UPDATE_KIND_POSE && k != v1::UPDATE_KIND_MAP && k != v1::UPDATE_KIND_WARNINGS) {
       return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "kinds: unknown update kind " + std::to_string(k));
     }
   }

@@ -1,16 +1,17 @@
-// GetMergedView on the real engine with simulated vehicles (tools/sim): a car follows a truck on a straight
-// road between two walls; a car 20 m ahead of the truck is hidden from the follower by it. A third car without
-// GNSS (in its own frame: the map's root is GNSS-placed) drives a parallel road. The follower's merged view
-// must hold the hidden car with the truck as its source, the truck itself, and name the third car as left out.
+// GetMergedView and the engine's warnings on the real engine with simulated vehicles (tests/warning_scenarios.h).
+// The follower's merged view must hold the car hidden by the truck with the truck as its source, the truck
+// itself, and name the third car as left out; its warnings, with the fleet and alone, the hidden car only in the
+// first; and a listener must get the warnings of a car closing on a slow one as they arise and clear.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <vector>
 
 #include "core/engine/fleet_engine.h"
-#include "tools/sim/default_rig.h"
-#include "tools/sim/scenarios/builders.h"
+#include "tests/warning_scenarios.h"
 #include "tools/sim/simulator.h"
 
 namespace fleetslam {
@@ -18,28 +19,35 @@ namespace {
 
 using namespace std::chrono_literals;
 
-sim::Scenario HiddenCarAhead() {
-  sim::Scenario s;
-  s.name = "hidden-car-ahead";
-  s.duration_s = 20.0;
-  s.origin = GeodeticPoint{57.7089, 11.9746, 0.0};
-  const sim::Path lane = sim::Path(Rigid2d({0.0, 0.0}, 0.0)).Straight(600.0).SetOpen();
-  const sim::Path side_road = sim::Path(Rigid2d({0.0, 40.0}, 0.0)).Straight(600.0).SetOpen();
-  for (const double y : {-6.0, 6.0, 34.0, 46.0}) {
-    sim::build::AddWallsAlong({{-50.0, y}, {650.0, y}}, 10.0, 10.0, sim::ObjectKind::kBarrier, &s.world);
+// Records what the engine assesses for listeners that want warnings.
+class WarningRecorder : public EngineListener {
+ public:
+  void OnPose(const PoseEvent&) override {}
+  void OnMap(const MapEvent&) override {}
+  bool WantsWarnings() const override { return true; }
+  void OnWarnings(const WarningEvent& e) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    events_.push_back(e);
   }
-  for (double x = -40.0; x < 650.0; x += 15.0) {
-    s.world.poles.push_back({{x, 4.5}, 0.12, 5.0, sim::ObjectKind::kLightPost});
+  std::vector<WarningEvent> Of(const std::string& ego) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<WarningEvent> out;
+    for (const WarningEvent& e : events_) {
+      if (e.ego_vehicle_id == ego) out.push_back(e);
+    }
+    return out;
   }
-  s.vehicles.push_back(sim::build::MakeConstantSpeedVehicle(sim::DefaultCarRig("a"), lane, 0.0, 10.0));
-  sim::SimVehicle truck = sim::build::MakeConstantSpeedVehicle(sim::DefaultCarRig("b"), lane, 25.0, 10.0);
-  sim::build::UseTruckBody(&truck);
-  s.vehicles.push_back(truck);
-  sim::SimVehicle own = sim::build::MakeConstantSpeedVehicle(sim::DefaultCarRig("c"), side_road, 0.0, 10.0);
-  own.gnss = false;
-  s.vehicles.push_back(own);
-  s.movers.push_back(sim::build::MakeMover("car", lane, 25.0 + 7.2 + 20.0, 10.0));
-  return s;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<WarningEvent> events_;
+};
+
+void Drive(const sim::Scenario& scenario, FleetEngine* engine) {
+  const sim::SimOutput drive = sim::Simulate(scenario, 1);
+  for (const auto& v : scenario.vehicles) ASSERT_TRUE(engine->RegisterVehicle(v.vehicle, scenario.origin).ok());
+  for (const auto& r : drive.records) engine->Accept(r.vehicle_id, r.message, Backpressure::kWait);
+  for (const auto& v : scenario.vehicles) ASSERT_TRUE(engine->WaitProcessed(v.vehicle.vehicle_id, 120s).ok());
 }
 
 const MergedObject* Nearest(const MergedView& view, const std::string& source, bool is_vehicle, double x_m) {
@@ -52,7 +60,7 @@ const MergedObject* Nearest(const MergedView& view, const std::string& source, b
 }
 
 TEST(MergedViewFleetTest, TheFollowerSeesTheCarHiddenBehindTheTruckThroughTheTruck) {
-  const sim::Scenario scenario = HiddenCarAhead();
+  const sim::Scenario scenario = testing::HiddenCarAhead();
   const sim::SimOutput drive = sim::Simulate(scenario, 1);
   FleetEngine engine{EngineOptions{}};
   for (const auto& v : scenario.vehicles) ASSERT_TRUE(engine.RegisterVehicle(v.vehicle, scenario.origin).ok());
@@ -126,8 +134,76 @@ TEST(MergedViewFleetTest, TheFollowerSeesTheCarHiddenBehindTheTruckThroughTheTru
   ASSERT_NE(follower, nullptr);
   EXPECT_NEAR(follower->T_ego_object.x_m(), -23.6, 1.5);
 
+  // The engine's periodic assessment: with the fleet, and with the ego's radars alone.
+  const auto event = engine.AssessWarnings("a");
+  ASSERT_TRUE(event.ok()) << event.status().ToString();
+  EXPECT_EQ(event->map_id, "default");
+  EXPECT_FALSE(event->changed) << "set by the engine's monitor only";
+  bool assessed_hidden = false;
+  for (const CollisionWarning& w : event->cooperative.warnings) {
+    const MergedObject& o = event->cooperative.objects.at(w.object_index);
+    assessed_hidden = assessed_hidden ||
+                      (w.source_vehicle_id == "b" && !o.is_vehicle && w.occluded_from_ego && o.T_ego_object.x_m() > 45.0);
+  }
+  EXPECT_TRUE(assessed_hidden) << "the car ahead of the truck, which only the truck sees, is in the ego's corridor";
+  ASSERT_FALSE(event->own_sensors.warnings.empty()) << "the truck, tracked by the ego's own radars";
+  for (const CollisionWarning& w : event->own_sensors.warnings) {
+    EXPECT_EQ(w.source_vehicle_id, "a") << "the ego's radars alone";
+    EXPECT_LT(event->own_sensors.objects.at(w.object_index).T_ego_object.x_m(), 40.0) << "the hidden car is not seen";
+  }
+  EXPECT_EQ(engine.AssessWarnings("c").status().code(), StatusCode::kFailedPrecondition) << "in its own frame";
+  EXPECT_EQ(engine.AssessWarnings("nobody").status().code(), StatusCode::kNotFound);
   // The car in its own frame has no place in the map: no view of its own.
   EXPECT_EQ(engine.GetMergedView("c", 100.0).status().code(), StatusCode::kFailedPrecondition);
+}
+
+}  // namespace
+}  // namespace fleetslam
+
+namespace fleetslam {
+namespace {
+
+TEST(MergedViewFleetTest, ListenersGetTheWarningsAsTheyAriseAndClear) {
+  const sim::Scenario scenario = testing::SlowCarAhead();
+  FleetEngine engine{EngineOptions{}};
+  WarningRecorder recorder;
+  engine.AddListener(&recorder);
+  Drive(scenario, &engine);
+  engine.RemoveListener(&recorder);
+  const std::vector<WarningEvent> events = recorder.Of("a");
+  ASSERT_GT(events.size(), 50u) << "every 0.1 s once the ego is in its map's frame (about 8 s of 17 s)";
+  const auto trajectory = engine.GetTrajectory("a");
+  ASSERT_TRUE(trajectory.ok() && !trajectory->empty());
+  const int64_t start_ns = trajectory->front().stamp_ns;
+  const double interval_s = EngineOptions{}.merged_view.warning_interval_s;
+  for (std::size_t k = 1; k < events.size(); ++k) {
+    EXPECT_GE(events[k].stamp_ns - events[k - 1].stamp_ns, static_cast<int64_t>(interval_s * 1e9) - 1);
+  }
+  // The first WARNING: TTC < 2 s or the gap under the safe gap (7 m/s closing: 19.25 m), about 10.9 s in.
+  const WarningEvent* first_warning = nullptr;
+  const WarningEvent* cleared = nullptr;
+  for (const WarningEvent& e : events) {
+    if (!first_warning && e.cooperative.level() == WarningLevel::kWarning) first_warning = &e;
+    if (first_warning && !cleared && e.changed && e.cooperative.level() == WarningLevel::kNone) cleared = &e;
+  }
+  ASSERT_NE(first_warning, nullptr);
+  EXPECT_TRUE(first_warning->changed);
+  const double warned_at_s = static_cast<double>(first_warning->stamp_ns - start_ns) * 1e-9;
+  EXPECT_GT(warned_at_s, 9.5);
+  EXPECT_LT(warned_at_s, 12.0);
+  EXPECT_EQ(first_warning->own_sensors.level(), WarningLevel::kWarning) << "the ego's own radars see the car";
+  const CollisionWarning& w = first_warning->cooperative.warnings.front();
+  EXPECT_EQ(w.source_vehicle_id, "a");
+  EXPECT_NEAR(w.closing_speed_mps, 7.0, 1.5);
+  EXPECT_FALSE(w.occluded_from_ego);
+  EXPECT_NEAR(first_warning->cooperative.objects.at(w.object_index).T_ego_object.x_m(), 101.4 - 2.3 - 7.0 * warned_at_s, 2.0)
+      << "the radar's track of the car is its rear face (its centre 1.4 m ahead of its path point, 4.6 m long)";
+  // Once the car is behind (the ego drove through it), the all-clear is a change too.
+  ASSERT_NE(cleared, nullptr);
+  EXPECT_TRUE(cleared->cooperative.warnings.empty() || cleared->cooperative.level() == WarningLevel::kNone);
+  std::size_t changes = 0;
+  for (const WarningEvent& e : events) changes += e.changed ? 1 : 0;
+  EXPECT_LT(changes, events.size() / 4) << "only changes are changes";
 }
 
 }  // namespace

@@ -65,6 +65,15 @@ struct MergedViewCommandOptions {
   std::string out;
 };
 int ShowMergedView(const Global& g, const MergedViewCommandOptions& o);
+// `warnings EGO [--follow] [--radius R]`: the ego's collision warnings now (GetMergedView), or with --follow
+// each change as it arises (Subscribe) until interrupted, the server ends, or max_updates (> 0) were printed.
+struct WarningsCommandOptions {
+  std::string ego_vehicle_id;
+  bool follow = false;
+  double radius_m = 100.0;
+  uint64_t max_updates = 0;
+};
+int Warnings(const Global& g, const WarningsCommandOptions& o);
 int Finish(const Global& g, const std::string& vehicle_id);
 // `export-octomap --map MAP -o FILE.bt`: the map's 3D occupancy (ExportOctoMap) as an OctoMap binary file.
 int ExportOctoMap(const Global& g, const std::string& map_id, const std::string& out);

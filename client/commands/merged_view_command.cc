@@ -6,24 +6,13 @@
 
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
+#include "client/commands/warning_text.h"
 #include "client/merged_view_image.h"
 #include "core/common/time.h"
 #include "core/io/map_image.h"
 
 namespace fleetslam::cli {
 namespace {
-
-const char* LevelName(v1::WarningLevel level) {
-  switch (level) {
-    case v1::WARNING_LEVEL_WARNING: return "WARNING";
-    case v1::WARNING_LEVEL_CAUTION: return "caution";
-    default: return "none";
-  }
-}
-
-std::string ObjectName(const std::string& source, uint64_t object_id) {
-  return object_id == 0 ? source : source + " #" + std::to_string(object_id);
-}
 
 void PrintTable(const std::string& ego, const v1::GetMergedViewResponse& r) {
   std::printf("merged view of %s (map %s) at %.3f s, radius %.0f m: %d merged, %d left out\n", ego.c_str(),
@@ -45,18 +34,12 @@ void PrintTable(const std::string& ego, const v1::GetMergedViewResponse& r) {
     }
     if (!also.empty()) seen += " (also tracked by " + also + ")";
     std::printf("    %-16s %-7s x %7.1f m  y %6.1f m  v (%5.1f, %5.1f) m/s  %.1f x %.1f m  age %.2f s  %s\n",
-                ObjectName(o.source_vehicle_id(), o.object_id()).c_str(), o.is_vehicle() ? "vehicle" : "track",
+                ObjectLabel(o.source_vehicle_id(), o.object_id()).c_str(), o.is_vehicle() ? "vehicle" : "track",
                 o.t_ego_object().x_m(), o.t_ego_object().y_m(), o.velocity_x_mps(), o.velocity_y_mps(), o.length_m(),
                 o.width_m(), o.age_s(), seen.c_str());
   }
   std::printf("  ahead in the corridor: %d\n", r.warnings_size());
-  for (const v1::CollisionWarning& w : r.warnings()) {
-    const std::string ttc = w.has_time_to_collision_s() ? std::to_string(w.time_to_collision_s()).substr(0, 5) + " s"
-                                                        : "none (not closing)";
-    std::printf("    %-7s %-16s gap %.1f m, TTC %s, safe gap %.1f m, closing %.1f m/s%s\n", LevelName(w.level()),
-                ObjectName(w.seen_by_vehicle_id(), w.object_id()).c_str(), w.distance_m(), ttc.c_str(), w.safe_gap_m(),
-                w.closing_speed_mps(), w.occluded_from_ego() ? ", occluded from the ego" : "");
-  }
+  for (const v1::CollisionWarning& w : r.warnings()) std::printf("    %s\n", WarningLine(w).c_str());
   for (const v1::LeftOutVehicle& l : r.left_out()) {
     std::printf("  left out %s: %s\n", l.vehicle_id().c_str(), l.detail().c_str());
   }

@@ -13,6 +13,7 @@
 #include "client/debug_products.h"
 #include "client/log_file.h"
 #include "client/products.h"
+#include "client/warnings_file.h"
 #include "core/config/server_config.h"
 #include "core/engine/fleet_engine.h"
 
@@ -109,6 +110,18 @@ int Run(const Global& g, const RunOptions& o) {
     if (!r.ok()) return Fail("run: register " + vehicle->vehicle_id, r.status());
     vehicle_ids.push_back(vehicle->vehicle_id);
   }
+  // DIR/warnings.json: every vehicle's warnings every warning_interval_s of the data. Each assessment waits for
+  // the engine to process everything before it, so that every vehicle's data reaches the same instant (the
+  // workers may otherwise be seconds of data apart, and the merged view would find the others stale).
+  WarningsFile warnings_file;
+  const int64_t warning_interval_ns = std::llround(config.engine.merged_view.warning_interval_s * 1e9);
+  int64_t next_warning_ns = 0;
+  const auto assess_warnings = [&] {
+    for (const auto& id : vehicle_ids) (void)engine.WaitProcessed(id, std::chrono::hours(1));
+    for (const auto& id : vehicle_ids) {
+      if (auto e = engine.AssessWarnings(id); e.ok()) warnings_file.Add(*e);  // else not in the map's frame yet
+    }
+  };
   v1::LogRecord record;
   uint64_t records = 0, rejected = 0;
   int64_t first_ns = 0, last_ns = 0;
@@ -118,6 +131,11 @@ int Run(const Global& g, const RunOptions& o) {
     AcceptOutcome outcome;
     if (message.ok()) {
       if (first_ns == 0) first_ns = message->stamp_ns;
+      if (warning_interval_ns > 0 && message->stamp_ns >= first_ns + warning_interval_ns &&
+          message->stamp_ns >= next_warning_ns) {
+        assess_warnings();  // at the instant before this message
+        next_warning_ns = first_ns + ((message->stamp_ns - first_ns) / warning_interval_ns + 1) * warning_interval_ns;
+      }
       last_ns = std::max(last_ns, message->stamp_ns);
       // Offline there is no client to resume after a RESOURCE_EXHAUSTED: the reader waits for the pipeline.
       outcome = engine.Accept(record.vehicle_id() + o.vehicles.id_suffix, std::move(*message), Backpressure::kWait);
@@ -191,6 +209,10 @@ int Run(const Global& g, const RunOptions& o) {
     if (!geojson.ok()) return Fail("run: boundaries", geojson.status());
     if (auto st = WriteJson(o.out + "/boundaries.geojson", *geojson); !st.ok()) return Fail("run", st);
   }
+  if (warning_interval_ns > 0) {
+    const std::string path = o.out + "/" + kWarningsFileName;
+    if (auto st = WriteJson(path, warnings_file.ToJson(config.engine.merged_view)); !st.ok()) return Fail("run", st);
+  }
   uint64_t poses = 0;
   for (const auto& [id, t] : trajectories) poses += t.size();
   const double data_duration_s = static_cast<double>(last_ns - first_ns) * 1e-9;
@@ -199,7 +221,8 @@ int Run(const Global& g, const RunOptions& o) {
                                   {"wall_s", wall_s}, {"data_duration_s", data_duration_s},
                                   {"realtime_factor", wall_s > 0 ? data_duration_s / wall_s : 0.0},
                                   {"worker_threads", config.engine.worker_threads}, {"pose_source", all_optimized ? "OPTIMIZED" : "EKF"},
-                                  {"boundary_frames", boundary_frames.size()}, {"map_resolution_m", map_resolution_m}};
+                                  {"boundary_frames", boundary_frames.size()}, {"warning_records", warnings_file.size()},
+                                  {"map_resolution_m", map_resolution_m}};
   nlohmann::json with_graph = summary;
   // The engine's counters as GetStatus answers them (the API's messages, printed as `status --json` does).
   for (const auto& v : engine.GetVehicleStatus()) {

@@ -306,6 +306,8 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(mv.warnings.ttc_caution_s, e.merged_view.warnings.ttc_caution_s);
   EXPECT_EQ(mv.warnings.min_closing_speed_mps, e.merged_view.warnings.min_closing_speed_mps);
   EXPECT_EQ(mv.warnings.oncoming_speed_mps, e.merged_view.warnings.oncoming_speed_mps);
+  EXPECT_EQ(mv.warning_interval_s, e.merged_view.warning_interval_s);
+  EXPECT_EQ(mv.warning_radius_m, e.merged_view.warning_radius_m);
 }
 
 TEST(ServerConfigTest, MergedViewSectionIsReadAndChecked) {
@@ -336,6 +338,14 @@ TEST(ServerConfigTest, MergedViewSectionIsReadAndChecked) {
                 "v.yaml:2: engine.merged_view.ttc_caution_s: must be >= ttc_warning_s (3), got 2"),
             std::string::npos)
       << c.status().message();
+  c = ParseServerConfig("engine:\n  merged_view: {max_radius_m: 50, warning_radius_m: 80}\n", "w.yaml");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.status().message().find("engine.merged_view.warning_radius_m: must be <= max_radius_m (50), got 80"),
+            std::string::npos)
+      << c.status().message();
+  c = ParseServerConfig("engine:\n  merged_view: {warning_interval_s: 0.25}\n", "x.yaml");
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_DOUBLE_EQ(c->engine.merged_view.warning_interval_s, 0.25);
 }
 
 TEST(ServerConfigTest, OctoMapSectionIsReadAndChecked) {

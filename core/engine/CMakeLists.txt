@@ -19,6 +19,7 @@ fleetslam_library(fleetslam_engine
     collision_warning.cc
     merged_view_grid.cc
     merged_view.cc
+    warning_monitor.cc
     fleet_engine.cc
     fleet_engine_state.cc
     fleet_engine_merged_view.cc
@@ -43,5 +44,6 @@ if(FLEETSLAM_BUILD_TESTS)
       collision_warning_test.cc
       merged_view_grid_test.cc
       merged_view_test.cc
+      warning_monitor_test.cc
     DEPS fleetslam_engine octomap)
 endif()

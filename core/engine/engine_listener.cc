@@ -4,14 +4,23 @@
 
 namespace fleetslam {
 
+WarningLevel WarningAssessment::level() const {
+  WarningLevel highest = WarningLevel::kNone;
+  for (const CollisionWarning& w : warnings) highest = std::max(highest, w.level);
+  return highest;
+}
+
 void ListenerSet::Add(EngineListener* listener) {
   MutexLock lock(&mu_);
   listeners_.push_back(listener);
+  if (listener->WantsWarnings()) warning_listeners_.fetch_add(1);
 }
 
 void ListenerSet::Remove(EngineListener* listener) {
   MutexLock lock(&mu_);
-  listeners_.erase(std::remove(listeners_.begin(), listeners_.end(), listener), listeners_.end());
+  const auto removed = std::remove(listeners_.begin(), listeners_.end(), listener);
+  if (removed != listeners_.end() && listener->WantsWarnings()) warning_listeners_.fetch_sub(1);
+  listeners_.erase(removed, listeners_.end());
   const uint64_t removed_at = ++generation_;
   // Dispatches that copied the list before this removal may still be calling the listener (except the one on
   // this thread, when a listener removes itself from its own callback: waiting for it would never end).
@@ -39,6 +48,7 @@ void ListenerSet::Dispatch(const EngineEvents& events) {
     if (events.pose) l->OnPose(*events.pose);
     for (const MapEvent& m : events.maps) l->OnMap(m);
     if (events.boundaries) l->OnBoundaries(*events.boundaries);
+    if (events.warnings && l->WantsWarnings()) l->OnWarnings(*events.warnings);
   }
   MutexLock lock(&mu_);
   in_flight_.erase(mine);

@@ -1,6 +1,7 @@
 // Events the engine publishes while it processes data, and the set of listeners that receive them.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <list>
 #include <optional>
@@ -10,6 +11,7 @@
 
 #include "core/boundaries/road_boundary_tracker.h"
 #include "core/common/mutex.h"
+#include "core/engine/merged_view_types.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/grid_raster.h"
 
@@ -30,6 +32,26 @@ struct MapEvent {
   uint64_t map_version = 0;
 };
 
+// The collision warnings of one ego (collision_warning.h), assessed every engine.merged_view.warning_interval_s
+// of its data time while a listener wants them (EngineListener::WantsWarnings).
+struct WarningAssessment {
+  std::vector<CollisionWarning> warnings;  // soonest first; object_index indexes `objects`
+  std::vector<MergedObject> objects;       // the assessed objects, in the ego's frame at the event's stamp
+  WarningLevel level() const;              // the highest of the warnings' levels (kNone without any)
+};
+struct WarningEvent {
+  std::string ego_vehicle_id;
+  std::string map_id;
+  int64_t stamp_ns = 0;  // the ego's latest stamp: the views' stamp
+  // From the merged view of the ego's map (every vehicle in its frame): what the fleet sees.
+  WarningAssessment cooperative;
+  // From the ego's own radars alone: what it would know without the fleet (the no-cooperation baseline).
+  WarningAssessment own_sensors;
+  // Whether the cooperative warnings at CAUTION or above (by source, object and level) differ from this ego's
+  // previous event's: a warning arose, changed level, or cleared.
+  bool changed = false;
+};
+
 // Receives events from worker threads (several at once, for different vehicles; one vehicle's events arrive in
 // processing order). Implementations must return quickly; they are called with no engine lock held, so they
 // may query the engine.
@@ -40,6 +62,10 @@ class EngineListener {
   virtual void OnMap(const MapEvent& event) = 0;
   // A road-boundary frame of a vehicle (engine.road_boundaries.frame_interval_s apart).
   virtual void OnBoundaries(const BoundaryEvent& /*event*/) {}
+  // Warnings are assessed only while some listener wants them (the assessment costs a merged view per ego and
+  // interval); asked once, when the listener is added.
+  virtual bool WantsWarnings() const { return false; }
+  virtual void OnWarnings(const WarningEvent& /*event*/) {}
 };
 
 // What one processing step has to tell the listeners.
@@ -47,7 +73,8 @@ struct EngineEvents {
   std::optional<PoseEvent> pose;
   std::vector<MapEvent> maps;
   std::optional<BoundaryEvent> boundaries;
-  bool empty() const { return !pose && maps.empty() && !boundaries; }
+  std::optional<WarningEvent> warnings;
+  bool empty() const { return !pose && maps.empty() && !boundaries && !warnings; }
 };
 
 // The registered listeners. Dispatch calls them without holding the set's lock (workers of different vehicles
@@ -60,6 +87,8 @@ class ListenerSet {
   void Add(EngineListener* listener) FLEETSLAM_EXCLUDES(mu_);
   void Remove(EngineListener* listener) FLEETSLAM_EXCLUDES(mu_);
   void Dispatch(const EngineEvents& events) FLEETSLAM_EXCLUDES(mu_);
+  // Whether a listener that wants warnings is registered.
+  bool WantsWarnings() const { return warning_listeners_.load(std::memory_order_relaxed) > 0; }
 
  private:
   // Whether a dispatch on another thread that started before removal `removed_at` is still running.
@@ -68,6 +97,7 @@ class ListenerSet {
   mutable Mutex mu_;
   CondVar dispatch_done_;
   std::vector<EngineListener*> listeners_ FLEETSLAM_GUARDED_BY(mu_);
+  std::atomic<int> warning_listeners_{0};
   // Removals so far; a dispatch started at generation g may still call listeners removed after g.
   uint64_t generation_ FLEETSLAM_GUARDED_BY(mu_) = 0;
   struct InFlight {

@@ -15,7 +15,10 @@ Status VehicleNotFound(const std::string& vehicle_id) {
 }  // namespace
 
 FleetEngine::FleetEngine(const EngineOptions& options)
-    : options_(options), registry_(options_), pool_(options.worker_threads) {}
+    : options_(options),
+      registry_(options_),
+      warning_monitor_(options_.merged_view.warning_interval_s),
+      pool_(options.worker_threads) {}
 
 FleetEngine::~FleetEngine() { BeginShutdown(); }
 
@@ -100,7 +103,9 @@ void FleetEngine::ProcessSome(const std::shared_ptr<VehicleSession>& s) {
   for (int n = 0; n < options_.max_batch_per_task; ++n) {
     std::optional<SensorMessage> message = s->queue().Pop();
     if (!message) break;
-    listeners_.Dispatch(s->Process(*message));
+    EngineEvents events = s->Process(*message);
+    AddWarnings(*s, &events);
+    listeners_.Dispatch(events);
   }
   if (s->queue().EndBatch()) pool_.Schedule([this, s] { ProcessSome(s); });  // yield to other vehicles, then continue
 }
@@ -231,7 +236,10 @@ StatusOr<SessionCounters> FleetEngine::FinishTrajectory(const std::string& vehic
   auto counters = s->queue().WaitProcessed(timeout);
   if (!counters.ok()) return counters;
   // Nothing more arrives: process the radar cycle still open in the pipeline.
-  listeners_.Dispatch(s->FinishOpenCycle());
+  EngineEvents events = s->FinishOpenCycle();
+  AddWarnings(*s, &events);
+  listeners_.Dispatch(events);
+  warning_monitor_.Forget(vehicle_id);  // a later trajectory of the same id starts afresh
   return counters;
 }
 

@@ -21,6 +21,7 @@
 #include "core/engine/engine_listener.h"
 #include "core/engine/engine_options.h"
 #include "core/engine/vehicle_registry.h"
+#include "core/engine/warning_monitor.h"
 #include "core/runtime/thread_pool.h"
 
 namespace fleetslam {
@@ -56,6 +57,10 @@ class FleetEngine final : public EngineInterface {
   StatusOr<GridRaster> GetLiveMap(const std::string& vehicle_id) const override;
   // In fleet_engine_merged_view.cc.
   StatusOr<MergedView> GetMergedView(const std::string& ego_vehicle_id, double radius_m) const override;
+  // The ego's collision warnings now, with the fleet's data and with its own radars alone, within
+  // engine.merged_view.warning_radius_m (what listeners that want warnings receive; `changed` is not set).
+  // NOT_FOUND for an unknown ego, FAILED_PRECONDITION as GetMergedView. In fleet_engine_merged_view.cc.
+  StatusOr<WarningEvent> AssessWarnings(const std::string& ego_vehicle_id) const;
   StatusOr<BoundaryFrameResult> GetRoadBoundaries(const std::string& vehicle_id) const override;
   StatusOr<std::vector<FusedBoundary>> GetMapBoundaries(const std::string& map_id,
                                                         const std::optional<WorldRegion>& region) const override;
@@ -86,6 +91,8 @@ class FleetEngine final : public EngineInterface {
   StatusOr<std::shared_ptr<FleetMap>> FindMap(const std::string& map_id) const;
   // One worker task: up to max_batch_per_task messages of the vehicle's queue, then yields to other vehicles.
   void ProcessSome(const std::shared_ptr<VehicleSession>& session);
+  // Adds the session's warnings to a step's events when they are due and a listener wants them.
+  void AddWarnings(const VehicleSession& session, EngineEvents* events) const;
   // The finished submaps of the map's mapping vehicles at their solved poses, for a localisation session.
   StatusOr<std::vector<WorldSubmap>> LocalizationSubmaps(const std::string& map_id) const;
   // The map's sessions, NOT_FOUND for an unknown map, FAILED_PRECONDITION when the pose graph is disabled.
@@ -97,6 +104,7 @@ class FleetEngine final : public EngineInterface {
   const EngineOptions options_;
   VehicleRegistry registry_;
   ListenerSet listeners_;
+  mutable WarningMonitor warning_monitor_;
   ThreadPool pool_;  // last member: destroyed (drained) first
 };
 

@@ -198,6 +198,9 @@ bool MergedViewOptions::IsValid(std::string* error) const {
       .Positive("vehicle_width_m", vehicle_width_m)
       .Finite("vehicle_center_offset_m", vehicle_center_offset_m)
       .Member("warnings", warnings)
+      .NonNegative("warning_interval_s", warning_interval_s)
+      .Positive("warning_radius_m", warning_radius_m)
+      .AtMost("warning_radius_m", warning_radius_m, "max_radius_m", max_radius_m)
       .ok();
 }
 
@@ -212,7 +215,8 @@ Status CheckMergedViewRadius(double radius_m, const MergedViewOptions& options) 
 }
 
 StatusOr<MergedView> BuildMergedView(const MergedViewSource& ego, const std::vector<MergedViewSource>& others,
-                                     double radius_m, const MergedViewOptions& options, const LiveGridOptions& grid) {
+                                     double radius_m, const MergedViewOptions& options, const LiveGridOptions& grid,
+                                     MergedViewGrid grid_mode) {
   FLEETSLAM_RETURN_IF_ERROR(CheckMergedViewRadius(radius_m, options));
   const std::string who = "vehicle \"" + ego.vehicle_id + "\"";
   if (ego.frame != "map") {
@@ -242,7 +246,7 @@ StatusOr<MergedView> BuildMergedView(const MergedViewSource& ego, const std::vec
   const auto add = [&](const MergedViewSource& s, std::optional<MergedObject> self) {
     const VehicleSurroundings& v = *s.surroundings;
     MergedVehicle m{s.vehicle_id, v.pose.stamp_ns, builder.AgeS(v.pose.stamp_ns), false, 0};
-    if (v.live_grid && v.live_grid->size_cells > 0 && !builder.Stale(builder.AgeS(v.live_grid->stamp_ns))) {
+    if (grid_mode == MergedViewGrid::kFused && v.live_grid && v.live_grid->size_cells > 0 && !builder.Stale(builder.AgeS(v.live_grid->stamp_ns))) {
       grids.push_back({v.live_grid.get(), v.T_world_grid});
       m.grid_fused = true;
     }
@@ -284,7 +288,7 @@ StatusOr<MergedView> BuildMergedView(const MergedViewSource& ego, const std::vec
   std::stable_sort(view.objects.begin(), view.objects.end(), [](const MergedObject& a, const MergedObject& b) {
     return a.T_ego_object.translation().norm() < b.T_ego_object.translation().norm();
   });
-  view.grid = FuseLiveGrids(grids, e.pose.T_world_vehicle, radius_m, grid);
+  if (grid_mode == MergedViewGrid::kFused) view.grid = FuseLiveGrids(grids, e.pose.T_world_vehicle, radius_m, grid);
   view.warnings = AssessCollisions(view.ego_velocity_mps.x(), view.ego_yaw_rate_radps,
                                    options.vehicle_center_offset_m + 0.5 * options.vehicle_length_m, view.objects,
                                    options.warnings);

@@ -54,6 +54,10 @@ struct MergedViewOptions {
   double vehicle_width_m = 1.8;
   double vehicle_center_offset_m = 1.4;  // box centre ahead of the rear axle (the vehicle frame's origin)
   CollisionWarningOptions warnings;
+  // Warnings assessed by the engine for its listeners (Subscribe, `fleetslam run`'s warnings.json): every
+  // warning_interval_s of each vehicle's data time (0: never), over objects within warning_radius_m.
+  double warning_interval_s = 0.1;
+  double warning_radius_m = 100.0;
 
   bool IsValid(std::string* error) const;
 };
@@ -61,10 +65,15 @@ struct MergedViewOptions {
 // OK for a radius in (0, options.max_radius_m], else INVALID_ARGUMENT naming the limit.
 Status CheckMergedViewRadius(double radius_m, const MergedViewOptions& options);
 
+// Whether a view fuses the live grids (GetMergedView) or has only objects and warnings (no grid: the engine's
+// periodic warnings).
+enum class MergedViewGrid : uint8_t { kFused, kNone };
+
 // The view around `ego` of the vehicles `others` (the ego's map's other vehicles, any frame), radius_m the
 // half side of its square. INVALID_ARGUMENT as CheckMergedViewRadius; FAILED_PRECONDITION
 // when the ego is not in its map's frame or has no pose. `grid` gives the output resolution and log-odds bounds.
 StatusOr<MergedView> BuildMergedView(const MergedViewSource& ego, const std::vector<MergedViewSource>& others,
-                                     double radius_m, const MergedViewOptions& options, const LiveGridOptions& grid);
+                                     double radius_m, const MergedViewOptions& options, const LiveGridOptions& grid,
+                                     MergedViewGrid grid_mode = MergedViewGrid::kFused);
 
 }  // namespace fleetslam
