@@ -10,7 +10,7 @@
 #include "client/fleet_client.h"
 #include "client/log_file.h"
 #include "tests/server_process.h"
-#include "tests/warning_scenarios.h"
+#include "tools/sim/testing/warning_scenarios.h"
 
 namespace fleetslam {
 namespace {

@@ -1,4 +1,5 @@
-// GetMergedView and the engine's warnings on the real engine with simulated vehicles (tests/warning_scenarios.h).
+// GetMergedView and the engine's warnings on the real engine with simulated vehicles
+// (tools/sim/testing/warning_scenarios.h).
 // The follower's merged view must hold the car hidden by the truck with the truck as its source, the truck
 // itself, and name the third car as left out; its warnings, with the fleet and alone, the hidden car only in the
 // first; and a listener must get the warnings of a car closing on a slow one as they arise and clear.
@@ -11,7 +12,7 @@
 #include <vector>
 
 #include "core/engine/fleet_engine.h"
-#include "tests/warning_scenarios.h"
+#include "tools/sim/testing/warning_scenarios.h"
 #include "tools/sim/simulator.h"
 
 namespace fleetslam {
