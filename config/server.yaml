@@ -57,6 +57,22 @@ server:
   # this. Plain HTTP without authentication: bind it to loopback or a private network (docs/security.md).
   # Empty: no metrics endpoint.
   # metrics_listen: 127.0.0.1:9464
+  # HTTP/2 keepalive: a connection silent for keepalive_time_s is pinged and dropped when no answer comes within
+  # keepalive_timeout_s (a vanished vehicle's stream ends instead of holding its place); a connection with no
+  # call for max_connection_idle_s is closed (clients reconnect by themselves); 0 = never.
+  keepalive_time_s: 60
+  keepalive_timeout_s: 20
+  max_connection_idle_s: 600
+  # What one caller may take (docs/security.md "Limits"). The caller is the principal of its token or
+  # certificate; without a tokens file every caller is the one operator "anonymous". Exceeding a limit ends the
+  # stream with RESOURCE_EXHAUSTED naming it; the client resumes after its last acknowledged seq.
+  limits:
+    # Ingest streams open at once, all callers together, and of one principal.
+    max_streams: 1000
+    max_streams_per_principal: 256
+    # Sensor messages per second of one principal (a token bucket holding one second's worth); 0 = no limit.
+    # A car with four radars, IMU, wheel speed and GNSS sends about 300/s; a replay at full speed ~10,000/s.
+    max_messages_per_s_per_principal: 50000
 
 engine:
   # Worker threads processing vehicles' data; each vehicle is processed by one worker at a time, in order.
@@ -79,6 +95,9 @@ engine:
     # Further is rejected (INVALID_ARGUMENT naming this key) and the stream goes on: without it one message with
     # seq 2^64-1 would make every later message of the vehicle a duplicate. 0: no limit.
     max_seq_gap: 1000000
+    # Registrations beyond these answer RESOURCE_EXHAUSTED naming the key (restored states are not refused).
+    max_vehicles: 10000
+    max_maps: 1000
 
   grid:
     # Occupancy grid cell size, metres, and tile edge in cells (memory is allocated per tile).

@@ -16,7 +16,8 @@ FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions&
       guard_(guard),
       metrics_(std::make_shared<ServerMetrics>(engine, guard)),
       recovery_(std::move(recovery)),
-      options_(options) {
+      options_(options),
+      limits_(options.limits) {
   // FleetSlam.Ingest's handler reads raw frames, so that a frame that does not parse ends the stream with an
   // error (ingest_handler.cc). The method's index comes from the service's descriptor, not from its place in
   // service.proto written down here.
@@ -266,6 +267,8 @@ grpc::Status FleetSlamService::GetStatus(grpc::ServerContext* context, const v1:
   }
   *durability->mutable_recovery() = recovery_;
   if (guard_) *response->mutable_security() = guard_->ToStatusProto();
+  response->mutable_security()->set_open_streams(static_cast<uint64_t>(limits_.open_streams()));
+  response->mutable_security()->set_limit_refusals(limits_.refusals());
   return grpc::Status::OK;
 }
 

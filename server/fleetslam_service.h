@@ -18,6 +18,7 @@
 #include "core/config/server_config.h"
 #include "core/engine/engine_interface.h"
 #include "core/security/authorization.h"
+#include "core/security/principal_limits.h"
 #include "fleetslam/v1/service.grpc.pb.h"
 
 namespace fleetslam {
@@ -85,6 +86,7 @@ class FleetSlamService final : public v1::FleetSlam::Service {
   const ServerOptions options_;
   const std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
   std::atomic<bool> shutting_down_{false};
+  PrincipalLimits limits_;
   Mutex log_order_mu_;
   std::map<std::string, std::shared_ptr<Mutex>> log_order_ FLEETSLAM_GUARDED_BY(log_order_mu_);
 };

@@ -99,6 +99,14 @@ grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream
       return ToGrpcStatus(denied);
     }
   }
+  // The caller's budget (server.limits): its streams, then each message. Without access control every caller
+  // is the operator "anonymous".
+  const std::string caller = principal ? principal->name : std::string("anonymous");
+  auto budget = limits_.OpenStream(caller);
+  if (!budget.ok()) {
+    spdlog::warn("ingest: stream of {} for vehicle {} refused: {}", caller, vehicle_id, budget.status().ToString());
+    return ToGrpcStatus(budget.status());
+  }
   if (const auto opened = engine_->OpenStream(vehicle_id); !opened.ok()) return ToGrpcStatus(opened.status());
   StreamSlot slot(engine_, metrics_.get(), vehicle_id);
   spdlog::info("ingest: stream opened for vehicle {} from {}", vehicle_id, context->peer());
@@ -142,6 +150,13 @@ grpc::Status FleetSlamService::IngestFrames(grpc::ServerContext* context, Stream
                                                               : "IngestRequest: neither `open` nor `message` is set"));
     }
     unacked_read = std::chrono::steady_clock::now();
+    if (Status admitted = limits_.AdmitMessage(caller, *unacked_read); !admitted.ok()) {
+      // Nothing of this message is taken; the client resumes after the last acknowledged seq.
+      metrics_->CountRejected(admitted.code());
+      send_pending();
+      spdlog::warn("ingest: vehicle {} stream ended: {}", vehicle_id, admitted.ToString());
+      return ToGrpcStatus(admitted);
+    }
     if (durable_) {
       // Nothing is taken in that cannot be made durable (RESOURCE_EXHAUSTED for a full store, UNAVAILABLE...).
       if (Status h = durable_->health(); !h.ok()) {

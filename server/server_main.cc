@@ -282,6 +282,12 @@ int main(int argc, char** argv) {
   int bound_port = 0;
   builder.AddListeningPort(config->server.listen_address, *credentials, &bound_port);
   builder.SetMaxReceiveMessageSize(config->server.max_message_bytes);
+  // Keepalive and idle (server.keepalive_time_s, keepalive_timeout_s, max_connection_idle_s; docs/security.md).
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, config->server.keepalive_time_s * 1000);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, config->server.keepalive_timeout_s * 1000);
+  if (config->server.max_connection_idle_s > 0) {
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, config->server.max_connection_idle_s * 1000);
+  }
   builder.SetMaxSendMessageSize(config->server.max_message_bytes);
   grpc::ResourceQuota quota("fleetslam");
   quota.SetMaxThreads(config->server.grpc_threads);

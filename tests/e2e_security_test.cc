@@ -337,5 +337,98 @@ TEST(SecurityStartE2eTest, TokensWorkOverPlainTextWhenInsecureIsExplicit) {
   EXPECT_TRUE(*health);
 }
 
+
+// server.limits (docs/security.md "Limits"): one principal (here the anonymous operator of a plain-text server)
+// may hold one stream and send 100 messages/s; a second stream and a flood are refused RESOURCE_EXHAUSTED naming
+// the limit, what was accepted before is kept, and the client resumes after a pause.
+TEST(SecurityLimitsE2eTest, AFloodingPrincipalIsCutAtItsLimitsAndKeepsWhatWasAccepted) {
+  const std::string dir = testing::MakeTempDir(), config = dir + "/limits.yaml";
+  {
+    std::ofstream out(config);
+    out << "server:\n  limits:\n    max_streams_per_principal: 1\n    max_messages_per_s_per_principal: 100\n";
+  }
+  testing::ServerProcess server(config, {"--durability", "none"});
+  ASSERT_TRUE(server.ready());
+  auto client = FleetClient::Connect(server.address(), std::chrono::seconds(5));
+  ASSERT_TRUE(client.ok());
+  for (const char* id : {"flooder", "second"}) {
+    v1::RegisterVehicleRequest r;
+    *r.mutable_vehicle() = ToProto(sim::DefaultCarRig(id));
+    ASSERT_TRUE((*client)->RegisterVehicle(r).ok());
+  }
+  const auto open_stream = [&](grpc::ClientContext* context, const std::string& id) {
+    auto stream = (*client)->stub()->Ingest(context);
+    v1::IngestRequest open;
+    open.mutable_open()->set_vehicle_id(id);
+    stream->Write(open);
+    return stream;
+  };
+  const auto wheel = [](uint64_t seq) {
+    v1::IngestRequest m;
+    m.mutable_message()->set_seq(seq);
+    m.mutable_message()->set_stamp_ns(static_cast<int64_t>(seq) * 10'000'000);
+    m.mutable_message()->mutable_wheel_speed()->set_speed_mps(5.0);
+    return m;
+  };
+
+  grpc::ClientContext first_context;
+  auto first = open_stream(&first_context, "flooder");
+  v1::IngestResponse response;
+  ASSERT_TRUE(first->Read(&response)) << "the stream's opening ack";
+
+  grpc::ClientContext second_context;
+  auto second = open_stream(&second_context, "second");
+  second->WritesDone();
+  while (second->Read(&response)) {
+  }
+  const grpc::Status second_end = second->Finish();
+  EXPECT_EQ(second_end.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(second_end.error_message().find("server.limits.max_streams_per_principal: principal \"anonymous\" "
+                                            "already has 1 Ingest streams open"),
+            std::string::npos)
+      << second_end.error_message();
+
+  // The flood: 1,000 messages as fast as they go; about one second's worth (100) is taken.
+  for (uint64_t seq = 1; seq <= 1000; ++seq) {
+    if (!first->Write(wheel(seq))) break;
+  }
+  first->WritesDone();
+  while (first->Read(&response)) {
+  }
+  const grpc::Status flood_end = first->Finish();
+  EXPECT_EQ(flood_end.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(flood_end.error_message().find("server.limits.max_messages_per_s_per_principal: principal "
+                                           "\"anonymous\" sends more than 100 messages/s"),
+            std::string::npos)
+      << flood_end.error_message();
+
+  auto status = (*client)->GetStatus();
+  ASSERT_TRUE(status.ok());
+  uint64_t accepted = 0;
+  for (const auto& v : status->vehicles()) {
+    if (v.vehicle_id() == "flooder") accepted = v.messages_accepted();
+  }
+  EXPECT_GE(accepted, 100u) << "the second's worth in hand";
+  EXPECT_LT(accepted, 400u) << "the rest of the flood was refused";
+  EXPECT_GE(status->security().limit_refusals(), 2u);
+  EXPECT_EQ(status->security().open_streams(), 0u) << "both refused streams gave their places back";
+
+  // After a pause the budget is back: the client resumes after its last accepted seq, and the data is whole.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  grpc::ClientContext resume_context;
+  auto resume = open_stream(&resume_context, "flooder");
+  ASSERT_TRUE(resume->Read(&response));
+  const uint64_t last = response.ack().last_accepted_seq();
+  EXPECT_EQ(last, accepted);
+  for (uint64_t seq = last + 1; seq <= last + 50; ++seq) ASSERT_TRUE(resume->Write(wheel(seq)));
+  resume->WritesDone();
+  uint64_t final_seq = 0;
+  while (resume->Read(&response)) {
+    if (response.ack().final()) final_seq = response.ack().last_processed_seq();
+  }
+  EXPECT_TRUE(resume->Finish().ok());
+  EXPECT_EQ(final_seq, last + 50);
+}
+
 }  // namespace
 }  // namespace fleetslam

@@ -5,7 +5,7 @@ fleetslam_library(fleetslam_config
     server_config.cc
     trajectory_config.cc
     vehicle_config.cc
-  DEPS fleetslam_engine yaml-cpp)
+  DEPS fleetslam_engine fleetslam_security yaml-cpp)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_config_test

@@ -40,6 +40,20 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("checkpoint_interval_s", &o->checkpoint_interval_s, 1, 7 * 24 * 3600));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("commit_wait_ms", &o->commit_wait_ms, 1, 600 * 1000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("metrics_listen", &o->metrics_listen));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("keepalive_time_s", &o->keepalive_time_s, 1, 24 * 3600));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("keepalive_timeout_s", &o->keepalive_timeout_s, 1, 3600));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_connection_idle_s", &o->max_connection_idle_s, 0, 7 * 24 * 3600));
+  auto limits = s.Child("limits");
+  FLEETSLAM_RETURN_IF_ERROR(limits.status());
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_streams", &o->limits.max_streams, 1, 1000000));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_streams_per_principal", &o->limits.max_streams_per_principal, 1, 1000000));
+  FLEETSLAM_RETURN_IF_ERROR(
+      limits->Get("max_messages_per_s_per_principal", &o->limits.max_messages_per_s_per_principal, 0.0, 1e9));
+  FLEETSLAM_RETURN_IF_ERROR(limits->CheckNoUnknownKeys());
+  if (std::string error; !o->limits.IsValid(&error)) {
+    const std::string key = error.substr(0, error.find(": "));
+    return InvalidArgument(limits->WherePath(key) + error.substr(key.size()));
+  }
   if (!o->metrics_listen.empty() && o->metrics_listen.find(':') == std::string::npos) {
     return InvalidArgument("server.metrics_listen: \"" + o->metrics_listen +
                            "\" is not HOST:PORT (e.g. 127.0.0.1:9464; empty: no metrics endpoint)");
@@ -194,6 +208,8 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("range_tolerance_m", &o->limits.range_tolerance_m, 0.0, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_seq_gap", &o->limits.max_seq_gap, std::size_t{0},
                                         std::numeric_limits<std::size_t>::max()));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_vehicles", &o->max_vehicles, std::size_t{1}, std::size_t{1} << 24));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_maps", &o->max_maps, std::size_t{1}, std::size_t{1} << 24));
   FLEETSLAM_RETURN_IF_ERROR(limits->CheckNoUnknownKeys());
 
   auto grid = s.Child("grid");

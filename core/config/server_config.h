@@ -6,6 +6,7 @@
 
 #include "core/common/status.h"
 #include "core/engine/engine_options.h"
+#include "core/security/principal_limits.h"
 
 namespace fleetslam {
 
@@ -43,6 +44,14 @@ struct ServerOptions {
   // HOST:PORT of the Prometheus endpoint (plain HTTP, no auth: loopback or a private network;
   // docs/operations.md); empty = no metrics endpoint.
   std::string metrics_listen;
+  // What one caller may take (server.limits; core/security/principal_limits.h, docs/security.md "Limits").
+  PrincipalLimitOptions limits;
+  // HTTP/2 keepalive: the server pings a connection silent for keepalive_time_s and drops it when no answer
+  // comes within keepalive_timeout_s (a vanished client's streams end instead of lingering); a connection
+  // without any call for max_connection_idle_s is closed (clients reconnect by themselves); 0: never.
+  int keepalive_time_s = 60;
+  int keepalive_timeout_s = 20;
+  int max_connection_idle_s = 600;
 };
 
 struct ServerConfig {

@@ -68,6 +68,29 @@ TEST(ServerConfigTest, MetricsListenIsOffByDefaultAndMustBeHostPort) {
       << bad.status().message();
 }
 
+TEST(ServerConfigTest, LimitsAreReadAndCheckedByName) {
+  const auto c = ParseServerConfig(
+      "server:\n  keepalive_time_s: 30\n  max_connection_idle_s: 0\n  limits:\n    max_streams: 50\n"
+      "    max_streams_per_principal: 5\n    max_messages_per_s_per_principal: 1000\n",
+      "l.yaml");
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->server.keepalive_time_s, 30);
+  EXPECT_EQ(c->server.max_connection_idle_s, 0);
+  EXPECT_EQ(c->server.limits.max_streams, 50);
+  EXPECT_EQ(c->server.limits.max_streams_per_principal, 5);
+  EXPECT_DOUBLE_EQ(c->server.limits.max_messages_per_s_per_principal, 1000.0);
+  const auto bad = ParseServerConfig("server:\n  limits:\n    max_streams: 4\n    max_streams_per_principal: 8\n", "b.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find(
+                "server.limits.max_streams_per_principal: must be <= max_streams (4), got 8"),
+            std::string::npos)
+      << bad.status().message();
+  const auto unknown = ParseServerConfig("server:\n  limits:\n    max_rate: 4\n", "u.yaml");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.status().message().find("server.limits.max_rate: unknown key"), std::string::npos)
+      << unknown.status().message();
+}
+
 TEST(ServerConfigTest, TransportSecurityNeedsTlsOrAnExplicitInsecure) {
   ServerOptions o;
   Status s = CheckTransportSecurity(o);
@@ -176,6 +199,12 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   const auto shipped = LoadServerConfig("config/server.yaml");
   ASSERT_TRUE(shipped.ok()) << shipped.status().ToString();
   const ServerOptions server;
+  EXPECT_EQ(shipped->server.keepalive_time_s, server.keepalive_time_s);
+  EXPECT_EQ(shipped->server.keepalive_timeout_s, server.keepalive_timeout_s);
+  EXPECT_EQ(shipped->server.max_connection_idle_s, server.max_connection_idle_s);
+  EXPECT_EQ(shipped->server.limits.max_streams, server.limits.max_streams);
+  EXPECT_EQ(shipped->server.limits.max_streams_per_principal, server.limits.max_streams_per_principal);
+  EXPECT_EQ(shipped->server.limits.max_messages_per_s_per_principal, server.limits.max_messages_per_s_per_principal);
   const MergeOptions merge;
   const MapMergeSearchOptions& m = shipped->engine.merge.search;
   EXPECT_EQ(shipped->engine.merge.enabled, merge.enabled);

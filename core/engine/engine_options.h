@@ -54,6 +54,10 @@ struct EngineOptions {
   int enqueue_timeout_ms = 10000;                 // how long Accept waits for queue space
   int max_batch_per_task = 64;                    // messages one worker task processes before yielding
   MessageLimits limits;
+  // Registration limits (engine.limits.max_vehicles, max_maps): a registration beyond them answers
+  // RESOURCE_EXHAUSTED naming the key. Vehicles and maps restored from a saved state are not refused.
+  std::size_t max_vehicles = 10000;
+  std::size_t max_maps = 1000;
   ProbabilityGridOptions grid;
   RayInsertionOptions insertion;
   RasterLimits raster;

@@ -65,7 +65,16 @@ StatusOr<RegisterOutcome> VehicleRegistry::Register(const VehicleDescription& ve
     }
     return RegisterOutcome{false, it->second->queue().counters().last_accepted_seq};
   }
+  if (sessions_.size() >= options_.max_vehicles) {
+    return ResourceExhausted("engine.limits.max_vehicles: this server already holds " +
+                             std::to_string(options_.max_vehicles) + " vehicles; vehicle \"" + vehicle.vehicle_id +
+                             "\" is not registered");
+  }
   const auto existing = maps_.find(vehicle.map_id);
+  if (existing == maps_.end() && maps_.size() >= options_.max_maps) {
+    return ResourceExhausted("engine.limits.max_maps: this server already holds " + std::to_string(options_.max_maps) +
+                             " maps; map \"" + vehicle.map_id + "\" is not created");
+  }
   std::shared_ptr<FleetMap> map = existing != maps_.end()
                                       ? existing->second
                                       : std::make_shared<FleetMap>(vehicle.map_id, origin_if_new, options_);

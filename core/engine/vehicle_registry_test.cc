@@ -39,6 +39,39 @@ TEST_F(VehicleRegistryTest, RegistrationIsIdempotentAndCreatesTheMapOnce) {
   EXPECT_EQ(registry_.Sessions("elsewhere").size(), 0u);
 }
 
+TEST_F(VehicleRegistryTest, RegistrationsBeyondTheLimitsAreResourceExhaustedNamingThem) {
+  EngineOptions options;
+  options.max_vehicles = 3;
+  options.max_maps = 2;
+  VehicleRegistry registry(options);
+  const auto reg = [&](const std::string& id, const std::string& map_id) {
+    VehicleDescription v = testing::TestVehicle();
+    v.vehicle_id = id;
+    v.map_id = map_id;
+    return registry.Register(v, GeodeticOrigin{}, [&](std::shared_ptr<FleetMap> map) -> StatusOr<std::shared_ptr<VehicleSession>> {
+      auto builder = TrajectoryBuilder::Create(v, options.trajectory, map->origin(), options.insertion);
+      if (!builder.ok()) return builder.status();
+      return std::make_shared<VehicleSession>(v, std::move(map), std::move(*builder), nullptr, options);
+    });
+  };
+  ASSERT_TRUE(reg("a", "city").ok());
+  ASSERT_TRUE(reg("b", "port").ok());
+  const auto third_map = reg("c", "airport");
+  ASSERT_EQ(third_map.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(third_map.status().message().find("engine.limits.max_maps: this server already holds 2 maps; map "
+                                              "\"airport\" is not created"),
+            std::string::npos)
+      << third_map.status().message();
+  ASSERT_TRUE(reg("c", "city").ok()) << "an existing map takes more vehicles";
+  const auto fourth = reg("d", "city");
+  ASSERT_EQ(fourth.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(fourth.status().message().find("engine.limits.max_vehicles: this server already holds 3 vehicles"),
+            std::string::npos)
+      << fourth.status().message();
+  EXPECT_TRUE(reg("a", "city").ok()) << "registering a registered vehicle again is no new vehicle";
+  EXPECT_EQ(registry.Sessions().size(), 3u);
+}
+
 TEST_F(VehicleRegistryTest, ADifferentDescriptionUnderATakenIdIsAlreadyExists) {
   ASSERT_TRUE(registry_.Register(vehicle_, GeodeticOrigin{}, Factory()).ok());
   VehicleDescription changed = vehicle_;
