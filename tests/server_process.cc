@@ -76,7 +76,9 @@ ServerProcess::ServerProcess(const std::string& config, const std::vector<std::s
     pid_ = -1;
     return;
   }
-  for (int i = 0; i < 300; ++i) {
+  // Up to 60 s: a server recovering a large durable store on a loaded 2-core machine took 18-19 s (the crash
+  // test); a server that exits is noticed at once.
+  for (int i = 0; i < 1200; ++i) {
     std::ifstream f(ready);
     std::string address;
     if (f >> address && !address.empty()) {

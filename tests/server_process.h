@@ -8,7 +8,7 @@
 namespace fleetslam::testing {
 
 // Starts fleetslam-server with `config` (and `extra_args`) on 127.0.0.1:0 (unless they name a --listen) and
-// waits for its ready file. Unless
+// waits for its ready file (up to 60 s; not ready() if it exits or takes longer). Unless
 // `extra_args` name a --state-dir, the server's state (its durable store included) goes to a fresh temporary
 // directory, so tests never share a store or write into the source tree. Unless `extra_args` name --tls-cert or
 // --insecure (or a test's own config says tls: or insecure:), --insecure is passed: plain text on loopback.
