@@ -45,6 +45,9 @@ list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 # OctoMap's targets are `octomap` and `octomath`, without a namespace.
 find_package(octomap REQUIRED CONFIG)
+# `fleetslam web`'s HTTP server (client/web/web_server.h): Debian's libcpp-httplib-dev ships a pkg-config file only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 if(FLEETSLAM_BUILD_TESTS)
   enable_testing()

@@ -17,7 +17,7 @@ WORKDIR /src
 
 # Dependencies first: this layer is reused as long as install-deps.sh does not change.
 COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN bash scripts/install-deps.sh
+RUN bash scripts/install-deps.sh --no-browser
 
 COPY . .
 
@@ -57,6 +57,7 @@ RUN apt-get update \
         libsqlite3-0 \
         libssl3 \
         libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 \
+        libcpp-httplib0.11 \
         libpcl-common1.13 libpcl-kdtree1.13 libpcl-search1.13 libpcl-registration1.13 \
         libpcl-features1.13 libpcl-filters1.13 libpcl-segmentation1.13 \
  && apt-get clean \

@@ -338,6 +338,17 @@ int main(int argc, char** argv) {
   dcm->add_flag("--json", g.json, "machine-readable summary");
   dcm->callback([&] { rc = DatasetCarmen(g, dc); });
 
+  WebOptions web;
+  auto* webc = app.add_subcommand("web", "serve the live web map of the server: occupancy tiles, vehicles, "
+                                         "trajectories, road boundaries, moving objects, merged views (docs/clients.md)");
+  webc->add_option("--listen", web.listen, "HOST:PORT to serve on, plain HTTP (port 0 = any free port)")
+      ->capture_default_str();
+  webc->add_option("--ready-file", web.ready_file, "write the page's URL to this file once serving");
+  webc->add_option("--threads", web.threads, "HTTP requests served at once; each open page holds one")
+      ->capture_default_str();
+  webc->add_flag("--json", g.json, "print the URL as JSON");
+  webc->callback([&] { rc = Web(g, web); });
+
   TokenOptions tok;
   auto* token = app.add_subcommand("token", "the server's tokens file: principals, roles, scopes and token hashes "
                                             "(docs/security.md); SIGHUP the server to reload it");

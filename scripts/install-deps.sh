@@ -6,6 +6,8 @@
 #   scripts/install-deps.sh            build + test dependencies, and clang-format-14 for scripts/format.sh (default)
 #   scripts/install-deps.sh --container  also buildah and debootstrap for scripts/container-test.sh
 #   scripts/install-deps.sh --clang      also clang-14 for scripts/check-thread-safety.sh
+#   scripts/install-deps.sh --no-browser without chromium and python3-websocket (only the web map's browser
+#                                        test needs them; the Dockerfile's build stage runs no tests)
 set -euo pipefail
 
 packages=(
@@ -14,18 +16,21 @@ packages=(
   liboctomap-dev libpcl-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
   libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev libnanoflann-dev prometheus-cpp-dev
-  libgeographiclib-dev libpng-dev libsqlite3-dev libssl-dev openssl
+  libgeographiclib-dev libpng-dev libsqlite3-dev libssl-dev openssl libcpp-httplib-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev clang-format-14
   python3
   python3-grpcio python3-protobuf python3-numpy python3-matplotlib python3-yaml
 )
+browser=(chromium python3-websocket)  # the web map's browser test (tests/e2e_web_map_test.py)
 for arg in "$@"; do
   case "$arg" in
     --container) packages+=(buildah debootstrap) ;;
     --clang) packages+=(clang-14) ;;
-    *) echo "install-deps: unknown option $arg (known: --container, --clang)" >&2; exit 2 ;;
+    --no-browser) browser=() ;;
+    *) echo "install-deps: unknown option $arg (known: --container, --clang, --no-browser)" >&2; exit 2 ;;
   esac
 done
+packages+=("${browser[@]}")
 
 missing=()
 for p in "${packages[@]}"; do

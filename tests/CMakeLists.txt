@@ -74,3 +74,14 @@ add_test(NAME fleetslam_e2e_python_client_test
 set_tests_properties(fleetslam_e2e_python_client_test PROPERTIES
   LABELS e2e SKIP_RETURN_CODE 77 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 600
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+
+# The live web map in a real browser (docs/clients.md): a server, `fleetslam web`, a drive replayed while Debian's
+# headless chromium shows the page (DevTools protocol, python3-websocket); the screenshot is left in
+# build/tests/web_map.png. Exit 77 = skipped without chromium or python3-websocket (never under CI=true).
+add_test(NAME fleetslam_e2e_web_map_test
+         COMMAND ${FLEETSLAM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_web_map_test.py
+                 --server-bin $<TARGET_FILE:fleetslam-server> --cli-bin $<TARGET_FILE:fleetslam>
+                 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/web_map.png)
+set_tests_properties(fleetslam_e2e_web_map_test PROPERTIES
+  LABELS e2e SKIP_RETURN_CODE 77 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")

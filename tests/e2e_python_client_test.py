@@ -16,13 +16,14 @@ that is a failure too.
 import argparse
 import json
 import os
-import signal
 import subprocess
 import sys
 import tempfile
 import threading
 import time
 import unittest
+
+from e2e_processes import ServerProcess, run_cli
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 VEHICLES = ("demo-car", "demo-car-2")
@@ -36,58 +37,12 @@ POSE_TOLERANCE = 1e-9
 ARGS = argparse.Namespace()
 
 
-
-
-class Server:
-    """fleetslam-server on loopback (a free port unless ``listen`` names one), its own state."""
-
-    def __init__(self, directory: str, listen: str = "127.0.0.1:0", state_dir: str = ""):
-        os.makedirs(directory)
-        self.log_path = os.path.join(directory, "server.log")
-        ready = os.path.join(directory, "ready")
-        command = [ARGS.server_bin, "--config", os.path.join(REPO, "config", "server.yaml")]
-        command += ["--insecure", "--listen", listen, "--ready-file", ready]  # loopback only
-        command += ["--state-dir", state_dir or os.path.join(directory, "state")]
-        with open(self.log_path, "wb") as log:
-            self.process = subprocess.Popen(
-                command, stdout=log, stderr=subprocess.STDOUT, cwd=directory
-            )
-        deadline = time.monotonic() + 60  # a restart recovers its store first
-        self.address = ""
-        while time.monotonic() < deadline and self.process.poll() is None:
-            if os.path.exists(ready):
-                with open(ready) as f:
-                    self.address = f.read().strip()
-                if self.address:
-                    return
-            time.sleep(0.05)
-        self.kill()
-        with open(self.log_path) as f:
-            raise RuntimeError(f"fleetslam-server did not start: {f.read()[-2000:]}")
-
-    def kill(self) -> None:
-        """SIGKILL, as a crash: nothing of the shutdown runs."""
-        if self.process.poll() is None:
-            self.process.kill()
-        self.process.wait()
-
-    def stop(self) -> int:
-        if self.process.poll() is None:
-            self.process.send_signal(signal.SIGTERM)
-            try:
-                self.process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        return self.process.returncode
+def Server(directory: str, listen: str = "127.0.0.1:0", state_dir: str = "") -> ServerProcess:
+    return ServerProcess(ARGS.server_bin, directory, listen=listen, state_dir=state_dir)
 
 
 def cli(*args: str, server: str = "") -> str:
-    command = [ARGS.cli_bin] + (["--server", server] if server else []) + list(args)
-    result = subprocess.run(command, capture_output=True, text=True, timeout=300)
-    if result.returncode != 0:
-        raise AssertionError(f"{' '.join(command)}: exit {result.returncode}\n{result.stderr}")
-    return result.stdout
+    return run_cli(ARGS.cli_bin, *args, server=server)
 
 
 class PythonClientE2eTest(unittest.TestCase):

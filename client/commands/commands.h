@@ -206,6 +206,14 @@ int TokenAdd(const Global& g, const TokenOptions& o);
 int TokenRevoke(const Global& g, const TokenOptions& o);
 int TokenList(const Global& g, const TokenOptions& o);
 
+// `web --listen HOST:PORT`: the live web map (client/commands/web_command.cc, docs/clients.md).
+struct WebOptions {
+  std::string listen = "127.0.0.1:8080";
+  std::string ready_file;  // written with the page's URL once it is served (for scripts and tests)
+  int threads = 16;        // HTTP requests served at once; each open page holds one for its events
+};
+int Web(const Global& g, const WebOptions& o);
+
 struct OptimizeOptions {
   std::string file;
   std::string init = "chordal";     // chordal | file | odometry

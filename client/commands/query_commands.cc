@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "api/translate.h"
-#include "client/boundary_geojson.h"
+#include "client/boundary_proto.h"
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
 #include "client/products.h"
@@ -52,20 +52,6 @@ nlohmann::json BoundaryJson(const v1::RoadBoundary& b, bool by_vehicle) {
     j["vehicle_ids"] = std::vector<std::string>(b.vehicle_ids().begin(), b.vehicle_ids().end());
   }
   return j;
-}
-
-BoundaryLine ToLine(const v1::RoadBoundary& b) {
-  BoundaryLine l;
-  l.id = b.track_id();
-  l.side = b.side() == v1::BOUNDARY_SIDE_LEFT ? "left" : (b.side() == v1::BOUNDARY_SIDE_RIGHT ? "right" : "");
-  for (const auto& p : b.points()) l.points_world.emplace_back(p.x_m(), p.y_m());
-  l.segment_confidence.assign(b.segment_confidence().begin(), b.segment_confidence().end());
-  l.mass_boundary = b.mass_boundary();
-  l.mass_not_boundary = b.mass_not_boundary();
-  l.mass_unknown = b.mass_unknown();
-  l.lateral_distance_m = b.lateral_distance_m();
-  l.vehicles.assign(b.vehicle_ids().begin(), b.vehicle_ids().end());
-  return l;
 }
 
 double PolylineLength(const v1::RoadBoundary& b) {
@@ -369,7 +355,7 @@ int Boundaries(const Global& g, const BoundariesOptions& o) {
     }
     if (!map) return Fail("boundaries", NotFound("map \"" + map_id + "\" is not in the server's status"));
     std::vector<BoundaryLine> lines;
-    for (const auto& b : r->boundaries()) lines.push_back(ToLine(b));
+    for (const auto& b : r->boundaries()) lines.push_back(ToBoundaryLine(b));
     const auto geojson = BoundariesGeoJson(lines, FromProto(map->geodetic_origin()));
     if (!geojson.ok()) return Fail("boundaries: geojson", geojson.status());
     text = geojson->dump(2) + "\n";
