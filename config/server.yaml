@@ -34,6 +34,9 @@ server:
   subscriber_queue: 256
   # trace | debug | info | warn | error
   log_level: info
+  # text: spdlog's lines ("[2026-12-22 10:44:24.123] [fleetslam-server] [info] ..."); json: one JSON object per
+  # line, {"time": ISO 8601 UTC, "level", "logger", "message", "thread"}, for log shippers (docs/operations.md).
+  log_format: text
   # Directory of saved states (SaveState / LoadState paths are relative to it; created on the first save).
   # Relative to the working directory: /var/lib/fleetslam/state in the container.
   state_dir: state

@@ -36,6 +36,7 @@
 #include "core/engine/fleet_engine.h"
 #include "core/store/sqlite_store.h"
 #include "server/fleetslam_service.h"
+#include "server/json_log_formatter.h"
 
 namespace {
 
@@ -208,7 +209,7 @@ int main(int argc, char** argv) {
     }
     shutdown_state = *path;
   }
-  spdlog::set_level(spdlog::level::from_str(config->server.log_level));
+  fleetslam::ConfigureServerLog(config->server.log_format, config->server.log_level);
   fleetslam::AccessGuard::Options access;
   access.transport = config->server.tls.enabled() ? (config->server.tls.mutual() ? "mutual_tls" : "tls") : "plain_text";
   access.mutual_tls = config->server.tls.mutual();

@@ -27,6 +27,10 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("processing_timeout_ms", &o->processing_timeout_ms, 1, 3600 * 1000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("subscriber_queue", &o->subscriber_queue, 1, 1000000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("log_level", &o->log_level));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("log_format", &o->log_format));
+  if (o->log_format != "text" && o->log_format != "json") {
+    return InvalidArgument("server.log_format: \"" + o->log_format + "\" is not one of text, json");
+  }
   FLEETSLAM_RETURN_IF_ERROR(s.Get("state_dir", &o->state_dir));
   if (o->state_dir.empty()) return InvalidArgument("server.state_dir: must not be empty");
   FLEETSLAM_RETURN_IF_ERROR(s.Get("save_state_on_shutdown", &o->save_state_on_shutdown));

@@ -31,6 +31,9 @@ struct ServerOptions {
   int processing_timeout_ms = 120000;              // how long a final ack / FinishTrajectory waits for processing
   int subscriber_queue = 256;                      // updates buffered per subscriber before dropping the oldest
   std::string log_level = "info";                  // trace, debug, info, warn, error
+  // text: spdlog's lines; json: one JSON object per line (time, level, logger, message, thread;
+  // server/json_log_formatter.h, docs/operations.md)
+  std::string log_format = "text";
   std::string state_dir = "state";                 // SaveState / LoadState paths are relative to it
   std::string save_state_on_shutdown;              // relative to state_dir; empty = do not save on SIGTERM
   // Durable ingest (docs/durability.md): `log` commits every accepted message to the store before it is

@@ -128,6 +128,12 @@ TEST(ServerConfigTest, TypeAndRangeErrorsNameTheKey) {
   EXPECT_NE(c.status().message().find("engine.merge.fleet_closures: \"sometimes\" is not one of off, final, live"),
             std::string::npos)
       << c.status().message();
+  c = ParseServerConfig("server:\n  log_format: xml\n", "t.yaml");
+  EXPECT_NE(c.status().message().find("server.log_format: \"xml\" is not one of text, json"), std::string::npos)
+      << c.status().message();
+  c = ParseServerConfig("server:\n  log_format: json\n", "t.yaml");
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->server.log_format, "json");
   c = ParseServerConfig("server:\n  log_level: loud\n", "t.yaml");
   EXPECT_NE(c.status().message().find("log_level"), std::string::npos);
   c = ParseServerConfig("server: {listen: [\n", "t.yaml");
@@ -193,6 +199,7 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(m.consistency.min_consistent, merge.search.consistency.min_consistent);
   EXPECT_EQ(m.max_cached_targets, merge.search.max_cached_targets);
   EXPECT_EQ(shipped->server.ack_every, server.ack_every);
+  EXPECT_EQ(shipped->server.log_format, server.log_format);
   EXPECT_EQ(shipped->server.durability, server.durability);
   EXPECT_EQ(shipped->server.store_file, server.store_file);
   EXPECT_EQ(shipped->server.store_max_mb, server.store_max_mb);
