@@ -1,6 +1,8 @@
 # client: the log format, the client library, and the `fleetslam` CLI (CLI11 only in cli_main.cc).
 fleetslam_library(fleetslam_log SOURCES log_file.cc DEPS fleetslam_common fleetslam_proto)
 fleetslam_library(fleetslam_client SOURCES fleet_client.cc DEPS fleetslam_grpc fleetslam_health_grpc fleetslam_common)
+# The progress line of replay, run, dataset and sim on a terminal (progress.h).
+fleetslam_library(fleetslam_progress SOURCES progress.cc DEPS Threads::Threads)
 fleetslam_library(fleetslam_log_source SOURCES log_source.cc DEPS fleetslam_client fleetslam_log)
 fleetslam_library(fleetslam_products SOURCES products.cc boundary_geojson.cc DEPS fleetslam_common fleetslam_mapping fleetslam_io fleetslam_geo
                   nlohmann_json::nlohmann_json)
@@ -58,7 +60,7 @@ add_executable(fleetslam
   commands/web_command.cc)
 target_link_libraries(fleetslam PRIVATE fleetslam_client fleetslam_log fleetslam_log_source fleetslam_products fleetslam_debug_products fleetslam_api_translate fleetslam_api_state
                                         fleetslam_config fleetslam_sim fleetslam_optimization fleetslam_map_agreement fleetslam_merges_file
-                                        fleetslam_merged_view_image fleetslam_boundary_proto fleetslam_web CLI11::CLI11)
+                                        fleetslam_merged_view_image fleetslam_boundary_proto fleetslam_web fleetslam_progress CLI11::CLI11)
 target_compile_definitions(fleetslam PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
 fleetslam_warnings(fleetslam)
 # `fleetslam dataset ...` and `fleetslam eval doppler`.
@@ -77,6 +79,7 @@ if(FLEETSLAM_BUILD_TESTS)
     DEPS fleetslam_dataset_log fleetslam_sim)
   fleetslam_test(fleetslam_merges_file_test SOURCES merges_file_test.cc DEPS fleetslam_merges_file)
   fleetslam_test(fleetslam_merged_view_image_test SOURCES merged_view_image_test.cc DEPS fleetslam_merged_view_image)
+  fleetslam_test(fleetslam_progress_test SOURCES progress_test.cc DEPS fleetslam_progress)
   fleetslam_test(fleetslam_web_test SOURCES web/listen_address_test.cc web/update_fanout_test.cc web/map_tiles_test.cc
                  DEPS fleetslam_web_parts)
   fleetslam_test(fleetslam_map_agreement_test SOURCES map_agreement_maps_test.cc DEPS fleetslam_map_agreement)

@@ -72,4 +72,18 @@ bool LogReader::Next(v1::LogRecord* record) {
   return true;
 }
 
+StatusOr<LogExtent> ScanLog(const std::string& path) {
+  FLEETSLAM_ASSIGN_OR_RETURN(std::unique_ptr<LogReader> reader, LogReader::Open(path));
+  LogExtent extent;
+  v1::LogRecord record;
+  while (reader->Next(&record)) {
+    const int64_t stamp_ns = record.message().stamp_ns();
+    if (extent.records == 0 || stamp_ns < extent.first_stamp_ns) extent.first_stamp_ns = stamp_ns;
+    if (extent.records == 0 || stamp_ns > extent.last_stamp_ns) extent.last_stamp_ns = stamp_ns;
+    ++extent.records;
+  }
+  FLEETSLAM_RETURN_IF_ERROR(reader->status());
+  return extent;
+}
+
 }  // namespace fleetslam

@@ -50,4 +50,14 @@ class LogReader {
   uint64_t records_read_ = 0;
 };
 
+// How many records a log holds and the stamps they span (one pass over the file): the totals of the progress
+// line of `replay` and `run` (client/progress.h).
+struct LogExtent {
+  uint64_t records = 0;
+  int64_t first_stamp_ns = 0;  // the smallest message stamp (0 for an empty log)
+  int64_t last_stamp_ns = 0;   // the largest
+  double span_s() const { return static_cast<double>(last_stamp_ns - first_stamp_ns) * 1e-9; }
+};
+StatusOr<LogExtent> ScanLog(const std::string& path);
+
 }  // namespace fleetslam

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 namespace fleetslam {
 namespace {
@@ -46,6 +47,27 @@ TEST(LogFileTest, WritesAndReadsBack) {
   }
   EXPECT_EQ(n, 100u);
   EXPECT_TRUE((*reader)->status().ok());
+}
+
+TEST(LogFileTest, ScanLogCountsRecordsAndTheirStampSpan) {
+  const std::string path = TempPath("extent.log");
+  auto writer = LogWriter::Create(path, v1::LogHeader());
+  ASSERT_TRUE(writer.ok());
+  // Two vehicles interleaved: the stamps are not in order over the file.
+  const std::vector<int64_t> stamps_ns = {2'000'000'000, 1'500'000'000, 3'000'000'000, 2'500'000'000};
+  for (int64_t stamp_ns : stamps_ns) {
+    v1::LogRecord r;
+    r.mutable_message()->set_stamp_ns(stamp_ns);
+    ASSERT_TRUE((*writer)->Append(r).ok());
+  }
+  ASSERT_TRUE((*writer)->Close().ok());
+  const auto extent = ScanLog(path);
+  ASSERT_TRUE(extent.ok()) << extent.status().ToString();
+  EXPECT_EQ(extent->records, 4u);
+  EXPECT_EQ(extent->first_stamp_ns, 1'500'000'000);
+  EXPECT_EQ(extent->last_stamp_ns, 3'000'000'000);
+  EXPECT_DOUBLE_EQ(extent->span_s(), 1.5);
+  EXPECT_EQ(ScanLog(TempPath("missing.log")).status().code(), StatusCode::kNotFound);
 }
 
 TEST(LogFileTest, RejectsForeignFilesAndReportsTruncation) {

@@ -41,8 +41,8 @@ void JsonLogFormatter::format(const spdlog::details::log_msg& msg, spdlog::memor
 std::unique_ptr<spdlog::formatter> JsonLogFormatter::clone() const { return std::make_unique<JsonLogFormatter>(); }
 
 void ConfigureServerLog(const std::string& log_format, const std::string& level) {
-  auto logger = std::make_shared<spdlog::logger>("fleetslam-server",
-                                                 std::make_shared<spdlog::sinks::stdout_color_sink_mt>());
+  auto logger =
+      std::make_shared<spdlog::logger>("fleetslam-server", std::make_shared<spdlog::sinks::stdout_color_sink_mt>());
   if (log_format == "json") logger->set_formatter(std::make_unique<JsonLogFormatter>());
   logger->set_level(spdlog::level::from_str(level));
   spdlog::set_default_logger(std::move(logger));

@@ -34,8 +34,8 @@ TEST(JsonLogFormatterTest, OneObjectPerLineWithTimeLevelLoggerMessage) {
   EXPECT_EQ(lines[0]["logger"], "fleetslam-server");
   EXPECT_EQ(lines[0]["message"], "serving on 127.0.0.1:50051");
   EXPECT_TRUE(lines[0]["thread"].is_number_unsigned());
-  EXPECT_TRUE(std::regex_match(lines[0]["time"].get<std::string>(),
-                               std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{6}Z)")))
+  EXPECT_TRUE(
+      std::regex_match(lines[0]["time"].get<std::string>(), std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{6}Z)")))
       << lines[0]["time"];
   EXPECT_EQ(lines[1]["level"], "warning");
   EXPECT_EQ(lines[1]["message"], "a \"quoted\" word,\na second line\tand a tab");

@@ -16,7 +16,8 @@ TEST(LogFormatE2eTest, JsonLinesFromStartToShutdown) {
   std::ofstream(dir + "/server.yaml") << "server:\n  log_format: json\n  insecure: true\n  durability: log\n";
   // Started and stopped by the shell so that its standard output is the file the lines are read from.
   const std::string script =
-      "cd " + dir + " && (" FLEETSLAM_SERVER_BIN
+      "cd " + dir +
+      " && (" FLEETSLAM_SERVER_BIN
       " --config server.yaml --listen 127.0.0.1:0 --ready-file ready --state-dir state > out.log 2>&1 & "
       "pid=$!; for i in $(seq 300); do [ -s ready ] && break; sleep 0.1; done; "
       "kill -TERM $pid; wait $pid; echo $?)";

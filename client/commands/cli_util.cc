@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "client/commands/commands.h"
+#include "client/progress.h"
 
 namespace fleetslam::cli {
 
@@ -24,6 +25,7 @@ std::unique_ptr<FleetClient> ConnectOrReport(const Global& g) {
 }
 
 int Fail(const std::string& what, const fleetslam::Status& status) {
+  ProgressLine::ClearForMessage();  // the error on its own line, not after a half-drawn progress line
   std::fprintf(stderr, "fleetslam: %s: %s\n", what.c_str(), status.ToString().c_str());
   return 1;
 }

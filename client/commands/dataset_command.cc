@@ -10,6 +10,7 @@
 #include "client/dataset/nuscenes_log.h"
 #include "client/dataset/recorded_drive_log.h"
 #include "client/log_file.h"
+#include "client/progress.h"
 #include "core/common/time.h"
 #include "core/io/map_image.h"
 #include "core/dataset/carmen_reader.h"
@@ -20,22 +21,46 @@
 namespace fleetslam::cli {
 namespace {
 
+// The progress line of a conversion (client/progress.h): reading the dataset (its time only: the readers are
+// one call), then writing the records (WriteConvertedLog).
+std::unique_ptr<ProgressLine> ReadingProgress(const Global& g, const char* what, const std::string& source) {
+  auto progress = std::make_unique<ProgressLine>(what, "records", ProgressLine::TerminalWanted(g.json));
+  progress->SetPhase("reading " + source);
+  progress->Follow();
+  return progress;
+}
+
 // Warns about the records a server would reject, then writes the log (header stamped with the converter).
 Status WriteConvertedLog(const char* what, const std::vector<std::string>& invalid_record_messages,
-                         v1::LogHeader* header, const std::vector<v1::LogRecord>& records, const std::string& out) {
-  for (const std::string& m : invalid_record_messages) {
-    std::fprintf(stderr, "fleetslam: %s: warning: a server would reject %s\n", what, m.c_str());
-  }
+                         v1::LogHeader* header, const std::vector<v1::LogRecord>& records, const std::string& out,
+                         ProgressLine* progress) {
+  progress->SetPhase("writing " + out);
   header->set_created_by(std::string("fleetslam ") + what + " " + FLEETSLAM_VERSION);
   StatusOr<std::unique_ptr<LogWriter>> writer = LogWriter::Create(out, *header);
   FLEETSLAM_RETURN_IF_ERROR(writer.status());
-  for (const v1::LogRecord& record : records) FLEETSLAM_RETURN_IF_ERROR((*writer)->Append(record));
-  return (*writer)->Close();
+  int64_t first_ns = records.empty() ? 0 : records.front().message().stamp_ns(), last_ns = first_ns;
+  for (const v1::LogRecord& record : records) {
+    first_ns = std::min(first_ns, record.message().stamp_ns());
+    last_ns = std::max(last_ns, record.message().stamp_ns());
+  }
+  uint64_t written = 0;
+  for (const v1::LogRecord& record : records) {
+    FLEETSLAM_RETURN_IF_ERROR((*writer)->Append(record));
+    progress->Update({++written, records.size(), static_cast<double>(record.message().stamp_ns() - first_ns) * 1e-9,
+                      static_cast<double>(last_ns - first_ns) * 1e-9});
+  }
+  FLEETSLAM_RETURN_IF_ERROR((*writer)->Close());
+  progress->Finish();  // before the warnings and the summary
+  for (const std::string& m : invalid_record_messages) {
+    std::fprintf(stderr, "fleetslam: %s: warning: a server would reject %s\n", what, m.c_str());
+  }
+  return Status::Ok();
 }
 
 // A whole drive, read by `read`, as a log and (with --reference) a TUM file.
 int DatasetRecordedDrive(const Global& g, const DatasetOptions& o, const char* what,
                          StatusOr<RecordedDrive> (*read)(const std::string&)) {
+  const auto progress = ReadingProgress(g, what, o.dir);
   StatusOr<RecordedDrive> drive = read(o.dir);
   if (!drive.ok()) return Fail(what, drive.status());
   if (o.radar_only) {
@@ -46,7 +71,8 @@ int DatasetRecordedDrive(const Global& g, const DatasetOptions& o, const char* w
   }
   StatusOr<RecordedDriveLog> log = RecordedDriveToLog(*drive);
   if (!log.ok()) return Fail(what, log.status());
-  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out);
+  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out,
+                                         progress.get());
       !s.ok()) {
     return Fail(what, s);
   }
@@ -95,11 +121,13 @@ int DatasetRadarScenes(const Global& g, const DatasetOptions& o) {
 int DatasetNuScenes(const Global& g, const DatasetOptions& o) {
   const char* what = "dataset nuscenes";
   if (o.out.empty()) return Fail(what, InvalidArgument("-o/--out LOG is required")) + 1;
+  const auto progress = ReadingProgress(g, what, o.dir);
   StatusOr<NuScenesScene> scene = ReadNuScenesScene(o.dir, o.scene);
   if (!scene.ok()) return Fail(what, scene.status());
   StatusOr<NuScenesLog> log = NuScenesSceneToLog(*scene);
   if (!log.ok()) return Fail(what, log.status());
-  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out);
+  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out,
+                                         progress.get());
       !s.ok()) {
     return Fail(what, s);
   }
@@ -134,6 +162,7 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
   if (o.vehicles > 1 && !o.reference.empty()) {
     return Fail(what, InvalidArgument("--reference writes one vehicle's trajectory; with --vehicles use --truth")) + 1;
   }
+  const auto progress = ReadingProgress(g, what, o.log);
   StatusOr<CarmenLog> carmen = ReadCarmenLog(o.log);
   if (!carmen.ok()) return Fail(what, carmen.status());
   CarmenOdometryOptions odometry;
@@ -148,7 +177,8 @@ int DatasetCarmen(const Global& g, const DatasetCarmenOptions& o) {
   fleet.frames_seed = fleet.unknown_frames ? static_cast<uint32_t>(o.unknown_frames_seed) : 0;
   StatusOr<CarmenConversion> log = CarmenToLog(*carmen, odometry, fleet);
   if (!log.ok()) return Fail(what, log.status());
-  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out);
+  if (const Status s = WriteConvertedLog(what, log->invalid_record_messages, &log->header, log->records, o.out,
+                                         progress.get());
       !s.ok()) {
     return Fail(what, s);
   }

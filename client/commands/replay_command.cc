@@ -1,7 +1,6 @@
 // `fleetslam register` and `fleetslam replay`: vehicles and their recorded data into a server.
-#include <unistd.h>
-
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +13,7 @@
 #include "client/commands/commands.h"
 #include "client/log_file.h"
 #include "client/log_source.h"
+#include "client/progress.h"
 #include "core/config/vehicle_config.h"
 
 namespace fleetslam::cli {
@@ -58,6 +58,23 @@ v1::RegisterVehicleRequest RegistrationFor(const v1::LogHeader& header, int vehi
   *request.mutable_vehicle() = ApplyLogVehicleOptions(request.vehicle(), options);
   return request;
 }
+
+// A vehicle's messages as they go to its stream, noting the latest one's stamp (the progress line's data time).
+class StampNotingSource final : public MessageSource {
+ public:
+  StampNotingSource(MessageSource* source, std::atomic<int64_t>* stamp_ns) : source_(source), stamp_ns_(stamp_ns) {}
+  Status Restart() override { return source_->Restart(); }
+  bool Next(v1::SensorMessage* message) override {
+    if (!source_->Next(message)) return false;
+    *stamp_ns_ = message->stamp_ns();
+    return true;
+  }
+  Status status() const override { return source_->status(); }
+
+ private:
+  MessageSource* source_;
+  std::atomic<int64_t>* stamp_ns_;
+};
 
 int RegisterAll(FleetClient* client, const v1::LogHeader& header, const LogVehicleOptions& options, bool quiet) {
   for (int i = 0; i < header.vehicles_size(); ++i) {
@@ -106,12 +123,9 @@ int Replay(const Global& g, const ReplayOptions& o) {
   auto reader = LogReader::Open(o.log);
   if (!reader.ok()) return Fail("replay", reader.status());
   const v1::LogHeader header = (*reader)->header();
-  uint64_t total = 0;
-  {
-    v1::LogRecord record;
-    while ((*reader)->Next(&record)) ++total;
-    if (!(*reader)->status().ok()) return Fail("replay", (*reader)->status());
-  }
+  const auto extent = ScanLog(o.log);
+  if (!extent.ok()) return Fail("replay", extent.status());
+  const uint64_t total = extent->records;
   auto client = ConnectOrReport(g);
   if (!client) return 1;
   if (const int rc = RegisterAll(client.get(), header, o.vehicles, g.json || !o.progress); rc != 0) return rc;
@@ -119,6 +133,8 @@ int Replay(const Global& g, const ReplayOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = static_cast<std::size_t>(header.vehicles_size());
   std::vector<StreamProgress> progress(n);
+  std::vector<std::atomic<int64_t>> streamed_stamp_ns(n);  // of each vehicle's latest message handed to its stream
+  for (auto& stamp : streamed_stamp_ns) stamp = extent->first_stamp_ns;
   std::vector<StreamReport> reports(n);
   std::vector<std::thread> threads;
   StreamOptions options;
@@ -130,33 +146,23 @@ int Replay(const Global& g, const ReplayOptions& o) {
     threads.emplace_back([&, i, options]() mutable {
       const std::string& log_id = header.vehicles(static_cast<int>(i)).vehicle_id();
       options.registration = RegistrationFor(header, static_cast<int>(i), o.vehicles);
-      LogVehicleSource source(o.log, log_id);
+      LogVehicleSource log_source(o.log, log_id);
+      StampNotingSource source(&log_source, &streamed_stamp_ns[i]);
       reports[i] = client->StreamVehicle(log_id + o.vehicles.id_suffix, &source, options, &progress[i]);
     });
   }
-  const bool bar = o.progress && !g.json && isatty(STDERR_FILENO);
-  std::atomic<bool> done{false};
-  std::thread ticker([&] {
-    while (!done) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      if (!bar) continue;
-      uint64_t sent = 0, rejected = 0;
-      for (const auto& p : progress) {
-        sent += p.sent;
-        rejected += p.rejected;
-      }
-      const double frac = total ? static_cast<double>(sent) / static_cast<double>(total) : 1.0;
-      const int width = 30, filled = static_cast<int>(frac * width);
-      std::fprintf(stderr, "\r[%-*s] %5.1f%%  %llu/%llu messages  %llu rejected", width,
-                   std::string(static_cast<std::size_t>(filled), '#').c_str(), 100.0 * frac,
-                   static_cast<unsigned long long>(sent), static_cast<unsigned long long>(total),
-                   static_cast<unsigned long long>(rejected));
+  // Messages sent of the log's, and the data time of the vehicle furthest behind.
+  ProgressLine bar("replay", "messages", o.progress && ProgressLine::TerminalWanted(g.json));
+  bar.Follow([&] {
+    ProgressCounts counts{0, total, extent->span_s(), extent->span_s()};
+    for (std::size_t i = 0; i < n; ++i) {
+      counts.done += progress[i].sent;
+      counts.data_s = std::min(counts.data_s, static_cast<double>(streamed_stamp_ns[i] - extent->first_stamp_ns) * 1e-9);
     }
+    return counts;
   });
   for (auto& t : threads) t.join();
-  done = true;
-  ticker.join();
-  if (bar) std::fprintf(stderr, "\n");
+  bar.Finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // The log's messages that the server acknowledged (each vehicle's up to its acknowledged seq).

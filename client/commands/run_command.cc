@@ -13,6 +13,7 @@
 #include "client/debug_products.h"
 #include "client/log_file.h"
 #include "client/products.h"
+#include "client/progress.h"
 #include "core/config/server_config.h"
 #include "core/engine/fleet_engine.h"
 
@@ -112,8 +113,12 @@ int Run(const Global& g, const RunOptions& o) {
   v1::LogRecord record;
   uint64_t records = 0, rejected = 0;
   int64_t first_ns = 0, last_ns = 0;
+  ProgressLine progress("run", "messages", ProgressLine::TerminalWanted(g.json));  // client/progress.h
+  const auto scanned = progress.enabled() ? ScanLog(o.log) : StatusOr<LogExtent>(LogExtent{});  // its totals
+  const LogExtent extent = scanned.ok() ? *scanned : LogExtent{};
   while ((*reader)->Next(&record)) {
     ++records;
+    progress.Update({records, extent.records, static_cast<double>(last_ns - first_ns) * 1e-9, extent.span_s()});
     auto message = FromProto(record.message());
     AcceptOutcome outcome;
     if (message.ok()) {
@@ -125,11 +130,13 @@ int Run(const Global& g, const RunOptions& o) {
       outcome = {AcceptOutcome::Kind::kRejected, message.status()};
     }
     if (outcome.kind == AcceptOutcome::Kind::kRejected) {
-      if (++rejected <= 5) std::fprintf(stderr, "fleetslam: run: %s: %s\n", record.vehicle_id().c_str(), outcome.status.ToString().c_str());
+      if (++rejected <= 5) ProgressLine::ClearForMessage();
+      if (rejected <= 5) std::fprintf(stderr, "fleetslam: run: %s: %s\n", record.vehicle_id().c_str(), outcome.status.ToString().c_str());
     } else if (outcome.kind == AcceptOutcome::Kind::kStreamError) {
       return Fail("run: " + record.vehicle_id(), outcome.status);
     }
   }
+  progress.Finish();
   if (!(*reader)->status().ok()) return Fail("run", (*reader)->status());
   Trajectories trajectories;
   uint64_t scans = 0;

@@ -6,6 +6,7 @@
 #include "client/commands/commands.h"
 #include "client/log_file.h"
 #include "client/products.h"
+#include "client/progress.h"
 #include "tools/sim/simulator.h"
 #include "tools/sim/truth.h"
 
@@ -33,7 +34,12 @@ int Sim(const Global& g, const SimOptions& o) {
   auto scenario = sim::MakeScenario(o.scenario);
   if (!scenario.ok()) return Fail("sim", scenario.status()) + 1;
   if (o.duration_s > 0.0) scenario->duration_s = o.duration_s;
+  // The simulation is one call (its time only); then the records as they are written.
+  ProgressLine progress("sim", "messages", ProgressLine::TerminalWanted(g.json));
+  progress.SetPhase("simulating " + o.scenario);
+  progress.Follow();
   const sim::SimOutput output = sim::Simulate(*scenario, o.seed);
+  progress.SetPhase("writing " + o.out);
 
   v1::LogHeader header;
   header.set_created_by("fleetslam sim");
@@ -43,12 +49,17 @@ int Sim(const Global& g, const SimOptions& o) {
   auto writer = LogWriter::Create(o.out, header);
   if (!writer.ok()) return Fail("sim", writer.status());
   v1::LogRecord record;
+  const int64_t first_ns = output.records.empty() ? 0 : output.records.front().message.stamp_ns;
+  uint64_t written = 0;
   for (const auto& r : output.records) {
     record.set_vehicle_id(r.vehicle_id);
     *record.mutable_message() = ToProto(r.message);
     if (const auto s = (*writer)->Append(record); !s.ok()) return Fail("sim", s);
+    progress.Update({++written, output.records.size(), static_cast<double>(r.message.stamp_ns - first_ns) * 1e-9,
+                     scenario->duration_s});
   }
   if (const auto s = (*writer)->Close(); !s.ok()) return Fail("sim", s);
+  progress.Finish();
 
   if (!o.truth.empty()) {
     if (const auto s = sim::WriteTruth(o.truth, sim::MakeTruth(*scenario, output, o.seed)); !s.ok()) return Fail("sim", s);

@@ -24,9 +24,9 @@ TEST(MapTilesTest, OnlyTilesWithKnownCells) {
   coarse.width = 40;
   coarse.height = 2;
   coarse.cells.assign(80, kUnknownCell);
-  coarse.cells[0] = 0;            // (-4.8, -1.6): tile (-1, -1), free space counts as known
-  coarse.cells[40 + 20] = 100;    // (59.2, 1.6): tile (1, 0)
-  coarse.cells[40 + 21] = 100;    // same tile
+  coarse.cells[0] = 0;          // (-4.8, -1.6): tile (-1, -1), free space counts as known
+  coarse.cells[40 + 20] = 100;  // (59.2, 1.6): tile (1, 0)
+  coarse.cells[40 + 21] = 100;  // same tile
   const std::vector<TileIndex> tiles = TilesWithData(coarse, 0.2);
   ASSERT_EQ(tiles.size(), 2u);
   EXPECT_EQ(tiles[0], (TileIndex{-1, -1}));

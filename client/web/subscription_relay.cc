@@ -9,7 +9,9 @@ SubscriptionRelay::SubscriptionRelay(FleetClient* client, UpdateFanout* fanout) 
 
 SubscriptionRelay::~SubscriptionRelay() { Stop(); }
 
-void SubscriptionRelay::Start() { thread_ = std::thread([this] { Run(); }); }
+void SubscriptionRelay::Start() {
+  thread_ = std::thread([this] { Run(); });
+}
 
 void SubscriptionRelay::Stop() {
   stopping_ = true;

@@ -108,15 +108,15 @@ std::optional<std::string> UpdateFanout::Next(Subscriber* s, std::chrono::millis
   if (closed_) return std::nullopt;
   std::string text;
   if (s->connection_changed) {
-    const nlohmann::json j = {{"connected", connected_}, {"error", connected_ ? "" : connection_error_},
-                              {"dropped", s->dropped}};
+    const nlohmann::json j = {
+        {"connected", connected_}, {"error", connected_ ? "" : connection_error_}, {"dropped", s->dropped}};
     text += SseEvent("server", j.dump());
     s->connection_changed = false;
   }
   for (const auto& [vehicle_id, pose] : s->poses) text += SseEvent("pose", pose.dump());
   s->poses.clear();
   for (const auto& [map_id, m] : s->maps) {
-    const nlohmann::json j = {{"map_id", map_id}, {"min_x_m", m.min_x_m}, {"min_y_m", m.min_y_m},
+    const nlohmann::json j = {{"map_id", map_id},     {"min_x_m", m.min_x_m}, {"min_y_m", m.min_y_m},
                               {"max_x_m", m.max_x_m}, {"max_y_m", m.max_y_m}, {"map_version", m.map_version}};
     text += SseEvent("map", j.dump());
   }

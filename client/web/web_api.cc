@@ -168,8 +168,11 @@ HttpReply WebApi::Tiles(const HttpParams& params) {
       for (const TileIndex& t : TilesWithData(FromProto(coarse->grid()), resolution_m)) tiles.push_back({t.i, t.j});
     }
   }
-  return JsonReply({{"map_id", map_id}, {"resolution_m", resolution_m}, {"tile_edge_m", TileEdgeM(resolution_m)},
-                    {"tile_cells", kTileCells}, {"tiles", tiles}});
+  return JsonReply({{"map_id", map_id},
+                    {"resolution_m", resolution_m},
+                    {"tile_edge_m", TileEdgeM(resolution_m)},
+                    {"tile_cells", kTileCells},
+                    {"tiles", tiles}});
 }
 
 HttpReply WebApi::Tile(const HttpParams& params) {

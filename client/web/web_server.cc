@@ -26,8 +26,8 @@ WebServer::WebServer(WebApi* api, UpdateFanout* fanout, int threads)
     : api_(api), fanout_(fanout), http_(std::make_unique<httplib::Server>()) {
   const auto pool = static_cast<size_t>(threads);
   http_->new_task_queue = [pool] { return new httplib::ThreadPool(pool); };
-  http_->set_default_headers({{"X-Content-Type-Options", "nosniff"},
-                              {"Content-Security-Policy", kContentSecurityPolicy}});
+  http_->set_default_headers(
+      {{"X-Content-Type-Options", "nosniff"}, {"Content-Security-Policy", kContentSecurityPolicy}});
   http_->Get("/api/events", [this](const httplib::Request&, httplib::Response& res) {
     auto subscriber = fanout_->Add();
     res.set_header("Cache-Control", "no-store");
@@ -68,7 +68,8 @@ Status WebServer::Bind(const ListenAddress& address) {
     if (port_ <= 0) return Status(StatusCode::kUnavailable, "cannot listen on " + where);
   } else {
     if (!http_->bind_to_port(address.host, address.port)) {
-      return Status(StatusCode::kUnavailable, "cannot listen on " + where + " (in use, or not an address of this machine)");
+      return Status(StatusCode::kUnavailable,
+                    "cannot listen on " + where + " (in use, or not an address of this machine)");
     }
     port_ = address.port;
   }
