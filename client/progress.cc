@@ -122,9 +122,15 @@ void ProgressLine::Update(const ProgressCounts& counts) {
 void ProgressLine::Follow(std::function<ProgressCounts()> poll) {
   if (!enabled_ || follower_.joinable()) return;
   poll_ = std::move(poll);
+  const ProgressCounts first = poll_ ? poll_() : ProgressCounts{};
+  {
+    std::lock_guard<std::mutex> lock(mu_);  // the line appears at once, not when the thread first runs
+    if (poll_) last_ = first;
+    if (!finished_) DrawLocked(last_);
+  }
   follower_ = std::thread([this, poll = poll_] {
     std::unique_lock<std::mutex> lock(mu_);
-    while (!stop_following_) {
+    while (!wake_.wait_for(lock, kInterval, [this] { return stop_following_; })) {
       if (poll) {
         lock.unlock();
         const ProgressCounts counts = poll();
@@ -132,7 +138,6 @@ void ProgressLine::Follow(std::function<ProgressCounts()> poll) {
         last_ = counts;
       }
       if (!finished_) DrawLocked(last_);
-      wake_.wait_for(lock, kInterval, [this] { return stop_following_; });
     }
   });
 }

@@ -47,8 +47,8 @@ class ProgressLine {
   void SetPhase(const std::string& phase);
   // Thread-safe; draws when the last drawing is older than the interval.
   void Update(const ProgressCounts& counts);
-  // A thread that redraws every interval, with poll()'s counts when given (work running in other threads), else
-  // the last Update's (the elapsed time moves on during a long single step).
+  // Draws now, then a thread redraws every interval, with poll()'s counts when given (work running in other
+  // threads), else the last Update's (the elapsed time moves on during a long single step).
   void Follow(std::function<ProgressCounts()> poll = {});
   // Stops following, draws the final line (with poll()'s counts once more, when following one) and ends it with
   // a newline (once; nothing when disabled).

@@ -85,8 +85,7 @@ TEST(ProgressTest, FollowRedrawsFromThePoll) {
   {
     ProgressLine progress("run", "messages", true, f);
     progress.Follow([&] { return ProgressCounts{done.load(), 0, -1.0, -1.0}; });
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // drawn at least once meanwhile
-    done = 5;
+    done = 5;  // drawn at once with 0, and again at the end
     progress.Finish();  // the final line from the poll
   }
   const std::string text = Contents(f);
