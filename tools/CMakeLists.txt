@@ -6,6 +6,7 @@ fleetslam_library(fleetslam_sim
     sim/scenarios/scenario_params.cc sim/scenarios/builders.cc sim/scenarios/registry.cc
     sim/scenarios/demo_loop.cc sim/scenarios/parking_lot.cc sim/scenarios/urban_loop.cc sim/scenarios/highway.cc
     sim/scenarios/rural_bends.cc sim/scenarios/convoy.cc sim/scenarios/crossing.cc
+    sim/scenarios/ccrb.cc
   DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_io fleetslam_geo fleetslam_eval
        nlohmann_json::nlohmann_json)
 

@@ -14,6 +14,7 @@
 #include "client/log_file.h"
 #include "core/common/math.h"
 #include "core/sensor/message_validation.h"
+#include "tools/sim/default_rig.h"
 #include "tools/sim/radar_model.h"
 #include "tools/sim/simulator.h"
 #include "tools/sim/truth.h"
@@ -181,6 +182,108 @@ TEST(ConvoyTest, ThreeCarsFifteenToThirtyMetresApartAndTheyAllStop) {
   EXPECT_EQ(r.vehicle_a + "/" + r.vehicle_b, "convoy-1/convoy-2");
   EXPECT_NEAR(r.T_a_b[300].T_world_vehicle.translation().norm(), Gap(out, "convoy-1", "convoy-2", 3000), 1e-9);
   EXPECT_LT(r.T_a_b[300].T_world_vehicle.x_m(), -15.0);  // convoy-2 is behind convoy-1
+}
+
+// CCRb (docs/simulator.md): consecutive cars start headway_m apart bumper to bumper at speed_kmh; the target
+// brakes at decel_mps2 at brake_s, the middle car stops behind it, and the drive ends as the ego reaches the
+// middle car.
+TEST(CcrbTest, HeadwaySpeedsBrakingAndTheEnd) {
+  for (const double decel : {2.0, 6.0}) {
+    for (const double headway : {12.0, 40.0}) {
+      const std::string spec = "ccrb:decel_mps2=" + std::to_string(decel) + ",headway_m=" + std::to_string(headway);
+      const Scenario s = Make(spec, 0);
+      ASSERT_EQ(s.vehicles.size(), 3u) << spec;
+      const SimVehicle &target = s.vehicles[0], &middle = s.vehicles[1], &ego = s.vehicles[2];
+      EXPECT_EQ(ego.vehicle.vehicle_id, "ccrb-ego");
+      const auto bumper_gap = [](const SimVehicle& front, const SimVehicle& back, double t) {
+        return front.DistanceAt(t) - back.DistanceAt(t) - 0.5 * (front.length_m + back.length_m);
+      };
+      EXPECT_NEAR(bumper_gap(target, middle, 0.0), headway, 1e-9) << spec;
+      EXPECT_NEAR(bumper_gap(middle, ego, 0.0), headway, 1e-9) << spec;
+      for (const SimVehicle* v : {&target, &middle, &ego}) {
+        EXPECT_NEAR(v->SpeedAt(19.9), 50.0 / 3.6, 1e-9) << spec;
+        EXPECT_TRUE(v->gnss);
+        EXPECT_EQ(v->vehicle.rig.radars.size(), DefaultCarRig("x").rig.radars.size());
+      }
+      EXPECT_NEAR(target.AccelerationAt(20.5), -decel, 1e-9) << spec;
+      EXPECT_NEAR(middle.SpeedAt(20.9), 50.0 / 3.6, 1e-9) << spec;  // reacting 1 s later
+      EXPECT_LE(middle.AccelerationAt(21.5), -decel + 1e-9) << spec;
+      double min_gap = 1e9;
+      for (double t = 0.0; t <= s.duration_s; t += 0.01) min_gap = std::min(min_gap, bumper_gap(target, middle, t));
+      EXPECT_GE(min_gap, 2.0 - 1e-6) << spec;
+      EXPECT_NEAR(ego.SpeedAt(s.duration_s), 50.0 / 3.6, 1e-9) << spec;  // the ego never reacts
+      EXPECT_GT(bumper_gap(middle, ego, s.duration_s), 0.0) << spec;
+      EXPECT_LT(bumper_gap(middle, ego, s.duration_s), 1.5) << spec;  // ends at 0.1 s before contact, 1.4 m
+    }
+  }
+  for (const char* bad : {"ccrb:decel_mps2=0", "ccrb:headway_m=x", "ccrb:speed_kmh=200", "ccrb:headway_m=4,reaction_s=3",
+                          "ccrb:decel=6"}) {
+    const auto s = MakeScenario(bad);
+    EXPECT_FALSE(s.ok()) << bad;
+  }
+  EXPECT_NE(MakeScenario("ccrb:headway_m=4,reaction_s=3").status().message().find("reaction_s"), std::string::npos);
+  EXPECT_NE(MakeScenario("ccrb:decel_mps2=0").status().message().find("decel_mps2=0"), std::string::npos);
+}
+
+// Radar detections of `observer` that fall inside `target`'s box grown by `margin_m` (truth poses) with the range
+// rate of a reflection off it (within 1 m/s of the true relative velocity along the ray): the ghosts of the radar
+// model's double bounces off the car ahead (twice its range and range rate) can land in the box behind it.
+int DetectionsOf(const Scenario& s, const SimOutput& out, const std::string& observer, const std::string& target,
+                 double margin_m) {
+  const SimVehicle* observing = nullptr;
+  const SimVehicle* seen = nullptr;
+  for (const auto& v : s.vehicles) {
+    if (v.vehicle.vehicle_id == observer) observing = &v;
+    if (v.vehicle.vehicle_id == target) seen = &v;
+  }
+  EXPECT_TRUE(observing && seen);
+  const auto& poses_o = out.truth.at(observer);
+  const auto& poses_t = out.truth.at(target);
+  const auto index = [](const std::vector<StampedPose2d>& poses, int64_t stamp_ns) {
+    const auto it = std::lower_bound(poses.begin(), poses.end(), stamp_ns,
+                                     [](const StampedPose2d& p, int64_t t) { return p.stamp_ns < t; });
+    return std::min<std::size_t>(static_cast<std::size_t>(it - poses.begin()), poses.size() - 2);
+  };
+  const auto at = [&](const std::vector<StampedPose2d>& poses, int64_t stamp_ns) {
+    return poses[index(poses, stamp_ns)].T_world_vehicle;
+  };
+  const auto velocity = [&](const std::vector<StampedPose2d>& poses, int64_t stamp_ns) {
+    const std::size_t i = index(poses, stamp_ns);
+    return Eigen::Vector2d((poses[i + 1].T_world_vehicle.translation() - poses[i].T_world_vehicle.translation()) /
+                           (1e-9 * static_cast<double>(poses[i + 1].stamp_ns - poses[i].stamp_ns)));
+  };
+  int hits = 0;
+  for (const auto& r : out.records) {
+    if (r.vehicle_id != observer) continue;
+    const auto* scan = std::get_if<RadarScan>(&r.message.payload);
+    if (!scan) continue;
+    const RadarMount* mount = observing->vehicle.rig.FindRadar(scan->sensor_id);
+    EXPECT_NE(mount, nullptr);
+    const Rigid2d T_world_sensor = at(poses_o, r.message.stamp_ns) * mount->T_vehicle_sensor_2d();
+    const Rigid2d T_target_world = at(poses_t, r.message.stamp_ns).inverse();
+    for (const RadarDetection& d : scan->detections) {
+      const Eigen::Vector2d p_world = T_world_sensor * d.PointInSensorPlane();
+      const Eigen::Vector2d p = T_target_world * p_world;
+      const Eigen::Vector2d ray = (p_world - T_world_sensor.translation()).normalized();
+      const double range_rate_mps = ray.dot(velocity(poses_t, r.message.stamp_ns) - velocity(poses_o, r.message.stamp_ns));
+      if (std::abs(p.x() - seen->center_offset_m) <= 0.5 * seen->length_m + margin_m &&
+          std::abs(p.y()) <= 0.5 * seen->width_m + margin_m && d.range_rate_mps &&
+          std::abs(*d.range_rate_mps - range_rate_mps) < 1.0) {
+        ++hits;
+      }
+    }
+  }
+  return hits;
+}
+
+// The point of the scenario: the middle car hides the target from every radar of the ego, whose radars see the
+// middle car; the middle car's radars see the target.
+TEST(CcrbTest, TheMiddleCarHidesTheTargetFromTheEgo) {
+  const Scenario s = Make("ccrb", 0);
+  const SimOutput out = Simulate(s, 1);
+  EXPECT_EQ(DetectionsOf(s, out, "ccrb-ego", "ccrb-target", 0.5), 0);
+  EXPECT_GT(DetectionsOf(s, out, "ccrb-ego", "ccrb-middle", 0.5), 100);
+  EXPECT_GT(DetectionsOf(s, out, "ccrb-middle", "ccrb-target", 0.5), 100);
 }
 
 TEST(CrossingTest, NoGnssAndTheCarsMeet) {

@@ -14,5 +14,6 @@ StatusOr<Scenario> Highway(ScenarioParams* params);
 StatusOr<Scenario> RuralBends(ScenarioParams* params);
 StatusOr<Scenario> Convoy(ScenarioParams* params);
 StatusOr<Scenario> Crossing(ScenarioParams* params);
+StatusOr<Scenario> Ccrb(ScenarioParams* params);
 
 }  // namespace fleetslam::sim::scenarios

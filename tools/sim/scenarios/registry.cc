@@ -46,6 +46,14 @@ const std::vector<Entry>& Registry() {
         "two cars without GNSS meet from opposite directions on an 800 m street and map each other's way; 80 s",
         ""},
        scenarios::Crossing},
+      {{"ccrb",
+        "Euro NCAP car-to-car rear braking with a third car between: the target brakes at brake_s, the middle car "
+        "reaction_s later (hard enough to stop behind it), the ego does not react and the drive ends when it "
+        "reaches the middle car; the target is hidden from the ego's radars",
+        "decel_mps2=D (0.5-10, default 6): the target's deceleration; headway_m=H (4-200, default 12): the gap "
+        "between consecutive cars' bumpers; speed_kmh=V (10-130, default 50); reaction_s=T (0-3, default 1): the "
+        "middle driver's reaction; brake_s=B (10-120, default 20): when the target brakes"},
+       scenarios::Ccrb},
   };
   return entries;
 }

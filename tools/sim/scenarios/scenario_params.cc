@@ -1,8 +1,19 @@
 #include "tools/sim/scenarios/scenario_params.h"
 
+#include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 namespace fleetslam::sim {
+namespace {
+
+std::string FormatNumber(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+}  // namespace
 
 StatusOr<ScenarioParams> ScenarioParams::Parse(const std::string& text) {
   ScenarioParams p;
@@ -34,6 +45,20 @@ StatusOr<int> ScenarioParams::Int(const std::string& key, int default_value, int
                            std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
   }
   return static_cast<int>(v);
+}
+
+StatusOr<double> ScenarioParams::Double(const std::string& key, double default_value, double min_value,
+                                       double max_value) {
+  used_.insert(key);
+  const auto it = values_.find(key);
+  if (it == values_.end()) return default_value;
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v) || v < min_value || v > max_value) {
+    return InvalidArgument("scenario parameter " + key + "=" + it->second + ": expected a number in [" +
+                           FormatNumber(min_value) + ", " + FormatNumber(max_value) + "]");
+  }
+  return v;
 }
 
 std::string ScenarioParams::String(const std::string& key, const std::string& default_value) {

@@ -16,6 +16,8 @@ class ScenarioParams {
 
   bool Has(const std::string& key) const { return values_.count(key) > 0; }
   StatusOr<int> Int(const std::string& key, int default_value, int min_value, int max_value);
+  // A finite number in [min_value, max_value].
+  StatusOr<double> Double(const std::string& key, double default_value, double min_value, double max_value);
   std::string String(const std::string& key, const std::string& default_value);
   // An error naming the first key no scenario code asked for.
   Status CheckAllUsed(const std::string& scenario, const std::string& accepted) const;
