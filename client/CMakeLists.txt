@@ -29,6 +29,7 @@ add_executable(fleetslam
   commands/run_command.cc
   commands/eval_command.cc
   commands/eval_map_agreement.cc
+  commands/eval_warnings.cc
   commands/optimize_command.cc
   commands/state_commands.cc
   commands/merges_command.cc

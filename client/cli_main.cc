@@ -265,6 +265,20 @@ int main(int argc, char** argv) {
   ema->add_option("--png-dir", evma.png_dir, "write reference.png, estimate.png and overlay.png here");
   ema->add_flag("--json", g.json, "machine-readable output");
   ema->callback([&] { rc = EvalMapAgreement(g, evma); });
+  EvalWarningsOptions evw;
+  auto* ew = eval->add_subcommand("warnings", "forward collision warnings (warnings.json of fleetslam run --out) vs the "
+                                  "truth: lead time with and without cooperation, false warnings per hour, TTC RMSE");
+  ew->add_option("--reference", evw.reference, "truth file (fleetslam sim --truth)")->required()->check(CLI::ExistingFile);
+  ew->add_option("--run", evw.run_dir, "directory written by fleetslam run --out (its warnings.json)")
+      ->required()->check(CLI::ExistingDirectory);
+  ew->add_option("--ego", evw.ego, "evaluate this ego only (default: every vehicle of warnings.json)");
+  ew->add_option("--corridor-half-width", evw.corridor_half_width_m,
+                 "half width of the true lane about the ego's true path, metres")->check(CLI::PositiveNumber)->capture_default_str();
+  ew->add_option("--window", evw.window_s, "a warning is true when the true TTC is under the caution threshold within "
+                 "this many seconds of it; warnings up to this long before an event count for its lead time")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  ew->add_flag("--json", g.json, "machine-readable output");
+  ew->callback([&] { rc = EvalWarnings(g, evw); });
   EvalDopplerOptions evd;
   auto* ed = eval->add_subcommand("doppler", "Doppler ego-velocity and static / dynamic labels vs a dataset log's ground truth");
   ed->add_option("log", evd.log, "log with ground truth (fleetslam dataset nuscenes)")->required()->check(CLI::ExistingFile);

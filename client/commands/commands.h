@@ -150,6 +150,17 @@ struct EvalMapAgreementOptions {
 };
 int EvalMapAgreement(const Global& g, const EvalMapAgreementOptions& o);
 
+// `eval warnings`: the collision warnings of a run's warnings.json against the simulator's truth (lead time,
+// false warnings, TTC error; core/eval/warning_metrics.h).
+struct EvalWarningsOptions {
+  std::string reference;  // truth file
+  std::string run_dir;    // directory of fleetslam run --out with warnings.json
+  std::string ego;        // only this ego (default: every ego of the file)
+  double corridor_half_width_m = 1.5;
+  double window_s = 3.0;
+};
+int EvalWarnings(const Global& g, const EvalWarningsOptions& o);
+
 // `eval doppler`: Doppler ego-velocity and static / dynamic labels of a converted dataset log against the
 // ground truth it carries (core/dataset/doppler_eval.h).
 struct EvalDopplerOptions {
