@@ -434,7 +434,8 @@ engine:
     vehicle_width_m: 1.8
     vehicle_center_offset_m: 1.4
     # Forward collision warnings (seed 001 eq. 13-15) for objects ahead within the corridor, corridor_half_width_m
-    # either side of the path of the ego's current turn: WARNING when TTC < ttc_warning_s or the gap is under
+    # either side of its path: the leader string (seed 001 section 4.1), the fleet vehicles ahead of the ego one
+    # after another (core/engine/collision_warning.h), then on at the last one's turn: WARNING when TTC < ttc_warning_s or the gap is under
     # the safe gap r = dv^2 / (2 deceleration) + dv * driver_response_time_s; CAUTION when TTC < ttc_caution_s.
     corridor_half_width_m: 1.5
     deceleration_mps2: 2.0
@@ -445,6 +446,12 @@ engine:
     # oncoming_speed_mps along its path are oncoming traffic and not assessed (no head-on warnings).
     min_closing_speed_mps: 0.5
     oncoming_speed_mps: 1.0
+    # A fleet vehicle further than this from the one behind it (centre to centre; the ego: its rear axle) is not
+    # followed as a leader; 0: the corridor follows the ego's current turn only.
+    leader_max_distance_m: 60.0
+    # Objects only other vehicles see (hidden from the ego's radars) warn below this TTC; 0: ttc_warning_s. Seed
+    # 001 section 5.5.1 used 15 s; docs/fleet.md "See-through lead" measures what it gains and costs.
+    see_through_ttc_warning_s: 0.0
 
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.

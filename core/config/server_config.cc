@@ -172,6 +172,8 @@ Status ReadMergedView(YamlSection s, MergedViewOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("ttc_caution_s", &w->ttc_caution_s, 0.01, 60.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_closing_speed_mps", &w->min_closing_speed_mps, 0.0, 10.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("oncoming_speed_mps", &w->oncoming_speed_mps, 0.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("leader_max_distance_m", &w->leader_max_distance_m, 0.0, 1000.0));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("see_through_ttc_warning_s", &w->see_through_ttc_warning_s, 0.0, 60.0));
   return s.CheckNoUnknownKeys();
 }
 

@@ -306,6 +306,8 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(mv.warnings.ttc_caution_s, e.merged_view.warnings.ttc_caution_s);
   EXPECT_EQ(mv.warnings.min_closing_speed_mps, e.merged_view.warnings.min_closing_speed_mps);
   EXPECT_EQ(mv.warnings.oncoming_speed_mps, e.merged_view.warnings.oncoming_speed_mps);
+  EXPECT_EQ(mv.warnings.leader_max_distance_m, e.merged_view.warnings.leader_max_distance_m);
+  EXPECT_EQ(mv.warnings.see_through_ttc_warning_s, e.merged_view.warnings.see_through_ttc_warning_s);
 }
 
 TEST(ServerConfigTest, MergedViewSectionIsReadAndChecked) {

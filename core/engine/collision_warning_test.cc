@@ -34,6 +34,8 @@ TEST(CollisionWarningTest, OptionsNameTheirKeys) {
       FLEETSLAM_SPOIL(ttc_caution_s, 1.5),  // below ttc_warning_s (2)
       FLEETSLAM_SPOIL(min_closing_speed_mps, -0.1),
       FLEETSLAM_SPOIL(oncoming_speed_mps, -1.0),
+      FLEETSLAM_SPOIL(leader_max_distance_m, -1.0),
+      FLEETSLAM_SPOIL(see_through_ttc_warning_s, 1.5),  // set, and below ttc_warning_s (2)
   });
 }
 
@@ -160,6 +162,95 @@ TEST(CollisionWarningTest, SoonestFirstNotClosingLastAndTheEgosOwnSightIsNotOccl
   EXPECT_EQ(w[2].object_index, 0u);  // receding
   // 2.4 s is above the warning threshold and r = 25 / 4 + 5 = 11.25 m is under the 12 m gap: caution.
   EXPECT_EQ(WarningLevelName(w[0].level), std::string("caution"));
+}
+
+// A fleet vehicle (placed by its own pose) at `T_ego_object` driving `speed_mps` along its heading.
+MergedObject Vehicle(const std::string& id, const Rigid2d& T_ego_object, double speed_mps) {
+  MergedObject o = Ahead(0.0, 0.0, 0.0);
+  o.source_vehicle_id = id;
+  o.object_id = 0;
+  o.is_vehicle = true;
+  o.T_ego_object = T_ego_object;
+  o.velocity_ego_mps = speed_mps * Eigen::Vector2d(std::cos(T_ego_object.yaw_rad()), std::sin(T_ego_object.yaw_rad()));
+  return o;
+}
+
+// The road runs straight for 20 m, then bends left at 50 m radius; a point `s_m` along it, `left_m` to its left.
+Rigid2d OnRoad(double s_m, double left_m, double yaw_offset_rad = 0.0) {
+  constexpr double kR = 50.0;
+  if (s_m <= 20.0) return Rigid2d({s_m, left_m}, yaw_offset_rad);
+  const double th = (s_m - 20.0) / kR;
+  return Rigid2d({20.0 + (kR - left_m) * std::sin(th), kR - (kR - left_m) * std::cos(th)}, th + yaw_offset_rad);
+}
+
+// The convoy's case (seed 001 section 5.5.1): the ego on the straight, the car in front of it 6 m into the bend,
+// the hidden car stopped 30 m into it, 8.75 m left of the ego's straight corridor. The corridor follows the leader
+// string: the arc from the ego through the first leader's centre, then from it (at its own heading) through the
+// hidden car's, whose bearing lies between the leader's heading and its own (a one-signed bend). Its centre is 50 m
+// along the road from the ego's rear axle: the gap is 50 - 3.7 - 2.3 = 44 m. Oncoming traffic in the other lane
+// and a car beside the hidden one in the next lane out are not in the corridor; without the string (the option at
+// 0) the hidden car is not either.
+TEST(CollisionWarningTest, TheCorridorFollowsTheLeaderStringRoundABend) {
+  const MergedObject leader = Vehicle("middle", OnRoad(26.0, 0.0), 8.0);
+  MergedObject hidden = Vehicle("front", OnRoad(50.0, 0.0), 0.0);
+  const MergedObject beside = Vehicle("beside", OnRoad(50.0, -3.5), 0.0);
+  const MergedObject oncoming = Vehicle("oncoming", OnRoad(40.0, 3.5, kPi), 8.0);
+  const std::vector<MergedObject> objects{oncoming, beside, hidden, leader};
+  const auto w = AssessCollisions(8.0, 0.0, kFrontM, objects, CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0].source_vehicle_id, "front");
+  EXPECT_NEAR(w[0].gap_m, 44.0, 0.3);
+  EXPECT_NEAR(w[0].closing_speed_mps, 8.0, 1e-9);
+  EXPECT_NEAR(*w[0].time_to_collision_s, 44.0 / 8.0, 0.05);
+  EXPECT_TRUE(w[0].occluded_from_ego);
+  EXPECT_EQ(w[1].source_vehicle_id, "middle");
+  EXPECT_NEAR(w[1].gap_m, 26.0 - kFrontM - 2.3, 0.15);  // its box turned 0.12 rad
+  EXPECT_FALSE(w[1].time_to_collision_s.has_value());  // driving at the ego's speed
+  CollisionWarningOptions no_string;
+  no_string.leader_max_distance_m = 0.0;
+  const auto own_turn = AssessCollisions(8.0, 0.0, kFrontM, objects, no_string);
+  ASSERT_EQ(own_turn.size(), 1u);
+  EXPECT_EQ(own_turn[0].source_vehicle_id, "middle");
+  // A car already in the bend is followed without a leader between: the ego's own view of it is enough.
+  const auto alone = AssessCollisions(8.0, 0.0, kFrontM, {hidden}, CollisionWarningOptions{});
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_NEAR(alone[0].gap_m, 44.0, 1.0);  // the arc from the ego through it cuts the bend's corner
+  // Beyond leader_max_distance_m it is not.
+  CollisionWarningOptions short_string;
+  short_string.leader_max_distance_m = 40.0;
+  EXPECT_TRUE(AssessCollisions(8.0, 0.0, kFrontM, {hidden}, short_string).empty());
+}
+
+// Seed 001 section 5.5.1's see-through threshold: a hidden car 40 m ahead closing at 4 m/s (TTC 10 s, r = 4 + 4 =
+// 8 m) is NONE by eq. 13-15; with see_through_ttc_warning_s = 15 s it warns; the same car seen by the ego does not.
+TEST(CollisionWarningTest, TheSeeThroughThresholdAppliesToHiddenObjectsOnly) {
+  CollisionWarningOptions options;
+  const MergedObject hidden = Ahead(40.0, 0.0, 6.0);
+  MergedObject seen = hidden;
+  seen.seen_by_ego = true;
+  EXPECT_EQ(AssessCollisions(10.0, 0.0, kFrontM, {hidden}, options)[0].level, WarningLevel::kNone);
+  options.see_through_ttc_warning_s = 15.0;
+  EXPECT_EQ(AssessCollisions(10.0, 0.0, kFrontM, {hidden}, options)[0].level, WarningLevel::kWarning);
+  EXPECT_EQ(AssessCollisions(10.0, 0.0, kFrontM, {seen}, options)[0].level, WarningLevel::kNone);
+  options.see_through_ttc_warning_s = 9.0;
+  EXPECT_EQ(AssessCollisions(10.0, 0.0, kFrontM, {hidden}, options)[0].level, WarningLevel::kNone);
+}
+
+// On a straight road a fleet car in the next lane is no leader: the stopped car ahead of it in its lane stays out
+// of the ego's corridor (a lane change would have to be one), and so does an oncoming fleet car in the other lane
+// with a car behind it.
+TEST(CollisionWarningTest, TheStringDoesNotFollowIntoTheNextLane) {
+  const std::vector<MergedObject> objects{Vehicle("next-lane", Rigid2d({20.0, 3.5}, 0.0), 8.0),
+                                          Vehicle("stopped", Rigid2d({45.0, 3.5}, 0.0), 0.0),
+                                          Vehicle("oncoming", Rigid2d({30.0, -3.5}, kPi), 8.0),
+                                          Vehicle("behind-it", Rigid2d({45.0, -3.5}, kPi), 0.5)};
+  EXPECT_TRUE(AssessCollisions(8.0, 0.0, kFrontM, objects, CollisionWarningOptions{}).empty());
+  // The same stopped car in the ego's lane ahead of the next-lane car is in it.
+  const auto w = AssessCollisions(8.0, 0.0, kFrontM,
+                                  {objects[0], Vehicle("stopped", Rigid2d({45.0, 0.0}, 0.0), 0.0)},
+                                  CollisionWarningOptions{});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].source_vehicle_id, "stopped");
 }
 
 }  // namespace

@@ -32,6 +32,8 @@ constexpr std::pair<const char*, const char*> kKeyOfPath[] = {
     {"merged_view.warnings.ttc_caution_s", "merged_view.ttc_caution_s"},
     {"merged_view.warnings.min_closing_speed_mps", "merged_view.min_closing_speed_mps"},
     {"merged_view.warnings.oncoming_speed_mps", "merged_view.oncoming_speed_mps"},
+    {"merged_view.warnings.leader_max_distance_m", "merged_view.leader_max_distance_m"},
+    {"merged_view.warnings.see_through_ttc_warning_s", "merged_view.see_through_ttc_warning_s"},
 };
 
 // "<path>: <message>" with the path replaced by its key.

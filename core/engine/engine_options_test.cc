@@ -63,6 +63,10 @@ TEST(EngineOptionsTest, ErrorsNameTheConfigKey) {
       {"merged_view.min_closing_speed_mps",
        [](EngineOptions* o) { o->merged_view.warnings.min_closing_speed_mps = -1.0; }},
       {"merged_view.oncoming_speed_mps", [](EngineOptions* o) { o->merged_view.warnings.oncoming_speed_mps = -1.0; }},
+      {"merged_view.leader_max_distance_m",
+       [](EngineOptions* o) { o->merged_view.warnings.leader_max_distance_m = -1.0; }},
+      {"merged_view.see_through_ttc_warning_s",
+       [](EngineOptions* o) { o->merged_view.warnings.see_through_ttc_warning_s = 1.0; }},
   });
 }
 
