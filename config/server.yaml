@@ -452,6 +452,12 @@ engine:
     # Objects only other vehicles see (hidden from the ego's radars) warn below this TTC; 0: ttc_warning_s. Seed
     # 001 section 5.5.1 used 15 s; docs/fleet.md "See-through lead" measures what it gains and costs.
     see_through_ttc_warning_s: 0.0
+    # Warnings the engine assesses by itself for Subscribe (UPDATE_KIND_WARNINGS) and `fleetslam run`
+    # (warnings.json): every warning_interval_s of each map-frame vehicle's data time (0: never), over the objects
+    # within warning_radius_m (at most max_radius_m), with the fleet's data and with the ego's radars alone. Only
+    # while somebody listens: a server with no warning subscriber assesses nothing.
+    warning_interval_s: 0.1
+    warning_radius_m: 100.0
 
   world:
     # Geodetic origin (WGS84) of the local ENU world frame of maps created without one.
