@@ -7,6 +7,7 @@
 
 #include "client/commands/cli_util.h"
 #include "client/commands/commands.h"
+#include "client/warnings_file.h"
 #include "core/eval/warning_metrics.h"
 #include "core/eval/warnings_file.h"
 #include "tools/sim/truth.h"
@@ -47,7 +48,7 @@ std::vector<WarningTruthActor> Actors(const sim::Truth& truth) {
 
 nlohmann::json EgoJson(const EgoWarningMetrics& e, int64_t t0_ns) {
   nlohmann::json events = nlohmann::json::array(), coop = nlohmann::json::array(), own = nlohmann::json::array();
-  for (const WarningEvent& ev : e.events) {
+  for (const CollisionEvent& ev : e.events) {
     events.push_back({{"crossing_s", Seconds(ev.crossing_ns - t0_ns)}, {"end_s", Seconds(ev.end_ns - t0_ns)},
                       {"object", ev.object}, {"min_true_ttc_s", ev.min_true_ttc_s},
                       {"warning_lead_time_s", OrNull(ev.lead_time_s)},

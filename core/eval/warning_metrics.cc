@@ -134,7 +134,7 @@ std::vector<WarningEpisode> Episodes(const std::vector<WarningRecord>& records, 
   return out;
 }
 
-std::optional<double> LeadTime(const WarningEvent& event, const std::vector<WarningEpisode>& episodes, double window_s) {
+std::optional<double> LeadTime(const CollisionEvent& event, const std::vector<WarningEpisode>& episodes, double window_s) {
   std::optional<int64_t> first;
   for (const WarningEpisode& e : episodes) {
     if (e.start_ns <= event.end_ns && Seconds(event.crossing_ns - e.end_ns) <= window_s) {
@@ -241,7 +241,7 @@ std::vector<TrueTtc> TrueTimeToCollision(const WarningTruthActor& ego, const std
   return out;
 }
 
-StatusOr<WarningMetrics> EvaluateWarnings(const WarningsFile& file, const std::vector<WarningTruthActor>& actors,
+StatusOr<WarningMetrics> EvaluateWarnings(const WarningsLog& file, const std::vector<WarningTruthActor>& actors,
                                           const std::vector<std::string>& egos, const WarningMetricsOptions& o) {
   std::string error;
   if (!o.IsValid(&error)) return InvalidArgument("warning metrics: " + error);
@@ -276,7 +276,7 @@ StatusOr<WarningMetrics> EvaluateWarnings(const WarningsFile& file, const std::v
       if (truth[i].ttc_s) e.min_true_ttc_s = std::min(e.min_true_ttc_s.value_or(*truth[i].ttc_s), *truth[i].ttc_s);
     }
     for (const Run& run : Runs(stamps, below, o.window_s)) {
-      WarningEvent ev;
+      CollisionEvent ev;
       ev.crossing_ns = stamps[run.first];
       if (run.first > 0 && truth[run.first - 1].ttc_s) {  // at or above the threshold: interpolate the crossing
         const double before = *truth[run.first - 1].ttc_s, after = *truth[run.first].ttc_s;

@@ -71,7 +71,7 @@ struct TrueTtc {
 std::vector<TrueTtc> TrueTimeToCollision(const WarningTruthActor& ego, const std::vector<WarningTruthActor>& others,
                                          const std::vector<int64_t>& stamps_ns, const WarningMetricsOptions& options);
 
-struct WarningEvent {
+struct CollisionEvent {
   int64_t crossing_ns = 0, end_ns = 0;
   std::string object;
   double min_true_ttc_s = 0.0;
@@ -87,7 +87,7 @@ struct EgoWarningMetrics {
   std::string ego_id;
   std::size_t records = 0;
   double hours = 0.0;
-  std::vector<WarningEvent> events;
+  std::vector<CollisionEvent> events;
   std::vector<WarningEpisode> cooperative, own_sensors;
   std::size_t ttc_pairs = 0, no_cooperation_ttc_pairs = 0;
   double ttc_sum_sq_s2 = 0.0, no_cooperation_ttc_sum_sq_s2 = 0.0;
@@ -108,7 +108,7 @@ struct WarningMetrics {
 
 // The metrics of `egos` (each an ego id of `file` with its truth; the others are every other actor of the
 // truth). INVALID_ARGUMENT for invalid options, an ego the file does not hold or a duplicate.
-StatusOr<WarningMetrics> EvaluateWarnings(const WarningsFile& file, const std::vector<WarningTruthActor>& actors,
+StatusOr<WarningMetrics> EvaluateWarnings(const WarningsLog& file, const std::vector<WarningTruthActor>& actors,
                                           const std::vector<std::string>& egos, const WarningMetricsOptions& options);
 
 }  // namespace fleetslam

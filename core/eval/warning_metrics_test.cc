@@ -127,8 +127,8 @@ WarningEntry Entry(WarningEntryLevel level, const std::string& source, bool is_v
 // The ego's records every 0.1 s over [0, 12] s: a cooperative WARNING over [1.0, 1.3] s (nothing is closing then:
 // false) and from 7.0 s (0.54 s before the true TTC crosses 2 s at 7.54 s); its own sensors warn from 7.8 s (late,
 // -0.26 s); `own_warns` false: they never do (missed).
-WarningsFile FileWith(bool own_warns) {
-  WarningsFile f;
+WarningsLog FileWith(bool own_warns) {
+  WarningsLog f;
   f.interval_s = 0.1;
   f.ttc_warning_s = 2.0;
   f.ttc_caution_s = 3.0;
@@ -150,7 +150,7 @@ TEST(WarningMetricsTest, LeadTimesLateAndFalseWarnings) {
   ASSERT_TRUE(m.ok()) << m.status().ToString();
   ASSERT_EQ(m->egos.size(), 1u);
   ASSERT_EQ(m->egos[0].events.size(), 1u);
-  const WarningEvent& ev = m->egos[0].events[0];
+  const CollisionEvent& ev = m->egos[0].events[0];
   EXPECT_NEAR(1e-9 * static_cast<double>(ev.crossing_ns - kT0Ns), 7.54, 1e-3);
   EXPECT_EQ(ev.object, "lead");
   EXPECT_NEAR(ev.min_true_ttc_s, 0.0, 1e-9);  // the ego does not brake: it hits the car
@@ -183,7 +183,7 @@ TEST(WarningMetricsTest, LeadTimesLateAndFalseWarnings) {
 // before, it is.
 TEST(WarningMetricsTest, TheFalseWarningWindow) {
   for (const auto& [at_s, is_false] : {std::pair{3.9, false}, std::pair{3.6, true}}) {
-    WarningsFile f = FileWith(true);
+    WarningsLog f = FileWith(true);
     for (WarningRecord& r : f.vehicles["ego"]) {
       const double t = 1e-9 * static_cast<double>(r.stamp_ns - kT0Ns);
       r.cooperative[0].level = std::abs(t - at_s) < 0.05 ? WarningEntryLevel::kWarning : WarningEntryLevel::kNone;
@@ -199,7 +199,7 @@ TEST(WarningMetricsTest, TheFalseWarningWindow) {
 // 0.5 m off); a track far from the truth's object is not it.
 TEST(WarningMetricsTest, TtcRmseMatchesTheTruthsObject) {
   const auto actors = BrakingAhead();
-  WarningsFile f = FileWith(true);
+  WarningsLog f = FileWith(true);
   std::vector<int64_t> stamps;
   for (const WarningRecord& r : f.vehicles["ego"]) stamps.push_back(r.stamp_ns);
   const auto truth = TrueTimeToCollision(actors[0], {actors[1], actors[2]}, stamps, WarningMetricsOptions{});
@@ -226,7 +226,7 @@ TEST(WarningMetricsTest, TtcRmseMatchesTheTruthsObject) {
 TEST(WarningMetricsTest, UnknownEgosAreErrors) {
   EXPECT_FALSE(EvaluateWarnings(FileWith(true), BrakingAhead(), {"lead"}, WarningMetricsOptions{}).ok());
   EXPECT_FALSE(EvaluateWarnings(FileWith(true), BrakingAhead(), {"ego", "ego"}, WarningMetricsOptions{}).ok());
-  WarningsFile f = FileWith(true);
+  WarningsLog f = FileWith(true);
   f.vehicles["ghost"] = f.vehicles["ego"];
   const auto m = EvaluateWarnings(f, BrakingAhead(), {"ghost"}, WarningMetricsOptions{});
   ASSERT_FALSE(m.ok());

@@ -55,10 +55,10 @@ std::vector<WarningEntry> ParseEntries(const json& record, const std::string& ke
 
 }  // namespace
 
-StatusOr<WarningsFile> ParseWarningsFile(const std::string& text, const std::string& source) {
+StatusOr<WarningsLog> ParseWarningsFile(const std::string& text, const std::string& source) {
   try {
     const json j = json::parse(text);
-    WarningsFile f;
+    WarningsLog f;
     f.interval_s = Number(j, "interval_s", source);
     f.ttc_warning_s = Number(j, "ttc_warning_s", source);
     f.ttc_caution_s = Number(j, "ttc_caution_s", source);

@@ -1,4 +1,5 @@
-// warnings.json: the collision warnings a run (`fleetslam run --out DIR`) evaluated for every vehicle of a map
+// warnings.json as `fleetslam eval warnings` reads it (client/warnings_file.h writes it): the collision warnings a
+// run (`fleetslam run --out DIR`) evaluated for every vehicle of a map
 // frame at a fixed rate of its data time, read by `fleetslam eval warnings --run DIR` (warning_metrics.h):
 //   {"interval_s": 0.1, "ttc_warning_s": 2.0, "ttc_caution_s": 3.0,
 //    "vehicles": {"<ego id>": [{"stamp_ns": N, "cooperative": [W, ...], "own_sensors": [W, ...]}, ...]}}
@@ -21,8 +22,6 @@
 
 namespace fleetslam {
 
-inline constexpr char kWarningsFileName[] = "warnings.json";
-
 enum class WarningEntryLevel { kNone, kCaution, kWarning };
 
 struct WarningEntry {
@@ -41,13 +40,13 @@ struct WarningRecord {
   std::vector<WarningEntry> cooperative, own_sensors;
 };
 
-struct WarningsFile {
+struct WarningsLog {
   double interval_s = 0.0, ttc_warning_s = 0.0, ttc_caution_s = 0.0;
   std::map<std::string, std::vector<WarningRecord>> vehicles;  // by ego id, records in stamp order
 };
 
 // INVALID_ARGUMENT naming `source` and the place (vehicles.<id>[k].cooperative[i].level) when the text is not
 // such a file, or an ego's stamps do not increase.
-StatusOr<WarningsFile> ParseWarningsFile(const std::string& text, const std::string& source);
+StatusOr<WarningsLog> ParseWarningsFile(const std::string& text, const std::string& source);
 
 }  // namespace fleetslam
