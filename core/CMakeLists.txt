@@ -13,7 +13,8 @@
 #   geo        WGS84 <-> local ENU (GeographicLib)           <- common
 #   eval       scoring against truth                         <- common transform mapping io
 #   security   principals, tokens file, authorization        <- common (OpenSSL libcrypto)
+#   pointcloud synthetic 2D scans from 3D clouds (PCL)       <- common sensor
 foreach(module common transform sensor mapping io runtime store geo eval
-               radar ekf boundaries optimization scan_matching merging engine config dataset security)
+               radar ekf boundaries optimization scan_matching merging pointcloud engine config dataset security)
   add_subdirectory(${module})
 endforeach()

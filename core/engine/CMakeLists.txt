@@ -23,7 +23,8 @@ fleetslam_library(fleetslam_engine
     fleet_engine_state.cc
     fleet_engine_merged_view.cc
   DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_mapping fleetslam_io fleetslam_runtime fleetslam_geo
-       fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_merging fleetslam_boundaries)
+       fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_merging fleetslam_boundaries
+       fleetslam_pointcloud)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_engine_test

@@ -19,7 +19,7 @@ bool SameDescription(const VehicleDescription& a, const VehicleDescription& b) {
   for (std::size_t i = 0; i < a.rig.point_clouds.size(); ++i) {
     const auto &x = a.rig.point_clouds[i], &y = b.rig.point_clouds[i];
     if (x.sensor_id != y.sensor_id || !x.T_vehicle_sensor.isApprox(y.T_vehicle_sensor) ||
-        x.max_range_m != y.max_range_m) {
+        x.max_range_m != y.max_range_m || x.synthetic_scan != y.synthetic_scan) {
       return false;
     }
   }

@@ -102,6 +102,9 @@ Status ValidateVehicleDescription(const VehicleDescription& v) {
     FLEETSLAM_RETURN_IF_ERROR(CheckPose(f + ".T_vehicle_sensor", p.T_vehicle_sensor));
     FLEETSLAM_RETURN_IF_ERROR(CheckRange(f + ".max_range_m", p.max_range_m, 0.0, 1000.0));
     if (!(p.max_range_m > 0.0)) return InvalidArgument(f + ".max_range_m: must be > 0");
+    if (std::string e; p.synthetic_scan && !p.synthetic_scan->IsValid(&e)) {
+      return InvalidArgument(f + ".synthetic_scan." + e);
+    }
     if (!ids.insert(p.sensor_id).second) {
       return InvalidArgument(f + ".sensor_id: \"" + p.sensor_id + "\" used twice in the rig");
     }

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/common/status.h"
+#include "core/sensor/synthetic_scan_options.h"
 #include "core/transform/rigid2.h"
 
 namespace fleetslam {
@@ -36,6 +38,9 @@ struct PointCloudMount {
   std::string sensor_id;
   Eigen::Isometry3d T_vehicle_sensor = Eigen::Isometry3d::Identity();
   double max_range_m = 0.0;
+  // Set: the clouds also become a synthetic 2D scan for the grid and the scan matcher (seed 001 section 3.2);
+  // unset: they only go into the map's OctoMap.
+  std::optional<SyntheticScanOptions> synthetic_scan;
 };
 
 struct SensorRig {

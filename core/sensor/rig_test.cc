@@ -37,6 +37,27 @@ TEST(RigTest, RejectsDuplicateSensorIdsAndEmptyRigs) {
   EXPECT_NE(ValidateVehicleDescription(v).message().find("at least one"), std::string::npos);
 }
 
+TEST(RigTest, SyntheticScanOptionsAreValidatedByName) {
+  auto v = TestVehicle();
+  PointCloudMount lidar;
+  lidar.sensor_id = "lidar";
+  lidar.max_range_m = 50.0;
+  lidar.synthetic_scan = SyntheticScanOptions{};
+  v.rig.point_clouds.push_back(lidar);
+  EXPECT_TRUE(ValidateVehicleDescription(v).ok());
+  v.rig.point_clouds[0].synthetic_scan->normal_radius_m = 0.0;
+  EXPECT_NE(ValidateVehicleDescription(v).message().find("vehicle.rig.point_clouds[0].synthetic_scan.normal_radius_m"),
+            std::string::npos)
+      << ValidateVehicleDescription(v).message();
+  v.rig.point_clouds[0].synthetic_scan = SyntheticScanOptions{};
+  v.rig.point_clouds[0].synthetic_scan->max_height_m = v.rig.point_clouds[0].synthetic_scan->min_height_m;
+  EXPECT_NE(ValidateVehicleDescription(v).message().find("max_height_m: must be > min_height_m"), std::string::npos)
+      << ValidateVehicleDescription(v).message();
+  v.rig.point_clouds[0].synthetic_scan = SyntheticScanOptions{};
+  v.rig.point_clouds[0].synthetic_scan->window_scans = 0;
+  EXPECT_NE(ValidateVehicleDescription(v).message().find("window_scans"), std::string::npos);
+}
+
 TEST(RigTest, FindsMountsById) {
   const auto v = TestVehicle();
   ASSERT_NE(v.rig.FindRadar("front"), nullptr);
