@@ -44,5 +44,6 @@ if(FLEETSLAM_BUILD_TESTS)
       collision_warning_test.cc
       merged_view_grid_test.cc
       merged_view_test.cc
+      synthetic_scan_engine_test.cc
     DEPS fleetslam_engine octomap)
 endif()

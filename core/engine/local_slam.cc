@@ -59,10 +59,10 @@ LocalSlam::LocalSlam(const LocalSlamOptions& options, const RayInsertionOptions&
       }()) {}
 
 std::optional<LocalSlamNode> LocalSlam::AddCycle(int64_t stamp_ns, const Rigid2d& T_odom_vehicle,
-                                                 const std::vector<Ray>& rays_vehicle) {
+                                                 const std::vector<Ray>& rays_vehicle, bool completes_scan) {
   if (!options_.enabled) return std::nullopt;
   pending_.push_back({stamp_ns, T_odom_vehicle, rays_vehicle});
-  if (static_cast<int>(pending_.size()) < options_.cycles_per_scan) return std::nullopt;
+  if (!completes_scan && static_cast<int>(pending_.size()) < options_.cycles_per_scan) return std::nullopt;
   return MatchAndInsert();
 }
 

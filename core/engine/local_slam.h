@@ -111,10 +111,11 @@ class LocalSlam {
                                                      const RayInsertionOptions& insertion);
 
   // One radar cycle: its static detections as rays in the vehicle frame (origin = the radar) and the EKF's
-  // pose at the cycle time. Returns the node when the cycle completes a scan; T_local_odom() is then the
-  // correction to apply to this and later poses.
+  // pose at the cycle time. Returns the node when the cycle completes a scan (cycles_per_scan cycles, or
+  // `completes_scan`: a cycle that is a whole scan itself, such as a synthetic scan); T_local_odom() is then
+  // the correction to apply to this and later poses.
   std::optional<LocalSlamNode> AddCycle(int64_t stamp_ns, const Rigid2d& T_odom_vehicle,
-                                        const std::vector<Ray>& rays_vehicle);
+                                        const std::vector<Ray>& rays_vehicle, bool completes_scan = false);
 
   // The cycles not yet matched, as a last (shorter) scan; nullopt when there are none.
   std::optional<LocalSlamNode> Flush();

@@ -89,6 +89,12 @@ StatusOr<TrajectoryBuilder> TrajectoryBuilder::Create(const VehicleDescription& 
   }
   TrajectoryBuilder builder(vehicle, options, std::move(*frontend), std::move(*ekf), std::move(enu));
   builder.local_slam_ = std::move(local_slam);
+  for (const PointCloudMount& mount : vehicle.rig.point_clouds) {
+    if (!mount.synthetic_scan) continue;
+    auto scanner = SyntheticScanner::Create(*mount.synthetic_scan);
+    if (!scanner.ok()) return InvalidArgument("vehicle.rig.point_clouds " + mount.sensor_id + ": " + scanner.status().message());
+    builder.synthetic_.push_back({mount.sensor_id, mount.T_vehicle_sensor, std::move(*scanner), 0});
+  }
   return builder;
 }
 
@@ -129,6 +135,8 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
           if (!open_cycle_.empty() &&
               (same_radar || NanosToSeconds(message.stamp_ns - open_cycle_stamps_ns_.front()) > options_.max_cycle_span_s)) {
             cycle_rays = ProcessCycle();
+            std::vector<Ray> synthetic_rays = InsertPendingSynthetic();
+            cycle_rays.insert(cycle_rays.end(), synthetic_rays.begin(), synthetic_rays.end());
           }
           open_cycle_.push_back(payload);
           open_cycle_stamps_ns_.push_back(message.stamp_ns);
@@ -144,7 +152,7 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
           ++counters_.gnss_fixes;
           AddGnss(message.stamp_ns, payload);
         } else {
-          ++counters_.point_clouds;
+          return AddPointCloud(message.stamp_ns, payload);
         }
         return {};
       },
@@ -156,6 +164,8 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
       NanosToSeconds(message.stamp_ns - open_cycle_stamps_ns_.front()) > 0.5 * options_.ekf.history_s) {
     std::vector<Ray> cycle_rays = ProcessCycle();
     rays.insert(rays.end(), cycle_rays.begin(), cycle_rays.end());
+    cycle_rays = InsertPendingSynthetic();
+    rays.insert(rays.end(), cycle_rays.begin(), cycle_rays.end());
   }
   if (before == AlignmentState::kWaiting && alignment_.state() != AlignmentState::kWaiting) ReleasePending(&rays);
   return rays;
@@ -163,6 +173,8 @@ std::vector<Ray> TrajectoryBuilder::AddMessage(const SensorMessage& message) {
 
 std::vector<Ray> TrajectoryBuilder::Flush() {
   std::vector<Ray> rays = open_cycle_.empty() ? std::vector<Ray>{} : ProcessCycle();
+  std::vector<Ray> synthetic_rays = InsertPendingSynthetic();
+  rays.insert(rays.end(), synthetic_rays.begin(), synthetic_rays.end());
   if (local_slam_) {  // the cycles short of a full scan become the last node
     if (std::optional<LocalSlamNode> node = local_slam_->Flush()) AddGraphNode(std::move(*node));
     // The trajectory ends: its active submaps are finished with the last node not yet taken, or on their own.
@@ -261,7 +273,8 @@ void TrajectoryBuilder::ReleasePending(std::vector<Ray>* rays) {
     r.hit_m = T * r.hit_m;
     rays->push_back(r);
   }
-  counters_.detections_inserted += pending_rays_odom_.size();
+  counters_.detections_inserted += pending_rays_odom_.size() - synthetic_rays_held_back_;
+  synthetic_rays_held_back_ = 0;
   pending_rays_odom_.clear();
   pending_rays_odom_.shrink_to_fit();
 }
@@ -333,32 +346,8 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
   add_rays(result->static_detections);
   if (options_.insert_unclassified) add_rays(result->unclassified_detections);
 
-  // The EKF's pose, corrected by local scan matching: the "odometry" frame from here on is local SLAM's.
-  const Rigid2d T_ekf_vehicle = EkfPoseAt(result->stamp_ns).T_world_vehicle;
-  if (local_slam_) {
-    std::optional<LocalSlamNode> node = local_slam_->AddCycle(result->stamp_ns, T_ekf_vehicle, rays_vehicle);
-    T_local_ekf_ = local_slam_->T_local_odom();
-    if (node) AddGraphNode(std::move(*node));
-  }
-  const Rigid2d T_odom_vehicle = T_local_ekf_ * T_ekf_vehicle;
-  if (!trajectory_odom_.empty()) {
-    distance_travelled_m_ += (T_odom_vehicle.translation() - trajectory_odom_.back().T_world_vehicle.translation()).norm();
-  }
-  trajectory_odom_.push_back({result->stamp_ns, T_odom_vehicle});
-  trajectory_node_index_.push_back(static_cast<int>(node_T_local_.size()) - 1);
-  const bool hold_back = alignment_.state() == AlignmentState::kWaiting;
-  const Rigid2d T_world_vehicle = T_world_local() * T_odom_vehicle;  // odometry frame while held back
-  std::vector<Ray> rays_world = rays_vehicle;  // in the odometry frame while held back
-  for (Ray& r : rays_world) {
-    r.origin_m = T_world_vehicle * r.origin_m;
-    r.hit_m = T_world_vehicle * r.hit_m;
-  }
-  if (hold_back) {
-    counters_.detections_held_back += rays_world.size();
-    pending_rays_odom_.insert(pending_rays_odom_.end(), rays_world.begin(), rays_world.end());
-    rays_world.clear();
-  }
-  counters_.detections_inserted += rays_world.size();
+  std::vector<Ray> rays_world = InsertCycle(result->stamp_ns, rays_vehicle, /*synthetic=*/false);
+  const Rigid2d T_odom_vehicle = trajectory_odom_.back().T_world_vehicle;
 
   objects_odom_.clear();
   for (const DynamicObject& o : result->objects) {
@@ -376,6 +365,83 @@ std::vector<Ray> TrajectoryBuilder::ProcessCycle() {
   open_cycle_.clear();
   open_cycle_stamps_ns_.clear();
   return rays_world;
+}
+
+std::vector<Ray> TrajectoryBuilder::InsertCycle(int64_t stamp_ns, const std::vector<Ray>& rays_vehicle, bool synthetic) {
+  // The EKF's pose, corrected by local scan matching: the "odometry" frame from here on is local SLAM's.
+  const Rigid2d T_ekf_vehicle = EkfPoseAt(stamp_ns).T_world_vehicle;
+  if (local_slam_) {
+    // A synthetic scan is a whole scan already (its window spans metres): it completes the local-SLAM scan
+    // with the radar cycles pending, so both sensors' points are matched together at its pose.
+    std::optional<LocalSlamNode> node = local_slam_->AddCycle(stamp_ns, T_ekf_vehicle, rays_vehicle, synthetic);
+    T_local_ekf_ = local_slam_->T_local_odom();
+    if (node) AddGraphNode(std::move(*node));
+  }
+  const Rigid2d T_odom_vehicle = T_local_ekf_ * T_ekf_vehicle;
+  if (!trajectory_odom_.empty()) {
+    distance_travelled_m_ += (T_odom_vehicle.translation() - trajectory_odom_.back().T_world_vehicle.translation()).norm();
+  }
+  trajectory_odom_.push_back({stamp_ns, T_odom_vehicle});
+  trajectory_node_index_.push_back(static_cast<int>(node_T_local_.size()) - 1);
+  const bool hold_back = alignment_.state() == AlignmentState::kWaiting;
+  const Rigid2d T_world_vehicle = T_world_local() * T_odom_vehicle;  // odometry frame while held back
+  std::vector<Ray> rays_world = rays_vehicle;  // in the odometry frame while held back
+  for (Ray& r : rays_world) {
+    r.origin_m = T_world_vehicle * r.origin_m;
+    r.hit_m = T_world_vehicle * r.hit_m;
+  }
+  if (hold_back) {
+    if (synthetic) synthetic_rays_held_back_ += rays_world.size();
+    else counters_.detections_held_back += rays_world.size();
+    pending_rays_odom_.insert(pending_rays_odom_.end(), rays_world.begin(), rays_world.end());
+    rays_world.clear();
+  }
+  if (!synthetic) counters_.detections_inserted += rays_world.size();
+  return rays_world;
+}
+
+std::vector<Ray> TrajectoryBuilder::AddPointCloud(int64_t stamp_ns, const PointCloud& cloud) {
+  ++counters_.point_clouds;
+  auto sensor = std::find_if(synthetic_.begin(), synthetic_.end(),
+                             [&](const SyntheticSensor& s) { return s.sensor_id == cloud.sensor_id; });
+  if (sensor == synthetic_.end()) return {};  // OctoMap only
+  // The rolling window lives in the EKF's odometry frame (seed 001 section 3.2.1), lifted to 3D at z = 0.
+  const Rigid2d T_ekf_vehicle = EkfPoseAt(stamp_ns).T_world_vehicle;
+  Eigen::Isometry3d T_odom_vehicle = Eigen::Isometry3d::Identity();
+  T_odom_vehicle.translation() << T_ekf_vehicle.translation(), 0.0;
+  T_odom_vehicle.rotate(Eigen::AngleAxisd(T_ekf_vehicle.yaw_rad(), Eigen::Vector3d::UnitZ()));
+  std::vector<Eigen::Vector3f> points_vehicle_m;
+  points_vehicle_m.reserve(cloud.points_m.size());
+  const Eigen::Isometry3f T_vehicle_sensor = sensor->T_vehicle_sensor.cast<float>();
+  for (const Eigen::Vector3f& p : cloud.points_m) points_vehicle_m.push_back(T_vehicle_sensor * p);
+  if (!sensor->scanner.AddCloud(stamp_ns, T_odom_vehicle, points_vehicle_m)) return {};
+  // The grid gets the window once it has been renewed (every window_scans insertions), so each classified
+  // point is inserted once and a scan's points are at most a window old.
+  if (++sensor->inserted_since_scan < sensor->scanner.options().window_scans) return {};
+  sensor->inserted_since_scan = 0;
+  SyntheticScanCycle cycle{stamp_ns, {}};
+  for (const Eigen::Vector2d& p : sensor->scanner.Scan(T_odom_vehicle)) {
+    Ray ray;
+    ray.origin_m = Eigen::Vector2d::Zero();  // the virtual sensor at the vehicle's base (section 3.2.3)
+    ray.hit_m = p;
+    ray.range_sigma_m = sensor->scanner.options().range_sigma_m;
+    cycle.rays_vehicle.push_back(ray);
+  }
+  ++synthetic_scans_;
+  synthetic_scan_points_ += cycle.rays_vehicle.size();
+  pending_synthetic_.push_back(std::move(cycle));
+  // Cycles go to local SLAM in time order: an open (older) radar cycle is processed first.
+  return open_cycle_.empty() ? InsertPendingSynthetic() : std::vector<Ray>{};
+}
+
+std::vector<Ray> TrajectoryBuilder::InsertPendingSynthetic() {
+  std::vector<Ray> rays;
+  for (const SyntheticScanCycle& c : pending_synthetic_) {
+    std::vector<Ray> r = InsertCycle(c.stamp_ns, c.rays_vehicle, /*synthetic=*/true);
+    rays.insert(rays.end(), r.begin(), r.end());
+  }
+  pending_synthetic_.clear();
+  return rays;
 }
 
 VehicleMotion TrajectoryBuilder::CurrentMotion() const {

@@ -20,8 +20,15 @@
 // graph's first solve (gnss_alignment.h). Until that alignment is known, the builder holds its rays back;
 // every pose, ray and object it returns is in the world frame.
 //
+// - point clouds of a sensor whose mount has synthetic_scan options become synthetic 2D scans (seed 001
+//   section 3.2, core/pointcloud/synthetic_scan.h: rolling window in the EKF's odometry frame, vertical points
+//   by their normals). Each time the window has been renewed (window_scans insertions) its points become one
+//   more local-SLAM cycle, rays from the vehicle's base, that completes the scan being accumulated: the radar
+//   cycles pending and the synthetic scan are matched together and inserted at one pose. Clouds of other
+//   sensors only go into the OctoMap (the engine does that).
 // A cycle is processed when the next one starts, so its rays come out one cycle late; Flush() processes
-// the open cycle at the end of a trajectory.
+// the open cycle at the end of a trajectory. A synthetic scan taken while a radar cycle is open waits for it,
+// so local SLAM sees cycles in time order.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +46,7 @@
 #include "core/geo/local_enu.h"
 #include "core/io/tum_trajectory.h"
 #include "core/mapping/ray_insertion.h"
+#include "core/pointcloud/synthetic_scan.h"
 #include "core/radar/radar_frontend.h"
 #include "core/sensor/rig.h"
 #include "core/sensor/sensor_data.h"
@@ -160,6 +168,9 @@ class TrajectoryBuilder {
   VehicleMotion CurrentMotion() const;
   std::vector<WorldObject> objects() const;
   const TrajectoryBuilderCounters& counters() const { return counters_; }
+  // Synthetic scans handed to local SLAM and their points (not part of the API's counters).
+  uint64_t synthetic_scans() const { return synthetic_scans_; }
+  uint64_t synthetic_scan_points() const { return synthetic_scan_points_; }
   double distance_travelled_m() const { return distance_travelled_m_; }
 
  private:
@@ -168,6 +179,12 @@ class TrajectoryBuilder {
 
   void CountEkf(const StatusOr<UpdateOutcome>& outcome);
   std::vector<Ray> ProcessCycle();
+  // One cycle's rays (vehicle frame) through local SLAM at the EKF's pose at `stamp_ns`; returns them in
+  // the world frame (none while the alignment is waiting: they are held back). `synthetic`: a synthetic scan,
+  // which completes the local-SLAM scan and is not counted as radar detections.
+  std::vector<Ray> InsertCycle(int64_t stamp_ns, const std::vector<Ray>& rays_vehicle, bool synthetic);
+  std::vector<Ray> AddPointCloud(int64_t stamp_ns, const PointCloud& cloud);
+  std::vector<Ray> InsertPendingSynthetic();
   std::optional<EgoVelocity> EkfVelocityAt(int64_t stamp_ns) const;
   void AddGnss(int64_t stamp_ns, const GnssFix& fix);
   // Rays held back while the alignment was unknown, moved to the world frame, once it is decided.
@@ -185,6 +202,21 @@ class TrajectoryBuilder {
   std::optional<LocalEnuConverter> enu_;
   GnssAlignment alignment_;
   std::unique_ptr<LocalSlam> local_slam_;  // null when disabled
+  struct SyntheticSensor {
+    std::string sensor_id;
+    Eigen::Isometry3d T_vehicle_sensor;
+    SyntheticScanner scanner;
+    int inserted_since_scan = 0;
+  };
+  std::vector<SyntheticSensor> synthetic_;  // the rig's point-cloud sensors with synthetic_scan options
+  struct SyntheticScanCycle {
+    int64_t stamp_ns;
+    std::vector<Ray> rays_vehicle;
+  };
+  std::vector<SyntheticScanCycle> pending_synthetic_;  // waiting for the open radar cycle
+  uint64_t synthetic_scans_ = 0;
+  uint64_t synthetic_scan_points_ = 0;
+  std::size_t synthetic_rays_held_back_ = 0;  // of pending_rays_odom_
   Rigid2d T_local_ekf_;                    // local scan matching's correction of the EKF's odometry frame
   std::vector<Ray> pending_rays_odom_;  // while the alignment is unknown
   std::vector<RadarScan> open_cycle_;
