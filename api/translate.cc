@@ -162,6 +162,20 @@ StatusOr<VehicleDescription> FromProto(const v1::Vehicle& p) {
     if (!T.ok()) return T.status();
     m.T_vehicle_sensor = *T;
     m.max_range_m = c.max_range_m();
+    if (c.has_synthetic_scan()) {
+      const auto& q = c.synthetic_scan();
+      SyntheticScanOptions o;
+      o.window_scans = q.window_scans();
+      o.insert_distance_m = q.insert_distance_m();
+      o.normal_radius_m = q.normal_radius_m();
+      o.max_abs_normal_z = q.max_abs_normal_z();
+      o.min_height_m = q.min_height_m();
+      o.max_height_m = q.max_height_m();
+      o.max_range_m = q.max_range_m();
+      o.angle_bins = q.angle_bins();
+      o.range_sigma_m = q.range_sigma_m();
+      m.synthetic_scan = o;
+    }
     v.rig.point_clouds.push_back(std::move(m));
   }
   const auto& g = p.rig().gnss_antenna_vehicle_m();
@@ -194,6 +208,19 @@ v1::Vehicle ToProto(const VehicleDescription& v) {
     c->set_sensor_id(m.sensor_id);
     *c->mutable_t_vehicle_sensor() = PoseToProto(m.T_vehicle_sensor);
     c->set_max_range_m(m.max_range_m);
+    if (m.synthetic_scan) {
+      const SyntheticScanOptions& o = *m.synthetic_scan;
+      auto* q = c->mutable_synthetic_scan();
+      q->set_window_scans(o.window_scans);
+      q->set_insert_distance_m(o.insert_distance_m);
+      q->set_normal_radius_m(o.normal_radius_m);
+      q->set_max_abs_normal_z(o.max_abs_normal_z);
+      q->set_min_height_m(o.min_height_m);
+      q->set_max_height_m(o.max_height_m);
+      q->set_max_range_m(o.max_range_m);
+      q->set_angle_bins(o.angle_bins);
+      q->set_range_sigma_m(o.range_sigma_m);
+    }
   }
   auto* g = p.mutable_rig()->mutable_gnss_antenna_vehicle_m();
   g->set_x(v.rig.gnss_antenna_vehicle_m.x());

@@ -176,6 +176,35 @@ TEST(TranslateTest, VehicleRoundTripsThroughProto) {
   EXPECT_EQ(back->rig.radars[0].model, RadarModel::kContinentalArs408);
 }
 
+TEST(TranslateTest, PointCloudMountsKeepTheirSyntheticScanOptions) {
+  auto v = testing::TestVehicle("lidar-9");
+  PointCloudMount plain;
+  plain.sensor_id = "octomap-only";
+  plain.max_range_m = 30.0;
+  PointCloudMount tilted = plain;
+  tilted.sensor_id = "tilted";
+  tilted.T_vehicle_sensor.rotate(Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitY()));
+  SyntheticScanOptions o;
+  o.window_scans = 25;
+  o.insert_distance_m = 0.2;
+  o.normal_radius_m = 0.4;
+  o.max_abs_normal_z = 0.3;
+  o.min_height_m = 0.25;
+  o.max_height_m = 3.5;
+  o.max_range_m = 40.0;
+  o.angle_bins = 720;
+  o.range_sigma_m = 0.15;
+  tilted.synthetic_scan = o;
+  v.rig.point_clouds = {plain, tilted};
+  const auto back = FromProto(ToProto(v));
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  ASSERT_EQ(back->rig.point_clouds.size(), 2u);
+  EXPECT_FALSE(back->rig.point_clouds[0].synthetic_scan.has_value());
+  ASSERT_TRUE(back->rig.point_clouds[1].synthetic_scan.has_value());
+  EXPECT_TRUE(*back->rig.point_clouds[1].synthetic_scan == o);
+  EXPECT_TRUE(back->rig.point_clouds[1].T_vehicle_sensor.isApprox(tilted.T_vehicle_sensor, 1e-12));
+}
+
 TEST(TranslateTest, RejectsNonUnitQuaternionAndUnknownModel) {
   v1::Vehicle p = ToProto(testing::TestVehicle());
   p.mutable_rig()->mutable_radars(0)->mutable_t_vehicle_sensor()->mutable_rotation()->set_w(2.0);

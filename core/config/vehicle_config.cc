@@ -46,6 +46,49 @@ Status ReadMount(YamlSection s, const std::string& where, RadarMount* m) {
   return s.CheckNoUnknownKeys();
 }
 
+// A point-cloud sensor: its pose may be tilted (roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll); a positive
+// pitch turns x down), and its optional synthetic_scan section (core/sensor/synthetic_scan_options.h).
+Status ReadPointCloudMount(YamlSection s, const std::string& where, PointCloudMount* m) {
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("sensor_id", &m->sensor_id));
+  auto pose = s.Child("T_vehicle_sensor");
+  FLEETSLAM_RETURN_IF_ERROR(pose.status());
+  double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("x_m", &x, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("y_m", &y, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("z_m", &z, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("roll_rad", &roll, -10.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("pitch_rad", &pitch, -10.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("yaw_rad", &yaw, -10.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->CheckNoUnknownKeys());
+  m->T_vehicle_sensor = Eigen::Isometry3d::Identity();
+  m->T_vehicle_sensor.translation() = Eigen::Vector3d(x, y, z);
+  m->T_vehicle_sensor.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                     .toRotationMatrix();
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("max_range_m", &m->max_range_m, 0.0, 1000.0));
+  if (s.Raw("synthetic_scan").IsDefined()) {
+    auto q = s.Child("synthetic_scan");
+    FLEETSLAM_RETURN_IF_ERROR(q.status());
+    FLEETSLAM_RETURN_IF_ERROR(q->CheckIsMap());
+    SyntheticScanOptions o;  // absent keys keep the seed's values
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("window_scans", &o.window_scans, 1, 10000));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("insert_distance_m", &o.insert_distance_m, 0.0, 100.0));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("normal_radius_m", &o.normal_radius_m, 0.0, 10.0));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("max_abs_normal_z", &o.max_abs_normal_z, 0.0, 1.0));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("min_height_m", &o.min_height_m, -100.0, 100.0));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("max_height_m", &o.max_height_m, -100.0, 100.0));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("max_range_m", &o.max_range_m, 0.0, 1000.0));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("angle_bins", &o.angle_bins, 0, 100000));
+    FLEETSLAM_RETURN_IF_ERROR(q->Get("range_sigma_m", &o.range_sigma_m, 0.0, 100.0));
+    FLEETSLAM_RETURN_IF_ERROR(q->CheckNoUnknownKeys());
+    std::string error;
+    if (!o.IsValid(&error)) return InvalidArgument(where + ".synthetic_scan." + error);
+    m->synthetic_scan = o;
+  }
+  return s.CheckNoUnknownKeys();
+}
+
 }  // namespace
 
 StatusOr<VehicleDescription> ParseVehicleYaml(const std::string& yaml_text, const std::string& file) {
@@ -62,6 +105,7 @@ StatusOr<VehicleDescription> ParseVehicleYaml(const std::string& yaml_text, cons
   FLEETSLAM_RETURN_IF_ERROR(top.Get("map_id", &v.map_id));
   FLEETSLAM_RETURN_IF_ERROR(top.Get("fleet_id", &v.fleet_id));
   const YAML::Node radars = top.Raw("radars");
+  const YAML::Node point_clouds = top.Raw("point_clouds");
   const YAML::Node antenna = top.Raw("gnss_antenna_vehicle_m");
   FLEETSLAM_RETURN_IF_ERROR(top.CheckNoUnknownKeys());
   if (v.fleet_id.empty()) v.fleet_id = kDefaultFleetId;
@@ -90,6 +134,20 @@ StatusOr<VehicleDescription> ParseVehicleYaml(const std::string& yaml_text, cons
       RadarMount m;
       FLEETSLAM_RETURN_IF_ERROR(ReadMount(s, file + ": " + where, &m));
       v.rig.radars.push_back(std::move(m));
+    }
+  }
+  if (point_clouds.IsDefined()) {
+    if (!point_clouds.IsSequence()) {
+      return InvalidArgument(file + ":" + std::to_string(point_clouds.Mark().line + 1) +
+                             ": point_clouds: expected a list");
+    }
+    for (std::size_t i = 0; i < point_clouds.size(); ++i) {
+      const std::string where = "point_clouds[" + std::to_string(i) + "]";
+      YamlSection s(point_clouds[i], file, where);
+      FLEETSLAM_RETURN_IF_ERROR(s.CheckIsMap());
+      PointCloudMount m;
+      FLEETSLAM_RETURN_IF_ERROR(ReadPointCloudMount(s, file + ": " + where, &m));
+      v.rig.point_clouds.push_back(std::move(m));
     }
   }
   FLEETSLAM_RETURN_IF_ERROR(ValidateVehicleDescription(v).WithContext(file));
