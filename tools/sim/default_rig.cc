@@ -54,4 +54,28 @@ VehicleDescription SeedTruckRig(const std::string& vehicle_id) {
   return v;
 }
 
+void AddTiltedLidar(bool synthetic_scan, VehicleDescription* vehicle) {
+  PointCloudMount lidar;
+  lidar.sensor_id = "tilted";
+  lidar.T_vehicle_sensor = Eigen::Isometry3d::Identity();
+  lidar.T_vehicle_sensor.translation() = Eigen::Vector3d(3.4, 0.0, 1.9);
+  lidar.T_vehicle_sensor.linear() = Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  lidar.max_range_m = 40.0;
+  if (synthetic_scan) {
+    // At 25 Hz and 10 m/s the sweeps lie 0.4 m apart: the normal radius must reach the next sweep's points.
+    SyntheticScanOptions o;
+    o.window_scans = 20;        // about 8 m of road at 10 m/s
+    o.insert_distance_m = 0.1;
+    o.normal_radius_m = 0.6;
+    o.max_abs_normal_z = 0.5;   // seed 001 section 3.2.2
+    o.min_height_m = 0.3;       // above curbs and the ground's noise
+    o.max_height_m = 4.0;
+    o.max_range_m = 40.0;
+    o.angle_bins = 0;
+    o.range_sigma_m = 0.1;
+    lidar.synthetic_scan = o;
+  }
+  vehicle->rig.point_clouds.push_back(lidar);
+}
+
 }  // namespace fleetslam::sim

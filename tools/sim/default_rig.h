@@ -13,5 +13,10 @@ namespace fleetslam::sim {
 
 VehicleDescription DefaultCarRig(const std::string& vehicle_id);
 VehicleDescription SeedTruckRig(const std::string& vehicle_id);
+// Seed 001 section 3.4's tilted-down planar lidar (SICK LMS-151 like) on a roof bar at the front, 1.9 m up,
+// pitched down 20 degrees (the scan line meets the ground 5.2 m ahead), sensor id "tilted"; with
+// `synthetic_scan`, its clouds also become synthetic 2D scans with the options of
+// config/vehicles/demo-car-lidar.yaml (a test keeps them equal).
+void AddTiltedLidar(bool synthetic_scan, VehicleDescription* vehicle);
 
 }  // namespace fleetslam::sim

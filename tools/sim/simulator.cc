@@ -6,6 +6,7 @@
 #include "core/common/math.h"
 #include "core/common/time.h"
 #include "core/geo/local_enu.h"
+#include "tools/sim/lidar_model.h"
 #include "tools/sim/radar_model.h"
 #include "tools/sim/random.h"
 
@@ -53,12 +54,16 @@ class VehicleSimulator {
  public:
   VehicleSimulator(const Scenario& scenario, const SimVehicle& v, std::vector<Mover> movers, uint64_t seed)
       : scenario_(scenario), v_(v), movers_(std::move(movers)), random_(seed),
+        lidar_random_(seed ^ 0x9e3779b97f4a7c15ULL),  // its own stream: the radars' data do not change with it
         frame_(*LocalEnuConverter::Create(scenario.origin)) {
     errors_.wheel_scale = 1.0 + 0.005 * random_.Normal(1.0);
     errors_.yaw_rate_bias_radps = 0.002 * random_.Normal(1.0);
     errors_.yaw_rate_gain = 1.0 + 0.01 * random_.Normal(1.0);
     for (const auto& m : v.vehicle.rig.radars) {
       reach_m_ = std::max(reach_m_, m.max_range_m + m.T_vehicle_sensor_2d().translation().norm());
+    }
+    for (const auto& m : v.vehicle.rig.point_clouds) {
+      reach_m_ = std::max(reach_m_, m.max_range_m + m.T_vehicle_sensor.translation().norm());
     }
   }
 
@@ -68,13 +73,17 @@ class VehicleSimulator {
     struct Stream {
       int64_t period_ns;
       int64_t next_ns;
-      int radar;  // -1 wheel, -2 imu, -3 gnss, -4 truth
+      int radar;  // -1 wheel, -2 imu, -3 gnss, -4 truth, <= kCloudStream: point-cloud sensor kCloudStream - i
     };
     std::vector<Stream> streams = {{20'000'000, 0, -1}, {10'000'000, 3'000'000, -2}, {10'000'000, 0, -4}};
     if (scenario_.gnss && v_.gnss) streams.push_back({1'000'000'000, 500'000'000, -3});
     for (std::size_t i = 0; i < v_.vehicle.rig.radars.size(); ++i) {
       const auto& m = v_.vehicle.rig.radars[i];
       streams.push_back({SecondsToNanos(m.cycle_time_s), SecondsToNanos(0.011 * static_cast<double>(i)), static_cast<int>(i)});
+    }
+    for (std::size_t i = 0; i < v_.vehicle.rig.point_clouds.size(); ++i) {
+      streams.push_back({SecondsToNanos(lidar_.period_s), SecondsToNanos(0.007 + 0.005 * static_cast<double>(i)),
+                         kCloudStream - static_cast<int>(i)});
     }
     for (;;) {
       auto it = std::min_element(streams.begin(), streams.end(),
@@ -92,7 +101,13 @@ class VehicleSimulator {
           m.payload = MakeGnss(t);
           break;
         case -4: truth->push_back({kStartNs + t, PoseAt(t).T_world_vehicle}); continue;
-        default: m.payload = MakeScan(t, v_.vehicle.rig.radars[static_cast<std::size_t>(it->radar)]); break;
+        default:
+          if (it->radar <= kCloudStream) {
+            m.payload = MakeCloud(t, v_.vehicle.rig.point_clouds[static_cast<std::size_t>(kCloudStream - it->radar)]);
+          } else {
+            m.payload = MakeScan(t, v_.vehicle.rig.radars[static_cast<std::size_t>(it->radar)]);
+          }
+          break;
       }
       out->emplace_back(m.stamp_ns, std::move(m));
     }
@@ -167,10 +182,28 @@ class VehicleSimulator {
     return SimulateRadarScan(mount, T_world_sensor, v_sensor_world, view, &random_);
   }
 
+  PointCloud MakeCloud(int64_t t, const PointCloudMount& mount) {
+    const double t_s = NanosToSeconds(t);
+    const PathPoint p = PoseAt(t);
+    const World& near = NearWorld(p.T_world_vehicle.translation());
+    const World in_range = near.Near(p.T_world_vehicle.translation(), mount.max_range_m + mount.T_vehicle_sensor.translation().norm());
+    std::vector<MovingBox> boxes;
+    for (const Mover& m : movers_) {
+      MovingBox box = BoxAt(m, t_s);
+      if ((box.corners_m[0] - p.T_world_vehicle.translation()).norm() <= mount.max_range_m + m.length_m + 5.0) {
+        boxes.push_back(box);
+      }
+    }
+    return SimulateLidarSweep(mount, lidar_, p.T_world_vehicle, in_range, boxes, &lidar_random_);
+  }
+
+  static constexpr int kCloudStream = -100;
   const Scenario& scenario_;
   const SimVehicle& v_;
   const std::vector<Mover> movers_;  // the scenario's road users and the other simulated vehicles
   Random random_;
+  Random lidar_random_;
+  LidarModel lidar_;
   LocalEnuConverter frame_;  // scenario origins are valid by construction
   OdometryErrors errors_;
   double reach_m_ = 0.0;

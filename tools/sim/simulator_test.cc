@@ -121,5 +121,63 @@ TEST(DefaultRigTest, MatchesTheShippedVehicleFile) {
   }
 }
 
+TEST(DefaultRigTest, TheTiltedLidarMatchesTheShippedVehicleFile) {
+  const auto file = LoadVehicleYaml("config/vehicles/demo-car-lidar.yaml");
+  ASSERT_TRUE(file.ok()) << file.status().ToString();
+  VehicleDescription rig = DefaultCarRig("demo-car-lidar");
+  AddTiltedLidar(true, &rig);
+  ASSERT_EQ(file->rig.radars.size(), rig.rig.radars.size());
+  ASSERT_EQ(file->rig.point_clouds.size(), 1u);
+  ASSERT_EQ(rig.rig.point_clouds.size(), 1u);
+  const auto &a = file->rig.point_clouds[0], &b = rig.rig.point_clouds[0];
+  EXPECT_EQ(a.sensor_id, b.sensor_id);
+  EXPECT_TRUE(a.T_vehicle_sensor.isApprox(b.T_vehicle_sensor, 1e-9));
+  EXPECT_DOUBLE_EQ(a.max_range_m, b.max_range_m);
+  ASSERT_TRUE(a.synthetic_scan && b.synthetic_scan);
+  EXPECT_TRUE(*a.synthetic_scan == *b.synthetic_scan);
+}
+
+TEST(SimulatorLidarTest, LidarIsOffByDefaultAndLidar1AddsCloudsToTheFirstVehicleOnly) {
+  const auto plain = MakeScenario("demo-loop");
+  ASSERT_TRUE(plain.ok());
+  for (const auto& v : plain->vehicles) EXPECT_TRUE(v.vehicle.rig.point_clouds.empty());
+  auto with = MakeScenario("demo-loop:lidar=1");
+  ASSERT_TRUE(with.ok()) << with.status().ToString();
+  ASSERT_EQ(with->vehicles[0].vehicle.rig.point_clouds.size(), 1u);
+  EXPECT_TRUE(with->vehicles[0].vehicle.rig.point_clouds[0].synthetic_scan.has_value());
+  for (std::size_t i = 1; i < with->vehicles.size(); ++i) EXPECT_TRUE(with->vehicles[i].vehicle.rig.point_clouds.empty());
+  const auto octomap_only = MakeScenario("demo-loop:lidar=1,synthetic_scan=0");
+  ASSERT_TRUE(octomap_only.ok());
+  EXPECT_FALSE(octomap_only->vehicles[0].vehicle.rig.point_clouds[0].synthetic_scan.has_value());
+  EXPECT_NE(MakeScenario("demo-loop:synthetic_scan=0").status().message().find("needs lidar=1"), std::string::npos);
+  EXPECT_FALSE(MakeScenario("demo-loop:lidar=2").ok());
+
+  // The radars' data are the same with and without the lidar (its noise has its own random stream).
+  with->duration_s = 3.0;
+  Scenario without = *plain;
+  without.duration_s = 3.0;
+  const SimOutput a = Simulate(without, 5), b = Simulate(*with, 5);
+  std::vector<const RadarScan*> radar_a, radar_b;
+  std::size_t clouds = 0;
+  for (const auto& r : a.records) {
+    if (const auto* s = std::get_if<RadarScan>(&r.message.payload)) radar_a.push_back(s);
+  }
+  for (const auto& r : b.records) {
+    if (const auto* s = std::get_if<RadarScan>(&r.message.payload)) radar_b.push_back(s);
+    if (std::holds_alternative<PointCloud>(r.message.payload)) {
+      EXPECT_EQ(r.vehicle_id, with->vehicles[0].vehicle.vehicle_id);
+      ++clouds;
+    }
+  }
+  EXPECT_EQ(clouds, 75u);  // 25 Hz over 3 s: t = 0.007, 0.047, ..., 2.967 s
+  ASSERT_EQ(radar_a.size(), radar_b.size());
+  for (std::size_t i = 0; i < radar_a.size(); ++i) {
+    ASSERT_EQ(radar_a[i]->detections.size(), radar_b[i]->detections.size());
+    for (std::size_t k = 0; k < radar_a[i]->detections.size(); ++k) {
+      EXPECT_EQ(radar_a[i]->detections[k].range_m, radar_b[i]->detections[k].range_m);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fleetslam::sim

@@ -1,7 +1,8 @@
 // The scenario registry: names, descriptions and parameters (`fleetslam sim --list`), and the common
-// only=VEHICLE parameter.
+// only=VEHICLE and lidar=1 parameters.
 #include <functional>
 
+#include "tools/sim/default_rig.h"
 #include "tools/sim/scenarios/catalog.h"
 #include "tools/sim/simulator.h"
 
@@ -87,11 +88,22 @@ StatusOr<Scenario> MakeScenario(const std::string& spec) {
   for (const Entry& e : Registry()) {
     if (e.info.name != name) continue;
     const std::string only = params->String("only", "");
+    // lidar=1: the first simulated vehicle also carries the tilted-down lidar (default_rig.h); its clouds
+    // become synthetic scans unless synthetic_scan=0 (then they only feed the OctoMap).
+    const auto lidar = params->Int("lidar", 0, 0, 1);
+    if (!lidar.ok()) return lidar.status();
+    const auto synthetic = params->Int("synthetic_scan", 1, 0, 1);
+    if (!synthetic.ok()) return synthetic.status();
+    if (params->Has("synthetic_scan") && *lidar == 0) {
+      return InvalidArgument("scenario parameter synthetic_scan: needs lidar=1");
+    }
     auto scenario = e.make(&*params);
     if (!scenario.ok()) return scenario.status();
-    const std::string accepted = e.info.parameters.empty() ? "only=VEHICLE" : e.info.parameters + "; only=VEHICLE";
+    const std::string common = "only=VEHICLE; lidar=1 [synthetic_scan=0]";
+    const std::string accepted = e.info.parameters.empty() ? common : e.info.parameters + "; " + common;
     FLEETSLAM_RETURN_IF_ERROR(params->CheckAllUsed(name, accepted));
     if (!only.empty()) FLEETSLAM_RETURN_IF_ERROR(KeepOnly(only, &*scenario));
+    if (*lidar == 1 && !scenario->vehicles.empty()) AddTiltedLidar(*synthetic == 1, &scenario->vehicles[0].vehicle);
     return scenario;
   }
   std::string known;
