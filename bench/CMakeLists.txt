@@ -16,3 +16,4 @@ fleetslam_benchmark(optimization_bench SOURCES optimization_bench.cc DEPS fleets
 fleetslam_benchmark(scan_matching_bench SOURCES scan_matching_bench.cc DEPS fleetslam_scan_matching)
 fleetslam_benchmark(boundaries_bench SOURCES boundaries_bench.cc DEPS fleetslam_boundaries)
 fleetslam_benchmark(merged_view_bench SOURCES merged_view_bench.cc DEPS fleetslam_engine fleetslam_sim)
+fleetslam_benchmark(synthetic_scan_bench SOURCES synthetic_scan_bench.cc DEPS fleetslam_pointcloud fleetslam_sim)

@@ -17,6 +17,29 @@ StatusOr<RadarModel> ParseModel(const std::string& where, const std::string& nam
                          "\" is not one of generic_range, continental_ars408, delphi_srr, generic_radar");
 }
 
+// A mount's T_vehicle_sensor {x_m, y_m, z_m, yaw_rad}; `tilted` also accepts roll_rad and pitch_rad:
+// R = Rz(yaw) Ry(pitch) Rx(roll), a positive pitch turning the sensor's x axis down.
+Status ReadPose(YamlSection* s, bool tilted, Eigen::Isometry3d* T) {
+  auto pose = s->Child("T_vehicle_sensor");
+  FLEETSLAM_RETURN_IF_ERROR(pose.status());
+  double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("x_m", &x, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("y_m", &y, -100.0, 100.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("z_m", &z, -100.0, 100.0));
+  if (tilted) {
+    FLEETSLAM_RETURN_IF_ERROR(pose->Get("roll_rad", &roll, -10.0, 10.0));
+    FLEETSLAM_RETURN_IF_ERROR(pose->Get("pitch_rad", &pitch, -10.0, 10.0));
+  }
+  FLEETSLAM_RETURN_IF_ERROR(pose->Get("yaw_rad", &yaw, -10.0, 10.0));
+  FLEETSLAM_RETURN_IF_ERROR(pose->CheckNoUnknownKeys());
+  *T = Eigen::Isometry3d::Identity();
+  T->translation() = Eigen::Vector3d(x, y, z);
+  T->linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                 Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                    .toRotationMatrix();
+  return Status::Ok();
+}
+
 Status ReadMount(YamlSection s, const std::string& where, RadarMount* m) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("sensor_id", &m->sensor_id));
   std::string model;
@@ -24,17 +47,7 @@ Status ReadMount(YamlSection s, const std::string& where, RadarMount* m) {
   auto parsed = ParseModel(where + ".model", model);
   if (!parsed.ok()) return parsed.status();
   m->model = *parsed;
-  auto pose = s.Child("T_vehicle_sensor");
-  FLEETSLAM_RETURN_IF_ERROR(pose.status());
-  double x = 0, y = 0, z = 0, yaw = 0;
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("x_m", &x, -100.0, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("y_m", &y, -100.0, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("z_m", &z, -100.0, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("yaw_rad", &yaw, -10.0, 10.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->CheckNoUnknownKeys());
-  m->T_vehicle_sensor = Eigen::Isometry3d::Identity();
-  m->T_vehicle_sensor.translation() = Eigen::Vector3d(x, y, z);
-  m->T_vehicle_sensor.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+  FLEETSLAM_RETURN_IF_ERROR(ReadPose(&s, /*tilted=*/false, &m->T_vehicle_sensor));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("azimuth_fov_rad", &m->azimuth_fov_rad, 0.0, 7.0));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("elevation_fov_rad", &m->elevation_fov_rad, 0.0, 3.2));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("min_range_m", &m->min_range_m, 0.0, 1000.0));
@@ -46,26 +59,11 @@ Status ReadMount(YamlSection s, const std::string& where, RadarMount* m) {
   return s.CheckNoUnknownKeys();
 }
 
-// A point-cloud sensor: its pose may be tilted (roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll); a positive
-// pitch turns x down), and its optional synthetic_scan section (core/sensor/synthetic_scan_options.h).
+// A point-cloud sensor: its pose may be tilted, and its optional synthetic_scan section
+// (core/sensor/synthetic_scan_options.h).
 Status ReadPointCloudMount(YamlSection s, const std::string& where, PointCloudMount* m) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("sensor_id", &m->sensor_id));
-  auto pose = s.Child("T_vehicle_sensor");
-  FLEETSLAM_RETURN_IF_ERROR(pose.status());
-  double x = 0, y = 0, z = 0, roll = 0, pitch = 0, yaw = 0;
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("x_m", &x, -100.0, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("y_m", &y, -100.0, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("z_m", &z, -100.0, 100.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("roll_rad", &roll, -10.0, 10.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("pitch_rad", &pitch, -10.0, 10.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->Get("yaw_rad", &yaw, -10.0, 10.0));
-  FLEETSLAM_RETURN_IF_ERROR(pose->CheckNoUnknownKeys());
-  m->T_vehicle_sensor = Eigen::Isometry3d::Identity();
-  m->T_vehicle_sensor.translation() = Eigen::Vector3d(x, y, z);
-  m->T_vehicle_sensor.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                     .toRotationMatrix();
+  FLEETSLAM_RETURN_IF_ERROR(ReadPose(&s, /*tilted=*/true, &m->T_vehicle_sensor));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_range_m", &m->max_range_m, 0.0, 1000.0));
   if (s.Raw("synthetic_scan").IsDefined()) {
     auto q = s.Child("synthetic_scan");

@@ -66,26 +66,26 @@ PointCloud Sweep(double x_m) {
   return c;
 }
 
-GridRaster DriveAndMap(bool synthetic, uint64_t* synthetic_cycles_out) {
-  EngineOptions options;
-  options.trajectory.alignment.enabled = false;  // no GNSS: the odometry frame is the world frame
-  FleetEngine engine(options);
-  EXPECT_TRUE(engine.RegisterVehicle(CloudOnlyVehicle(synthetic), std::nullopt).ok());
-  // 2 m/s along x for 10 s: wheel speed at 50 Hz, a sweep at 10 Hz (every 0.2 m).
+// Registers the vehicle and drives it at 2 m/s along x for `duration_s`: wheel speed at 50 Hz, a sweep at
+// 10 Hz (every 0.2 m); then finishes its trajectory.
+void Drive(bool synthetic, double duration_s, FleetEngine* engine) {
+  ASSERT_TRUE(engine->RegisterVehicle(CloudOnlyVehicle(synthetic), std::nullopt).ok());
   uint64_t seq = 0;
-  for (int k = 0; k <= 500; ++k) {
+  for (int k = 0; 0.02 * k <= duration_s + 1e-9; ++k) {
     const double t_s = 1.0 + 0.02 * k;
-    EXPECT_EQ(engine.Accept("cloud-car", {++seq, SecondsToNanos(t_s), WheelSpeed{2.0}}).kind, Kind::kAccepted);
+    ASSERT_EQ(engine->Accept("cloud-car", {++seq, SecondsToNanos(t_s), WheelSpeed{2.0}}).kind, Kind::kAccepted);
     if (k % 5 == 0) {
-      EXPECT_EQ(engine.Accept("cloud-car", {++seq, SecondsToNanos(t_s), Sweep(2.0 * (t_s - 1.0))}).kind, Kind::kAccepted);
+      ASSERT_EQ(engine->Accept("cloud-car", {++seq, SecondsToNanos(t_s), Sweep(2.0 * (t_s - 1.0))}).kind,
+                Kind::kAccepted);
     }
   }
-  EXPECT_TRUE(engine.FinishTrajectory("cloud-car", 30s).ok());
-  const auto trajectory = engine.GetTrajectory("cloud-car");
-  *synthetic_cycles_out = trajectory.ok() ? trajectory->size() : 0;
-  const auto map = engine.GetMap("default", WorldRegion{0.0, -6.0, 24.0, 8.0}, 0.0);
-  EXPECT_TRUE(map.ok()) << map.status().ToString();
-  return map.ok() ? *map : GridRaster{};
+  ASSERT_TRUE(engine->FinishTrajectory("cloud-car", 30s).ok());
+}
+
+EngineOptions WithoutGnss() {
+  EngineOptions options;
+  options.trajectory.alignment.enabled = false;  // no GNSS: the odometry frame is the world frame
+  return options;
 }
 
 // Occupancy (percent; kUnknownCell when unknown) of the cell at (x, y).
@@ -96,11 +96,15 @@ int CellAt(const GridRaster& g, double x, double y) {
 }
 
 TEST(SyntheticScanEngineTest, AVehicleWithOnlyAPointCloudSensorMapsTheWall) {
-  uint64_t cycles = 0;
-  const GridRaster map = DriveAndMap(/*synthetic=*/true, &cycles);
-  ASSERT_GT(map.width, 0u);
+  FleetEngine engine(WithoutGnss());
+  ASSERT_NO_FATAL_FAILURE(Drive(/*synthetic=*/true, 10.0, &engine));
   // A synthetic scan every 10 sweeps (1 s, 2 m) over 10 s, each a trajectory node.
-  EXPECT_EQ(cycles, 10u);
+  const auto trajectory = engine.GetTrajectory("cloud-car");
+  ASSERT_TRUE(trajectory.ok());
+  EXPECT_EQ(trajectory->size(), 10u);
+  const auto raster = engine.GetMap("default", WorldRegion{0.0, -6.0, 24.0, 8.0}, 0.0);
+  ASSERT_TRUE(raster.ok()) << raster.status().ToString();
+  const GridRaster& map = *raster;
   int wall = 0, wall_known = 0, in_front = 0, in_front_free = 0;
   for (double x = 4.0; x <= 18.0; x += 0.5) {
     // The most occupied cell within a cell of the wall line, the wall's thickness being a cell or two.
@@ -124,19 +128,8 @@ TEST(SyntheticScanEngineTest, AVehicleWithOnlyAPointCloudSensorMapsTheWall) {
 }
 
 TEST(SyntheticScanEngineTest, WithoutSyntheticScanOptionsTheCloudsDoNotEnterTheGrid) {
-  EngineOptions options;
-  options.trajectory.alignment.enabled = false;
-  FleetEngine engine(options);
-  ASSERT_TRUE(engine.RegisterVehicle(CloudOnlyVehicle(false), std::nullopt).ok());
-  uint64_t seq = 0;
-  for (int k = 0; k <= 100; ++k) {
-    const double t_s = 1.0 + 0.02 * k;
-    ASSERT_EQ(engine.Accept("cloud-car", {++seq, SecondsToNanos(t_s), WheelSpeed{2.0}}).kind, Kind::kAccepted);
-    if (k % 5 == 0) {
-      ASSERT_EQ(engine.Accept("cloud-car", {++seq, SecondsToNanos(t_s), Sweep(2.0 * (t_s - 1.0))}).kind, Kind::kAccepted);
-    }
-  }
-  ASSERT_TRUE(engine.FinishTrajectory("cloud-car", 30s).ok());
+  FleetEngine engine(WithoutGnss());
+  ASSERT_NO_FATAL_FAILURE(Drive(/*synthetic=*/false, 2.0, &engine));
   const auto trajectory = engine.GetTrajectory("cloud-car");
   ASSERT_TRUE(trajectory.ok());
   EXPECT_TRUE(trajectory->empty());
