@@ -24,7 +24,8 @@ fleetslam_library(fleetslam_engine
     fleet_engine_state.cc
     fleet_engine_merged_view.cc
   DEPS fleetslam_common fleetslam_transform fleetslam_sensor fleetslam_mapping fleetslam_io fleetslam_runtime fleetslam_geo
-       fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_merging fleetslam_boundaries)
+       fleetslam_radar fleetslam_ekf fleetslam_optimization fleetslam_scan_matching fleetslam_merging fleetslam_boundaries
+       fleetslam_pointcloud)
 
 if(FLEETSLAM_BUILD_TESTS)
   fleetslam_test(fleetslam_engine_test
@@ -45,5 +46,6 @@ if(FLEETSLAM_BUILD_TESTS)
       merged_view_grid_test.cc
       merged_view_test.cc
       warning_monitor_test.cc
+      synthetic_scan_engine_test.cc
     DEPS fleetslam_engine octomap)
 endif()
