@@ -84,7 +84,7 @@ if(FLEETSLAM_BUILD_TESTS)
             dataset/recorded_drive_log_test.cc
     DEPS fleetslam_dataset_log fleetslam_sim)
   fleetslam_test(fleetslam_merges_file_test SOURCES merges_file_test.cc DEPS fleetslam_merges_file)
-  fleetslam_test(fleetslam_warnings_file_test SOURCES warnings_file_test.cc DEPS fleetslam_warnings_file)
+  fleetslam_test(fleetslam_warnings_file_test SOURCES warnings_file_test.cc DEPS fleetslam_warnings_file fleetslam_eval)
   fleetslam_test(fleetslam_merged_view_image_test SOURCES merged_view_image_test.cc DEPS fleetslam_merged_view_image)
   fleetslam_test(fleetslam_progress_test SOURCES progress_test.cc DEPS fleetslam_progress)
   fleetslam_test(fleetslam_web_test SOURCES web/listen_address_test.cc web/update_fanout_test.cc web/map_tiles_test.cc

@@ -1,6 +1,6 @@
 // warnings.json: the collision warnings of a run (`fleetslam run --out DIR`), assessed by the engine every
 // engine.merged_view.warning_interval_s of the data (FleetEngine::AssessWarnings), read by
-// `fleetslam eval warnings --run DIR`:
+// `fleetslam eval warnings --run DIR` (core/eval/warnings_file.h; WarningsFileTest checks that the two agree):
 //   {"interval_s": 0.1, "ttc_warning_s": 2.0, "ttc_caution_s": 3.0,
 //    "vehicles": {"<ego id>": [{"stamp_ns": N, "cooperative": [W, ...], "own_sensors": [W, ...]}, ...]}}
 //   W = {"level": "none" | "caution" | "warning", "source_vehicle_id", "object_id", "is_vehicle",

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/eval/warnings_file.h"
+
 namespace fleetslam {
 namespace {
 
@@ -74,6 +76,29 @@ TEST(WarningsFileTest, WritesEveryAssessmentOfEachEgoWithTheObjectsPlaced) {
   EXPECT_TRUE(r["cooperative"][1]["is_vehicle"].get<bool>());
   ASSERT_EQ(r["own_sensors"].size(), 1u);
   EXPECT_EQ(r["own_sensors"][0]["level"], "none");
+}
+
+TEST(WarningsFileTest, WhatRunWritesIsWhatEvalWarningsReads) {
+  WarningsFile file;
+  file.Add(Event("car", 1000));
+  file.Add(Event("car", 2000));
+  const auto log = ParseWarningsFile(file.ToJson(MergedViewOptions{}).dump(), "warnings.json");
+  ASSERT_TRUE(log.ok()) << log.status().ToString();
+  ASSERT_EQ(log->vehicles.at("car").size(), 2u);
+  const WarningRecord& r = log->vehicles.at("car")[1];
+  EXPECT_EQ(r.stamp_ns, 2000);
+  ASSERT_EQ(r.cooperative.size(), 2u);
+  EXPECT_EQ(r.cooperative[0].level, WarningEntryLevel::kWarning);
+  EXPECT_EQ(r.cooperative[0].object_id, 4u);
+  EXPECT_TRUE(r.cooperative[0].occluded_from_ego);
+  ASSERT_TRUE(r.cooperative[0].ttc_s.has_value());
+  EXPECT_DOUBLE_EQ(*r.cooperative[0].ttc_s, 29.0 / 15.0);
+  EXPECT_DOUBLE_EQ(r.cooperative[0].x_m, 32.0);
+  EXPECT_FALSE(r.cooperative[1].ttc_s.has_value());
+  EXPECT_TRUE(r.cooperative[1].is_vehicle);
+  ASSERT_EQ(r.own_sensors.size(), 1u);
+  EXPECT_EQ(r.own_sensors[0].level, WarningEntryLevel::kNone);
+  EXPECT_DOUBLE_EQ(log->interval_s, MergedViewOptions{}.warning_interval_s);
 }
 
 }  // namespace
