@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")  # no display needed
 import matplotlib.pyplot as plt  # noqa: E402
+import grpc  # noqa: E402
 import numpy as np  # noqa: E402
 
 from fleetslam import FleetClient, FleetSlamError, LogFormatError  # noqa: E402
@@ -112,6 +113,16 @@ def main() -> int:
         default=os.environ.get("FLEETSLAM_SERVER", "127.0.0.1:50051"),
         help="HOST:PORT (default: $FLEETSLAM_SERVER or 127.0.0.1:50051)",
     )
+    parser.add_argument(
+        "--tls-ca",
+        default=os.environ.get("FLEETSLAM_TLS_CA", ""),
+        help="CA certificate (PEM) to verify a TLS server with (default: $FLEETSLAM_TLS_CA; none: plain text)",
+    )
+    parser.add_argument(
+        "--token",
+        default=os.environ.get("FLEETSLAM_TOKEN", ""),
+        help="bearer token for a server with a tokens file (default: $FLEETSLAM_TOKEN)",
+    )
     parser.add_argument("-o", "--out", required=True, help="PNG to write")
     parser.add_argument(
         "--rate",
@@ -138,8 +149,16 @@ def main() -> int:
         vehicles_by_map.setdefault(v.map_id or "default", []).append(v.vehicle_id)
     map_ids = sorted(vehicles_by_map)
 
+    credentials = None
+    if args.tls_ca:
+        try:
+            with open(args.tls_ca, "rb") as f:
+                credentials = grpc.ssl_channel_credentials(root_certificates=f.read())
+        except OSError as e:
+            print(f"replay_and_plot: --tls-ca: {e}", file=sys.stderr)
+            return 2
     try:
-        with FleetClient(args.server) as client:
+        with FleetClient(args.server, credentials=credentials, token=args.token or None) as client:
             client.wait_ready(5.0)
             reports = client.replay(args.log, rate=args.rate)
             for vehicle_id, r in reports.items():
