@@ -545,7 +545,8 @@ v1::GetMergedViewResponse ToProto(const MergedView& view) {
 static_assert(sizeof(SessionCounters) == 5 * 8, "SessionCounters changed: update VehicleStatus and ToProto");
 static_assert(sizeof(TrajectoryBuilderCounters) == 16 * 8,
               "TrajectoryBuilderCounters changed: update RadarFrontendCounters and ToProto");
-static_assert(sizeof(TrajectoryGraphCounters) == 21 * 8,
+// (Its two duration histograms are not in the API: the metrics endpoint exports them, server/metrics.h.)
+static_assert(sizeof(TrajectoryGraphCounters) == 21 * 8 + 2 * sizeof(DurationHistogram),
               "TrajectoryGraphCounters changed: update PoseGraphCounters and ToProto");
 static_assert(sizeof(LocalSlamCounters) == 7 * 8, "LocalSlamCounters changed: update its message and ToProto");
 static_assert(sizeof(RoadBoundaryCounters) == 5 * 8, "RoadBoundaryCounters changed: update its message and ToProto");

@@ -1,6 +1,7 @@
 #include "server/metrics.h"
 
 #include <cctype>
+#include <limits>
 
 #include <prometheus/text_serializer.h>
 
@@ -41,6 +42,18 @@ prometheus::ClientMetric CounterMetric(double value, std::vector<prometheus::Cli
   prometheus::ClientMetric metric;
   metric.label = std::move(labels);
   metric.counter.value = value;
+  return metric;
+}
+
+prometheus::ClientMetric HistogramMetric(const DurationHistogram& h, std::vector<prometheus::ClientMetric::Label> labels) {
+  prometheus::ClientMetric metric;
+  metric.label = std::move(labels);
+  metric.histogram.sample_count = h.count();
+  metric.histogram.sample_sum = h.sum_s();
+  for (std::size_t k = 0; k < DurationHistogram::kUpperBoundsS.size(); ++k) {
+    metric.histogram.bucket.push_back({h.CumulativeCount(k), DurationHistogram::kUpperBoundsS[k]});
+  }
+  metric.histogram.bucket.push_back({h.count(), std::numeric_limits<double>::infinity()});
   return metric;
 }
 
@@ -101,8 +114,16 @@ std::vector<prometheus::MetricFamily> ServerMetrics::Collect() const {
   auto loop = Family("fleetslam_pose_graph_last_loop_search_duration_seconds",
                      "Wall time of the vehicle's latest loop-closure search round (absent before the first)",
                      MetricType::Gauge);
+  auto solves = Family("fleetslam_pose_graph_solve_duration_seconds",
+                       "Wall time of each of the vehicle's pose-graph optimisations", MetricType::Histogram);
+  auto searches = Family("fleetslam_pose_graph_loop_search_duration_seconds",
+                         "Wall time of each of the vehicle's loop-closure search rounds", MetricType::Histogram);
   for (const VehicleStatusInfo& v : vehicles) {
     const std::vector<prometheus::ClientMetric::Label> label = {{"vehicle_id", v.vehicle.vehicle_id}};
+    if (v.pose_graph) {
+      solves.metric.push_back(HistogramMetric(v.pose_graph->optimization_durations, label));
+      searches.metric.push_back(HistogramMetric(v.pose_graph->loop_search_durations, label));
+    }
     queue.metric.push_back(GaugeMetric(static_cast<double>(v.queue_depth), label));
     scans.metric.push_back(CounterMetric(static_cast<double>(v.scans_processed), label));
     if (v.pose_graph && v.pose_graph->optimizations > 0) {
@@ -112,7 +133,7 @@ std::vector<prometheus::MetricFamily> ServerMetrics::Collect() const {
       loop.metric.push_back(GaugeMetric(v.pose_graph->last_loop_search_wall_s, label));
     }
   }
-  for (auto* f : {&queue, &scans, &solve, &loop}) families.push_back(std::move(*f));
+  for (auto* f : {&queue, &scans, &solve, &loop, &solves, &searches}) families.push_back(std::move(*f));
 
   auto tiles = Family("fleetslam_map_tiles", "Tiles of the map's global occupancy grid", MetricType::Gauge);
   auto memory = Family("fleetslam_map_memory_bytes", "Memory of the map's global occupancy grid", MetricType::Gauge);

@@ -76,6 +76,9 @@ TEST_F(ServerMetricsTest, EngineStatusIsReadAtEachScrape) {
   solved.pose_graph->optimizations = 3;
   solved.pose_graph->last_optimization_wall_s = 0.125;
   solved.pose_graph->loop_searches = 0;  // no search yet: no loop-search gauge for it
+  solved.pose_graph->optimization_durations.Observe(0.004);
+  solved.pose_graph->optimization_durations.Observe(0.125);
+  solved.pose_graph->optimization_durations.Observe(0.125);
   MapStatusInfo map;
   map.map_id = "city";
   map.tiles = 12;
@@ -94,6 +97,15 @@ TEST_F(ServerMetricsTest, EngineStatusIsReadAtEachScrape) {
   EXPECT_EQ(s.at(R"(fleetslam_pose_graph_last_solve_duration_seconds{vehicle_id="car-a"})"), 0.125);
   EXPECT_EQ(s.count(R"(fleetslam_pose_graph_last_solve_duration_seconds{vehicle_id="car-b"})"), 0u);
   EXPECT_EQ(s.count(R"(fleetslam_pose_graph_last_loop_search_duration_seconds{vehicle_id="car-a"})"), 0u);
+  // Every solve, as a histogram.
+  EXPECT_EQ(s.at(R"(fleetslam_pose_graph_solve_duration_seconds_count{vehicle_id="car-a"})"), 3);
+  EXPECT_NEAR(s.at(R"(fleetslam_pose_graph_solve_duration_seconds_sum{vehicle_id="car-a"})"), 0.254, 1e-12);
+  EXPECT_EQ(s.at(R"(fleetslam_pose_graph_solve_duration_seconds_bucket{vehicle_id="car-a",le="0.005"})"), 1);
+  EXPECT_EQ(s.at(R"(fleetslam_pose_graph_solve_duration_seconds_bucket{vehicle_id="car-a",le="0.1"})"), 1);
+  EXPECT_EQ(s.at(R"(fleetslam_pose_graph_solve_duration_seconds_bucket{vehicle_id="car-a",le="0.25"})"), 3);
+  EXPECT_EQ(s.at(R"(fleetslam_pose_graph_solve_duration_seconds_bucket{vehicle_id="car-a",le="+Inf"})"), 3);
+  EXPECT_EQ(s.at(R"(fleetslam_pose_graph_loop_search_duration_seconds_count{vehicle_id="car-a"})"), 0);
+  EXPECT_EQ(s.count(R"(fleetslam_pose_graph_solve_duration_seconds_count{vehicle_id="car-b"})"), 0u) << "no pose graph";
   EXPECT_EQ(s.at(R"(fleetslam_map_tiles{map_id="city"})"), 12);
   EXPECT_EQ(s.at(R"(fleetslam_map_memory_bytes{map_id="city"})"), 49152);
   EXPECT_EQ(s.count(R"(fleetslam_rpc_refused_total{code="unauthenticated"})"), 0u);  // no guard

@@ -409,6 +409,7 @@ Status TrajectoryGraph::SearchLoopClosures() {
     pending.clear();
   }
   counters_.last_loop_search_wall_s = Seconds(start);
+  counters_.loop_search_durations.Observe(counters_.last_loop_search_wall_s);
   return Status::Ok();
 }
 
@@ -440,6 +441,7 @@ Status TrajectoryGraph::Solve(bool full) {
   nodes_at_last_solve_ = nodes_in_graph_;
   ++counters_.optimizations;
   counters_.last_optimization_wall_s = Seconds(start);
+  counters_.optimization_durations.Observe(counters_.last_optimization_wall_s);
   return Status::Ok();
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/duration_histogram.h"
 #include "core/common/math.h"
 #include "core/ekf/ctra_ekf.h"
 #include "core/engine/local_slam.h"
@@ -129,6 +130,9 @@ struct TrajectoryGraphCounters {
   uint64_t nodes_rejected = 0;
   double last_optimization_wall_s = 0.0;
   double last_loop_search_wall_s = 0.0;
+  // Every optimisation's and loop-search round's wall time (the Prometheus histograms, docs/operations.md).
+  DurationHistogram optimization_durations;
+  DurationHistogram loop_search_durations;
 };
 
 // One loop closure in the graph, for diagnostics (fleetslam run --debug-dir).
