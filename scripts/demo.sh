@@ -17,6 +17,9 @@ scripts/build.sh --target fleetslam-server fleetslam
 out=out
 mkdir -p "$out"
 rm -f "$out"/map.* "$out"/trajectory_*.tum "$out"/summary.json "$out"/server.addr "$out"/pose_graph.g2o "$out"/state/demo.fsstate
+# The server's durable store of an earlier demo: its vehicles' trajectories are finished, so a second run would
+# recover them and refuse the drive. Each demo starts from an empty store.
+rm -f "$out"/state/fleetslam.db "$out"/state/fleetslam.db-wal "$out"/state/fleetslam.db-shm
 cli=build/bin/fleetslam
 
 echo "== simulating the drive"
