@@ -87,6 +87,25 @@ Status ReadPointCloudMount(YamlSection s, const std::string& where, PointCloudMo
   return s.CheckNoUnknownKeys();
 }
 
+// A list of mounts under `key` (absent: none), each read by `read`; errors name the file, line and entry.
+template <typename Mount>
+Status ReadMountList(const YAML::Node& list, const std::string& file, const std::string& key,
+                     Status (*read)(YamlSection, const std::string&, Mount*), std::vector<Mount>* out) {
+  if (!list.IsDefined()) return Status::Ok();
+  if (!list.IsSequence()) {
+    return InvalidArgument(file + ":" + std::to_string(list.Mark().line + 1) + ": " + key + ": expected a list");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string where = key + "[" + std::to_string(i) + "]";
+    YamlSection s(list[i], file, where);
+    FLEETSLAM_RETURN_IF_ERROR(s.CheckIsMap());
+    Mount m;
+    FLEETSLAM_RETURN_IF_ERROR(read(s, file + ": " + where, &m));
+    out->push_back(std::move(m));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<VehicleDescription> ParseVehicleYaml(const std::string& yaml_text, const std::string& file) {
@@ -121,33 +140,8 @@ StatusOr<VehicleDescription> ParseVehicleYaml(const std::string& yaml_text, cons
       }
     }
   }
-  if (radars.IsDefined()) {
-    if (!radars.IsSequence()) {
-      return InvalidArgument(file + ":" + std::to_string(radars.Mark().line + 1) + ": radars: expected a list");
-    }
-    for (std::size_t i = 0; i < radars.size(); ++i) {
-      const std::string where = "radars[" + std::to_string(i) + "]";
-      YamlSection s(radars[i], file, where);
-      FLEETSLAM_RETURN_IF_ERROR(s.CheckIsMap());
-      RadarMount m;
-      FLEETSLAM_RETURN_IF_ERROR(ReadMount(s, file + ": " + where, &m));
-      v.rig.radars.push_back(std::move(m));
-    }
-  }
-  if (point_clouds.IsDefined()) {
-    if (!point_clouds.IsSequence()) {
-      return InvalidArgument(file + ":" + std::to_string(point_clouds.Mark().line + 1) +
-                             ": point_clouds: expected a list");
-    }
-    for (std::size_t i = 0; i < point_clouds.size(); ++i) {
-      const std::string where = "point_clouds[" + std::to_string(i) + "]";
-      YamlSection s(point_clouds[i], file, where);
-      FLEETSLAM_RETURN_IF_ERROR(s.CheckIsMap());
-      PointCloudMount m;
-      FLEETSLAM_RETURN_IF_ERROR(ReadPointCloudMount(s, file + ": " + where, &m));
-      v.rig.point_clouds.push_back(std::move(m));
-    }
-  }
+  FLEETSLAM_RETURN_IF_ERROR(ReadMountList(radars, file, "radars", ReadMount, &v.rig.radars));
+  FLEETSLAM_RETURN_IF_ERROR(ReadMountList(point_clouds, file, "point_clouds", ReadPointCloudMount, &v.rig.point_clouds));
   FLEETSLAM_RETURN_IF_ERROR(ValidateVehicleDescription(v).WithContext(file));
   return v;
 }
