@@ -5,6 +5,7 @@
 #
 #   bench/run.sh [--vehicles N] [--duration S] [--seed N] [--scenario NAME] [--config FILE]
 #                [--rate R] [--max-in-flight M] [--durability log|none] [--keep DIR] [--json]
+#                [--flood] [--flood-limit MSGS_PER_S]
 #
 # The fleet: NAME:vehicles=N,only=K for K = 1..N (default urban-loop: N cars spread evenly along its 2.1 km
 # route, every log holding one car and the others driving in it as road users). Binaries come from
@@ -13,6 +14,12 @@
 #
 # --rate and --max-in-flight are passed to every replay (default: 0 = full speed, 4096 unacknowledged);
 # --durability overrides the config's server.durability (the store lives in the work directory).
+# --flood (docs/security.md "Limits"): every client streams with its own vehicle token (a tokens file, plain text
+# on loopback), and one more principal, "flooder", replays vehicle 1's log again (ids suffixed -flood) at full
+# speed meanwhile; --flood-limit sets server.limits.max_messages_per_s_per_principal for the run (default: the
+# config's). The flooder may be cut off (RESOURCE_EXHAUSTED): that is what is measured, not a failure. The JSON
+# gains flood_messages_acknowledged, flood_status and flood_limit_refusals; the ack percentiles are the
+# other clients'.
 #
 # Definitions (docs/performance.md):
 #   scans_per_s      radar scans processed by the server / wall time of the streaming phase
@@ -27,7 +34,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 vehicles=1 duration=240 seed=1 scenario=urban-loop config=config/server.yaml keep="" json=0 rate=0 in_flight=4096
-durability=""
+durability="" flood=0 flood_limit=""
 usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -41,6 +48,8 @@ while [[ $# -gt 0 ]]; do
     --max-in-flight) in_flight="$2"; shift 2 ;;
     --durability) durability="$2"; shift 2 ;;
     --json) json=1; shift ;;
+    --flood) flood=1; shift ;;
+    --flood-limit) flood_limit="$2"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bench/run.sh: unknown argument $1" >&2; usage >&2; exit 2 ;;
   esac
@@ -73,10 +82,35 @@ for k in $(seq 1 "$vehicles"); do
   "$cli" sim --scenario "$spec" --seed "$seed" --duration "$duration" -o "$work/v$k.log" --json > "$work/sim$k.json"
 done
 
+token_args=()
+if [[ $flood -eq 1 ]]; then
+  log "== tokens: one vehicle principal per client, and the flooder"
+  rm -f "$work/tokens.yaml"
+  for k in $(seq 1 "$vehicles"); do
+    ids=$(python3 -c "import json,sys; print(' '.join(json.load(open(sys.argv[1]))['vehicle_ids']))" "$work/sim$k.json")
+    # shellcheck disable=SC2086 # one scope argument per vehicle id
+    "$cli" token add --file "$work/tokens.yaml" --role vehicle --name "client-$k" --scope $ids > "$work/token$k" 2>/dev/null
+  done
+  ids=$(python3 -c "import json,sys; print(' '.join(i + '-flood' for i in json.load(open(sys.argv[1]))['vehicle_ids']))" "$work/sim1.json")
+  # shellcheck disable=SC2086
+  "$cli" token add --file "$work/tokens.yaml" --role vehicle --name flooder --scope $ids > "$work/token-flood" 2>/dev/null
+  "$cli" token add --file "$work/tokens.yaml" --role operator --name bench > "$work/tokenops" 2>/dev/null
+  token_args=(--tokens "$work/tokens.yaml")
+  if [[ -n "$flood_limit" ]]; then
+    python3 - "$config" "$work/config.yaml" "$flood_limit" <<'PY'
+import sys, yaml
+c = yaml.safe_load(open(sys.argv[1])) or {}
+c.setdefault("server", {}).setdefault("limits", {})["max_messages_per_s_per_principal"] = float(sys.argv[3])
+yaml.safe_dump(c, open(sys.argv[2], "w"))
+PY
+    config="$work/config.yaml"
+  fi
+fi
+
 log "== starting fleetslam-server"
 rm -f "$work/addr"
 "$server" --config "$config" --insecure --listen 127.0.0.1:0 --ready-file "$work/addr" --state-dir "$work/state" \
-  ${durability:+--durability "$durability"} > "$work/server.log" 2>&1 &
+  ${durability:+--durability "$durability"} "${token_args[@]}" > "$work/server.log" 2>&1 &
 server_pid=$!
 for _ in $(seq 1 300); do
   [[ -s "$work/addr" ]] && break
@@ -93,32 +127,47 @@ baseline_kb=$(awk '/^VmRSS:/ {print $2}' "/proc/$server_pid/status")
 log "== streaming $vehicles client(s) concurrently to $addr"
 start=$(date +%s.%N)
 pids=()
+# The CLI's connection arguments for client K (or "ops"): the server, and its token with --flood.
+connect() {
+  connection=(--server "$addr")
+  if [[ $flood -eq 1 ]]; then connection+=(--token "$(cat "$work/token$1")"); fi
+}
 for k in $(seq 1 "$vehicles"); do
-  "$cli" --server "$addr" replay "$work/v$k.log" --rate "$rate" --max-in-flight "$in_flight" \
+  connect "$k"
+  "$cli" "${connection[@]}" replay "$work/v$k.log" --rate "$rate" --max-in-flight "$in_flight" \
     --no-progress --json > "$work/replay$k.json" 2> "$work/replay$k.err" &
   pids+=($!)
 done
+flood_pid=""
+if [[ $flood -eq 1 ]]; then
+  "$cli" --server "$addr" --token "$(cat "$work/token-flood")" replay "$work/v1.log" --id-suffix -flood --rate 0 \
+    --no-progress --json > "$work/replay-flood.json" 2> "$work/replay-flood.err" &
+  flood_pid=$!
+fi
 failed=0
 for k in "${!pids[@]}"; do
   if ! wait "${pids[$k]}"; then failed=1; echo "bench/run.sh: client $((k + 1)) failed: $(cat "$work/replay$((k + 1)).err")" >&2; fi
 done
 end=$(date +%s.%N)
 [[ $failed -eq 0 ]] || exit 1
+flood_rc=0
+if [[ -n "$flood_pid" ]]; then wait "$flood_pid" || flood_rc=$?; fi
 kill -0 "$server_pid" 2>/dev/null || { echo "bench/run.sh: the server died; see $work/server.log" >&2; exit 1; }
 
 cpu1=$(cpu_ticks)
 hwm_kb=$(awk '/^VmHWM:/ {print $2}' "/proc/$server_pid/status")
 rss_kb=$(awk '/^VmRSS:/ {print $2}' "/proc/$server_pid/status")
-"$cli" --server "$addr" status --json > "$work/status.json"
+connect ops
+"$cli" "${connection[@]}" status --json > "$work/status.json"
 kill -TERM "$server_pid"
 wait "$server_pid" || { echo "bench/run.sh: the server exited with status $?" >&2; exit 1; }
 server_pid=""
 
 python3 - "$work" "$vehicles" "$duration" "$start" "$end" "$cpu0" "$cpu1" "$ticks" "$hwm_kb" "$rss_kb" "$json" \
-  "$scenario" "$seed" "$(nproc)" "$baseline_kb" "$rate" "$in_flight" <<'PY'
+  "$scenario" "$seed" "$(nproc)" "$baseline_kb" "$rate" "$in_flight" "$flood" "$flood_rc" <<'PY'
 import glob, json, math, sys
 (work, n, duration, start, end, cpu0, cpu1, ticks, hwm_kb, rss_kb, as_json, scenario, seed, cores, baseline_kb, rate,
- in_flight) = sys.argv[1:]
+ in_flight, flood, flood_rc) = sys.argv[1:]
 n, duration, wall = int(n), float(duration), float(end) - float(start)
 cpu_s = (int(cpu1) - int(cpu0)) / int(ticks)
 status = json.load(open(f"{work}/status.json"))
@@ -161,6 +210,15 @@ out = {
     "incremental_mb_per_km": round((peak_mb - baseline_mb) / km, 1) if km > 0 else None,
     "rejected": sum(r["rejected"] for r in replays),
 }
+if flood == "1":
+    try:
+        f = json.load(open(f"{work}/replay-flood.json"))
+        out["flood_messages_acknowledged"] = f.get("acknowledged", f.get("sent"))
+    except (OSError, ValueError):
+        out["flood_messages_acknowledged"] = None
+    err = open(f"{work}/replay-flood.err").read().strip().splitlines()
+    out["flood_status"] = "ok" if flood_rc == "0" else (err[-1] if err else f"exit {flood_rc}")
+    out["flood_limit_refusals"] = int(status.get("security", {}).get("limit_refusals", 0))
 if as_json == "1":
     print(json.dumps(out))
 else:
