@@ -25,7 +25,12 @@ void WarningsFile::Add(const WarningEvent& event) {
   std::vector<WarningEvent>& ego = events_[event.ego_vehicle_id];
   if (!ego.empty() && ego.back().stamp_ns == event.stamp_ns) return;
   ego.push_back(event);
-  ++records_;
+}
+
+std::size_t WarningsFile::size() const {
+  std::size_t n = 0;
+  for (const auto& [id, events] : events_) n += events.size();
+  return n;
 }
 
 nlohmann::json WarningsFile::ToJson(const MergedViewOptions& options) const {

@@ -1,14 +1,8 @@
 // warnings.json: the collision warnings of a run (`fleetslam run --out DIR`), assessed by the engine every
-// engine.merged_view.warning_interval_s of the data (FleetEngine::AssessWarnings), read by
-// `fleetslam eval warnings --run DIR` (core/eval/warnings_file.h; WarningsFileTest checks that the two agree):
-//   {"interval_s": 0.1, "ttc_warning_s": 2.0, "ttc_caution_s": 3.0,
-//    "vehicles": {"<ego id>": [{"stamp_ns": N, "cooperative": [W, ...], "own_sensors": [W, ...]}, ...]}}
-//   W = {"level": "none" | "caution" | "warning", "source_vehicle_id", "object_id", "is_vehicle",
-//        "occluded_from_ego", "gap_m", "closing_speed_mps", "ttc_s": number or null, "safe_gap_m",
-//        "x_m", "y_m"}   (x_m, y_m: the object's centre in the ego frame at stamp_ns)
-// One record per ego and assessment, in stamp order; `cooperative` from the merged view of the ego's map,
-// `own_sensors` from the ego's radars alone; both soonest first, objects ahead in the corridor with nothing due
-// (level "none") included.
+// engine.merged_view.warning_interval_s of the data (FleetEngine::AssessWarnings): one record per ego and
+// assessment, in stamp order, its `cooperative` and `own_sensors` warnings. The format, key by key, is
+// core/eval/warnings_file.h's, which `fleetslam eval warnings --run DIR` reads (WarningsFileTest checks that the
+// two agree).
 #pragma once
 
 #include <map>
@@ -31,12 +25,11 @@ class WarningsFile {
  public:
   // An assessment; one at the same stamp as the ego's previous record (no new data since) is not kept again.
   void Add(const WarningEvent& event);
-  std::size_t size() const { return records_; }
+  std::size_t size() const;
   nlohmann::json ToJson(const MergedViewOptions& options) const;
 
  private:
   std::map<std::string, std::vector<WarningEvent>> events_;
-  std::size_t records_ = 0;
 };
 
 }  // namespace fleetslam

@@ -74,7 +74,8 @@ server:
     max_streams: 1000
     max_streams_per_principal: 256
     # Sensor messages per second of one principal (a token bucket holding one second's worth); 0 = no limit.
-    # A car with four radars, IMU, wheel speed and GNSS sends about 300/s; a replay at full speed ~10,000/s.
+    # An urban-loop car with four radars, IMU, wheel speed and GNSS sends about 245/s; a full-speed replay of one
+    # car stayed under 2,000/s on 2 cores (docs/security.md "Limits").
     max_messages_per_s_per_principal: 50000
 
 engine:

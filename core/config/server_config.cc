@@ -10,6 +10,16 @@
 namespace fleetslam {
 namespace {
 
+// OK when `options` are valid (IsValid, which names the failing key first: "key: must be ..."); else
+// INVALID_ARGUMENT with that key placed in section `s` (file, line and path).
+template <typename Options>
+Status CheckOptions(const YamlSection& s, const Options& options) {
+  std::string error;
+  if (options.IsValid(&error)) return Status::Ok();
+  const std::string key = error.substr(0, error.find(": "));
+  return InvalidArgument(s.WherePath(key) + error.substr(key.size()));
+}
+
 Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("listen", &o->listen_address));
   auto tls = s.Child("tls");
@@ -54,10 +64,7 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(
       limits->Get("max_messages_per_s_per_principal", &o->limits.max_messages_per_s_per_principal, 0.0, 1e9));
   FLEETSLAM_RETURN_IF_ERROR(limits->CheckNoUnknownKeys());
-  if (std::string error; !o->limits.IsValid(&error)) {
-    const std::string key = error.substr(0, error.find(": "));
-    return InvalidArgument(limits->WherePath(key) + error.substr(key.size()));
-  }
+  FLEETSLAM_RETURN_IF_ERROR(CheckOptions(*limits, o->limits));
   if (!o->metrics_listen.empty() && o->metrics_listen.find(':') == std::string::npos) {
     return InvalidArgument("server.metrics_listen: \"" + o->metrics_listen +
                            "\" is not HOST:PORT (e.g. 127.0.0.1:9464; empty: no metrics endpoint)");
@@ -271,12 +278,7 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(ReadTrajectoryOptions(s, &o->trajectory));
   FLEETSLAM_RETURN_IF_ERROR(s.CheckNoUnknownKeys());
   // Every option, including those the file does not hold, in its valid range; the error names the key.
-  std::string error;
-  if (!o->IsValid(&error)) {
-    const std::string key = error.substr(0, error.find(": "));
-    return InvalidArgument(s.WherePath(key) + error.substr(key.size()));
-  }
-  return Status::Ok();
+  return CheckOptions(s, *o);
 }
 
 }  // namespace

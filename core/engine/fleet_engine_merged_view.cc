@@ -18,6 +18,15 @@ MergedViewSource SourceOf(const VehicleSession& s) {
   return source;
 }
 
+// The ego's map's other vehicles, each as SourceOf says.
+std::vector<MergedViewSource> OthersOf(const VehicleRegistry& registry, const VehicleSession& ego) {
+  std::vector<MergedViewSource> others;
+  for (const auto& s : registry.Sessions(ego.vehicle().map_id)) {
+    if (s->id() != ego.id()) others.push_back(SourceOf(*s));
+  }
+  return others;
+}
+
 // The warnings of a view with the objects they name (renumbered), without the rest of the view.
 WarningAssessment AssessmentOf(MergedView view) {
   WarningAssessment a;
@@ -34,12 +43,8 @@ WarningAssessment AssessmentOf(MergedView view) {
 StatusOr<MergedView> FleetEngine::GetMergedView(const std::string& ego_vehicle_id, double radius_m) const {
   FLEETSLAM_ASSIGN_OR_RETURN(const auto ego, FindSession(ego_vehicle_id));
   FLEETSLAM_RETURN_IF_ERROR(CheckMergedViewRadius(radius_m, options_.merged_view));  // before copying anything
-  std::vector<MergedViewSource> others;
-  for (const auto& s : registry_.Sessions(ego->vehicle().map_id)) {
-    if (s->id() != ego_vehicle_id) others.push_back(SourceOf(*s));
-  }
-  FLEETSLAM_ASSIGN_OR_RETURN(
-      MergedView view, BuildMergedView(SourceOf(*ego), others, radius_m, options_.merged_view, options_.live_grid));
+  FLEETSLAM_ASSIGN_OR_RETURN(MergedView view, BuildMergedView(SourceOf(*ego), OthersOf(registry_, *ego), radius_m,
+                                                              options_.merged_view, options_.live_grid));
   view.map_id = ego->vehicle().map_id;
   return view;
 }
@@ -48,12 +53,8 @@ StatusOr<WarningEvent> FleetEngine::AssessWarnings(const std::string& ego_vehicl
   FLEETSLAM_ASSIGN_OR_RETURN(const auto ego, FindSession(ego_vehicle_id));
   const MergedViewOptions& o = options_.merged_view;
   const MergedViewSource ego_source = SourceOf(*ego);
-  std::vector<MergedViewSource> others;
-  for (const auto& s : registry_.Sessions(ego->vehicle().map_id)) {
-    if (s->id() != ego_vehicle_id) others.push_back(SourceOf(*s));
-  }
-  FLEETSLAM_ASSIGN_OR_RETURN(MergedView fleet, BuildMergedView(ego_source, others, o.warning_radius_m, o,
-                                                               options_.live_grid, MergedViewGrid::kNone));
+  FLEETSLAM_ASSIGN_OR_RETURN(MergedView fleet, BuildMergedView(ego_source, OthersOf(registry_, *ego), o.warning_radius_m,
+                                                               o, options_.live_grid, MergedViewGrid::kNone));
   FLEETSLAM_ASSIGN_OR_RETURN(MergedView alone,
                              BuildMergedView(ego_source, {}, o.warning_radius_m, o, options_.live_grid, MergedViewGrid::kNone));
   WarningEvent event;
