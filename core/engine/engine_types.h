@@ -29,6 +29,7 @@ struct AcceptOutcome {
     kDuplicate,    // seq <= last accepted: ignored (a resumed stream re-sending)
     kRejected,     // this message is bad; `status` says why; the stream goes on
     kStreamError,  // the stream must end with `status` (finished, shutting down, queue full too long)
+    kQueueFull,    // Backpressure::kNone only: the vehicle's queue is full, nothing was taken; offer it again
   };
   Kind kind = Kind::kAccepted;
   Status status;
@@ -42,6 +43,10 @@ enum class Backpressure {
   // Until there is space: an offline reader (`fleetslam run`), which has no client to resume, waits for the
   // pipeline instead of failing.
   kWait,
+  // Not at all: kQueueFull at once (RESOURCE_EXHAUSTED saying the queue is full), nothing taken or counted.
+  // The server's streams, which must not block a gRPC thread, offer the message again later
+  // (server/stream_waiter.h) and end the stream after engine.enqueue_timeout_ms, as kBounded would.
+  kNone,
 };
 
 struct SessionCounters {

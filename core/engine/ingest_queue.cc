@@ -53,6 +53,10 @@ IngestQueue::Offered IngestQueue::Offer(SensorMessage message,
   }
   const auto deadline = std::chrono::steady_clock::now() + enqueue_timeout_;
   while (queue_.size() >= capacity_) {
+    if (backpressure == Backpressure::kNone) {
+      return {{Kind::kQueueFull,
+               ResourceExhausted(Where() + ": processing queue full (" + std::to_string(capacity_) + " messages)")}};
+    }
     if (backpressure == Backpressure::kWait) {
       changed_.Wait(&mu_);
     } else if (!changed_.WaitUntil(&mu_, deadline) && queue_.size() >= capacity_) {

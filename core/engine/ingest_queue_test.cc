@@ -93,6 +93,20 @@ TEST(IngestQueueTest, AFullQueueRefusesAfterTheTimeoutOrWaitsForTheConsumer) {
   EXPECT_EQ(q.counters().last_accepted_seq, 3u);
 }
 
+TEST(IngestQueueTest, WithoutBackpressureAFullQueueAnswersAtOnceAndTakesNothing) {
+  IngestQueue q("car-1", 1, 10s);  // kNone never waits, whatever the timeout
+  ASSERT_EQ(q.Offer(Msg(1, 1.0), AllValid, Backpressure::kNone).outcome.kind, Kind::kAccepted);
+  const auto full = q.Offer(Msg(2, 1.1), AllValid, Backpressure::kNone).outcome;
+  EXPECT_EQ(full.kind, Kind::kQueueFull);
+  EXPECT_EQ(full.status.code(), StatusCode::kResourceExhausted);
+  EXPECT_EQ(q.counters().last_accepted_seq, 1u);
+  EXPECT_EQ(q.counters().messages_rejected, 0u) << "a full queue is not the message's fault";
+  ASSERT_TRUE(q.Pop().has_value());
+  EXPECT_EQ(q.Offer(Msg(2, 1.1), AllValid, Backpressure::kNone).outcome.kind, Kind::kAccepted)
+      << "the same message offered again once there is space";
+  EXPECT_EQ(q.counters().last_accepted_seq, 2u);
+}
+
 TEST(IngestQueueTest, WaitProcessedReturnsOnceEverythingAcceptedIsProcessed) {
   IngestQueue q("car-1", 16, 1000ms);
   ASSERT_EQ(q.Offer(Msg(7, 1.0), AllValid, Backpressure::kBounded).outcome.kind, Kind::kAccepted);
