@@ -1,7 +1,7 @@
 # server: the gRPC layer. It translates with the API's library (api/), which the CLI and tools share.
 # Prometheus is the server's only: server/metrics.h (prometheus-cpp::core) and the exposer in server_main.cc (pull).
 fleetslam_library(fleetslam_service
-  SOURCES access_guard.cc fleetslam_service.cc ingest_handler.cc metrics.cc subscribe_handler.cc
+  SOURCES access_guard.cc fleetslam_service.cc ingest_reactor.cc metrics.cc stream_waiter.cc subscribe_reactor.cc
   DEPS fleetslam_api_translate fleetslam_api_state fleetslam_api_durable fleetslam_config fleetslam_security fleetslam_grpc
        spdlog::spdlog prometheus-cpp::core)
 target_compile_definitions(fleetslam_service PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
@@ -19,4 +19,5 @@ if(FLEETSLAM_BUILD_TESTS)
   target_compile_definitions(fleetslam_service_test PRIVATE FLEETSLAM_VERSION="${PROJECT_VERSION}")
   fleetslam_test(fleetslam_server_log_test SOURCES json_log_formatter_test.cc DEPS fleetslam_server_log)
   fleetslam_test(fleetslam_metrics_test SOURCES metrics_test.cc DEPS fleetslam_service)
+  fleetslam_test(fleetslam_stream_waiter_test SOURCES stream_waiter_test.cc DEPS fleetslam_service)
 endif()

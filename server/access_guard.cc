@@ -47,7 +47,7 @@ std::shared_ptr<const TokenStore> AccessGuard::store() const {
   return store_;
 }
 
-Status AccessGuard::Refused(const grpc::ServerContext& context, Status status) {
+Status AccessGuard::Refused(const grpc::ServerContextBase& context, Status status) {
   if (status.code() == StatusCode::kUnauthenticated) {
     ++unauthenticated_;
   } else {
@@ -57,7 +57,7 @@ Status AccessGuard::Refused(const grpc::ServerContext& context, Status status) {
   return status;
 }
 
-StatusOr<Principal> AccessGuard::Authenticate(const grpc::ServerContext& context) {
+StatusOr<Principal> AccessGuard::Authenticate(const grpc::ServerContextBase& context) {
   const std::shared_ptr<const TokenStore> tokens = store();
   if (!tokens) return Principal{"anonymous", Role::kOperator, {}, "insecure"};
 
@@ -97,14 +97,14 @@ StatusOr<Principal> AccessGuard::Authenticate(const grpc::ServerContext& context
                                           "$FLEETSLAM_TOKEN)"));
 }
 
-Status AccessGuard::Authorize(const grpc::ServerContext& context, const Principal& principal, Action action,
+Status AccessGuard::Authorize(const grpc::ServerContextBase& context, const Principal& principal, Action action,
                               const AccessTarget& target) {
   Status allowed = fleetslam::Authorize(principal, action, target);
   if (!allowed.ok()) return Refused(context, std::move(allowed));
   return Status::Ok();
 }
 
-Status AccessGuard::Check(const grpc::ServerContext& context, Action action, const AccessTarget& target) {
+Status AccessGuard::Check(const grpc::ServerContextBase& context, Action action, const AccessTarget& target) {
   FLEETSLAM_ASSIGN_OR_RETURN(const Principal principal, Authenticate(context));
   return Authorize(context, principal, action, target);
 }

@@ -33,19 +33,19 @@ class AccessGuard {
   Status Reload() FLEETSLAM_EXCLUDES(mu_);
 
   // The caller's principal, or UNAUTHENTICATED saying what is missing or wrong (counted and logged).
-  StatusOr<Principal> Authenticate(const grpc::ServerContext& context) FLEETSLAM_EXCLUDES(mu_);
+  StatusOr<Principal> Authenticate(const grpc::ServerContextBase& context) FLEETSLAM_EXCLUDES(mu_);
   // Authorize (core/security/authorization.h) with the refusal counted and logged.
-  Status Authorize(const grpc::ServerContext& context, const Principal& principal, Action action,
+  Status Authorize(const grpc::ServerContextBase& context, const Principal& principal, Action action,
                    const AccessTarget& target);
   // Both.
-  Status Check(const grpc::ServerContext& context, Action action, const AccessTarget& target);
+  Status Check(const grpc::ServerContextBase& context, Action action, const AccessTarget& target);
 
   v1::SecurityStatus ToStatusProto() const FLEETSLAM_EXCLUDES(mu_);
 
  private:
   explicit AccessGuard(Options options) : options_(std::move(options)) {}
   std::shared_ptr<const TokenStore> store() const FLEETSLAM_EXCLUDES(mu_);
-  Status Refused(const grpc::ServerContext& context, Status status);
+  Status Refused(const grpc::ServerContextBase& context, Status status);
 
   const Options options_;
   mutable Mutex mu_;

@@ -17,19 +17,7 @@ FleetSlamService::FleetSlamService(EngineInterface* engine, const ServerOptions&
       metrics_(std::make_shared<ServerMetrics>(engine, guard)),
       recovery_(std::move(recovery)),
       options_(options),
-      limits_(options.limits) {
-  // FleetSlam.Ingest's handler reads raw frames, so that a frame that does not parse ends the stream with an
-  // error (ingest_handler.cc). The method's index comes from the service's descriptor, not from its place in
-  // service.proto written down here.
-  const int ingest_method_index = v1::IngestRequest::descriptor()
-                                      ->file()
-                                      ->FindServiceByName("FleetSlam")
-                                      ->FindMethodByName("Ingest")
-                                      ->index();
-  MarkMethodStreamed(ingest_method_index,
-                     new grpc::internal::BidiStreamingHandler<FleetSlamService, grpc::ByteBuffer, v1::IngestResponse>(
-                         &FleetSlamService::IngestFrames, this));
-}
+      limits_(options.limits) {}
 
 std::string FleetSlamService::MapOf(const std::string& vehicle_id) const {
   for (const auto& v : engine_->ListVehicles("")) {
@@ -50,9 +38,12 @@ Status FleetSlamService::WaitStored(uint64_t ticket) const {
   return durable_->WaitDurable(ticket, std::chrono::milliseconds(options_.commit_wait_ms));
 }
 
-void FleetSlamService::BeginShutdown() { shutting_down_ = true; }
+void FleetSlamService::BeginShutdown() {
+  shutting_down_ = true;
+  EndSubscriptions();
+}
 
-Status FleetSlamService::Allow(const grpc::ServerContext* context, Action action, const AccessTarget& target) {
+Status FleetSlamService::Allow(const grpc::ServerContextBase* context, Action action, const AccessTarget& target) {
   if (!guard_) return Status::Ok();  // no guard (unit tests): every caller is the operator
   return guard_->Check(*context, action, target);
 }

@@ -11,7 +11,7 @@ fleetslam_warnings(fleetslam_test_support)
 fleetslam_test(fleetslam_e2e_test
   SOURCES e2e_replay_test.cc e2e_malformed_test.cc e2e_subscribe_test.cc e2e_boundaries_test.cc e2e_octomap_test.cc
           e2e_pose_graph_test.cc e2e_state_test.cc e2e_boundary_eval_test.cc e2e_metrics_test.cc
-          e2e_warnings_test.cc e2e_log_format_test.cc e2e_progress_test.cc
+          e2e_warnings_test.cc e2e_log_format_test.cc e2e_progress_test.cc e2e_many_streams_test.cc
   DEPS fleetslam_test_support fleetslam_client fleetslam_log fleetslam_api_translate fleetslam_config fleetslam_sim
        nlohmann_json::nlohmann_json PNG::PNG octomap
   LABELS e2e)
