@@ -22,9 +22,14 @@ server:
   tokens_file: ""
   # The Ingest stream acknowledges at least every N accepted messages (and on every rejection).
   ack_every: 32
+  # ... and, when a message arrives, if the oldest message not yet acknowledged was read this long ago
+  # (milliseconds; 0: by count only). At real time a car sends a message every few ms, so its acks come about
+  # this often instead of every 32 messages (~130 ms); at full speed ack_every comes first.
+  ack_interval_ms: 10
   # Largest gRPC message the server accepts, bytes. Larger messages are answered RESOURCE_EXHAUSTED.
   max_message_bytes: 67108864
-  # Upper bound on the number of RPCs served concurrently (gRPC sync server threads).
+  # Upper bound on the number of unary RPCs served concurrently (gRPC sync server threads). The streams, Ingest
+  # and Subscribe, hold no thread (callback API): server.limits bounds them.
   grpc_threads: 16
   # On SIGTERM / SIGINT: how long to wait for in-flight RPCs and queued processing before exiting.
   shutdown_grace_s: 30
@@ -99,6 +104,10 @@ engine:
     # Further is rejected (INVALID_ARGUMENT naming this key) and the stream goes on: without it one message with
     # seq 2^64-1 would make every later message of the vehicle a duplicate. 0: no limit.
     max_seq_gap: 1000000
+    # How far a message's stamp may lie ahead of the server's clock, seconds. Further is rejected: no sensor
+    # measures the future, and one message stamped in 2262 would make every later message of its sensor go back
+    # in time. Recorded logs are in the past and pass. 0: no limit.
+    max_future_stamp_s: 3600
     # Registrations beyond these answer RESOURCE_EXHAUSTED naming the key (restored states are not refused).
     max_vehicles: 10000
     max_maps: 1000

@@ -31,6 +31,7 @@ Status ReadServer(YamlSection s, ServerOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(s.Get("insecure", &o->insecure));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("tokens_file", &o->tokens_file));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("ack_every", &o->ack_every, 1, 100000));
+  FLEETSLAM_RETURN_IF_ERROR(s.Get("ack_interval_ms", &o->ack_interval_ms, 0, 60000));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("max_message_bytes", &o->max_message_bytes, 1024, 1024 * 1024 * 1024));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("grpc_threads", &o->grpc_threads, 2, 1024));
   FLEETSLAM_RETURN_IF_ERROR(s.Get("shutdown_grace_s", &o->shutdown_grace_s, 0, 3600));
@@ -221,6 +222,7 @@ Status ReadEngine(YamlSection s, EngineOptions* o) {
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("range_tolerance_m", &o->limits.range_tolerance_m, 0.0, 100.0));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_seq_gap", &o->limits.max_seq_gap, std::size_t{0},
                                         std::numeric_limits<std::size_t>::max()));
+  FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_future_stamp_s", &o->limits.max_future_stamp_s, 0.0, 1e9));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_vehicles", &o->max_vehicles, std::size_t{1}, std::size_t{1} << 24));
   FLEETSLAM_RETURN_IF_ERROR(limits->Get("max_maps", &o->max_maps, std::size_t{1}, std::size_t{1} << 24));
   FLEETSLAM_RETURN_IF_ERROR(limits->CheckNoUnknownKeys());

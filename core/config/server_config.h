@@ -26,6 +26,7 @@ struct ServerOptions {
   bool insecure = false;                           // plain text allowed (only when tls is not configured)
   std::string tokens_file;                         // bearer tokens, roles, scopes (core/security/token_store.h)
   int ack_every = 32;                              // Ingest acknowledges at least every N messages
+  int ack_interval_ms = 10;                        // ... and once its oldest unacknowledged message is this old (0: off)
   int max_message_bytes = 64 * 1024 * 1024;        // gRPC receive limit per message
   int grpc_threads = 16;                           // upper bound on concurrently served RPCs
   int shutdown_grace_s = 30;                       // how long SIGTERM waits for in-flight work

@@ -228,6 +228,7 @@ TEST(ServerConfigTest, ShippedServerYamlHoldsTheCodeDefaults) {
   EXPECT_EQ(m.consistency.min_consistent, merge.search.consistency.min_consistent);
   EXPECT_EQ(m.max_cached_targets, merge.search.max_cached_targets);
   EXPECT_EQ(shipped->server.ack_every, server.ack_every);
+  EXPECT_EQ(shipped->server.ack_interval_ms, server.ack_interval_ms);
   EXPECT_EQ(shipped->server.log_format, server.log_format);
   EXPECT_EQ(shipped->server.durability, server.durability);
   EXPECT_EQ(shipped->server.store_file, server.store_file);

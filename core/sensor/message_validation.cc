@@ -1,5 +1,6 @@
 #include "core/sensor/message_validation.h"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -14,6 +15,7 @@ bool MessageLimits::IsValid(std::string* error) const {
       .AtLeast("max_points_per_cloud", max_points_per_cloud, 1)
       .InClosed("fov_tolerance_rad", fov_tolerance_rad, 0.0, kPi)
       .NonNegative("range_tolerance_m", range_tolerance_m)
+      .NonNegative("max_future_stamp_s", max_future_stamp_s)
       .ok();
 }
 namespace {
@@ -132,6 +134,16 @@ struct PayloadValidator {
 Status ValidateSensorMessage(const SensorRig& rig, const SensorMessage& message, const MessageLimits& limits) {
   if (message.seq == 0) return InvalidArgument("seq: must be >= 1");
   if (message.stamp_ns <= 0) return InvalidArgument("stamp_ns: must be > 0, got " + std::to_string(message.stamp_ns));
+  if (limits.max_future_stamp_s > 0.0) {
+    const double now_ns = static_cast<double>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+    if (static_cast<double>(message.stamp_ns) > now_ns + limits.max_future_stamp_s * 1e9) {
+      return InvalidArgument("stamp_ns: " + std::to_string(message.stamp_ns) +
+                             " is more than engine.limits.max_future_stamp_s (" + Num(limits.max_future_stamp_s) +
+                             " s) ahead of the server's clock (" + std::to_string(static_cast<int64_t>(now_ns)) +
+                             "): a clock or encoding error");
+    }
+  }
   return std::visit(PayloadValidator{rig, limits}, message.payload);
 }
 

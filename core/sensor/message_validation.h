@@ -21,6 +21,10 @@ struct MessageLimits {
   // further is rejected (INVALID_ARGUMENT naming this limit) and the stream goes on. 0 = no limit. Checked where
   // seqs are accepted (core/engine/ingest_queue.h), not per message.
   std::size_t max_seq_gap = 1'000'000;
+  // How far a message's stamp may lie ahead of the server's clock (system_clock); further is rejected: no sensor
+  // measures the future, and one message stamped in the year 2262 would make every later message of its sensor
+  // "go back in time". Recorded logs are in the past and pass. 0 = no limit.
+  double max_future_stamp_s = 3600.0;
 
   bool IsValid(std::string* error) const;
 };

@@ -2,10 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <limits>
 
 #include "core/common/testing/invalid_options.h"
-
 #include "core/sensor/test_rigs.h"
 
 namespace fleetslam {
@@ -18,6 +18,7 @@ TEST(MessageLimitsTest, LimitsAreValidated) {
       FLEETSLAM_SPOIL(fov_tolerance_rad, -0.01),
       FLEETSLAM_SPOIL(fov_tolerance_rad, 4.0),
       FLEETSLAM_SPOIL(range_tolerance_m, -0.5),
+      FLEETSLAM_SPOIL(max_future_stamp_s, -1.0),
   });
 }
 
@@ -65,6 +66,25 @@ TEST_F(MessageValidationTest, RejectsUnknownSensorAndTooManyDetections) {
   limits_.max_detections_per_scan = 2;
   EXPECT_NE(Validate(Scan({Detection(5, 0), Detection(5, 0), Detection(5, 0)})).message().find("exceed the limit"),
             std::string::npos);
+}
+
+TEST_F(MessageValidationTest, AStampFarInTheServersFutureIsRejectedUnlessTheLimitIsOff) {
+  SensorMessage m;
+  m.seq = 1;
+  m.payload = WheelSpeed{3.0};
+  const int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch()).count();
+  m.stamp_ns = now_ns + 60'000'000'000;  // a minute ahead: a vehicle's clock may be off by that much
+  EXPECT_TRUE(Validate(m).ok()) << Validate(m).ToString();
+  m.stamp_ns = std::numeric_limits<int64_t>::max();  // the year 2262
+  const Status far = Validate(m);
+  EXPECT_EQ(far.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(far.message().find("more than engine.limits.max_future_stamp_s (3600 s) ahead of the server's clock"),
+            std::string::npos)
+      << far.message();
+  MessageLimits unlimited;
+  unlimited.max_future_stamp_s = 0.0;
+  EXPECT_TRUE(ValidateSensorMessage(rig_, m, unlimited).ok());
 }
 
 TEST_F(MessageValidationTest, ChecksSeqStampAndOtherPayloads) {
