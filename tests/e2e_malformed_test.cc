@@ -5,6 +5,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <random>
 
 #include <grpcpp/impl/rpc_method.h>
 #include <grpcpp/support/sync_stream.h>
@@ -282,6 +284,122 @@ TEST_F(MalformedE2eTest, AFrameThatIsNotAnIngestRequestEndsTheStreamWithAnError)
   ASSERT_TRUE(again.Write(open));
   ASSERT_TRUE(again.Write(Wheel(2, 1'100'000'000, 2.0)));
   EXPECT_TRUE(again.Finish(&responses).ok());
+}
+
+// Issue 20's hostile-input corpus: 5,000 messages drawn at random (seeded) from eleven kinds of bad input, each
+// answered by its own rejection naming what is wrong, the server alive and serving throughout, and a good
+// message after them taken.
+TEST_F(MalformedE2eTest, FiveThousandAdversarialMessagesAreRejectedOneByOneAndTheServerServesOn) {
+  Register("adversary");
+  grpc::ClientContext context;
+  auto stream = client_->stub()->Ingest(&context);
+  v1::IngestRequest open;
+  open.mutable_open()->set_vehicle_id("adversary");
+  ASSERT_TRUE(stream->Write(open));
+  v1::IngestResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+
+  std::mt19937_64 rng(20);
+  const auto pick = [&](std::initializer_list<double> values) {
+    return *(values.begin() + std::uniform_int_distribution<std::size_t>(0, values.size() - 1)(rng));
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const int64_t t0 = 1'000'000'000;
+  constexpr int kMessages = 5000;
+  std::map<std::string, int> per_kind;
+  for (int i = 0; i < kMessages; ++i) {
+    const uint64_t seq = static_cast<uint64_t>(i) + 1;
+    const int64_t stamp = t0 + static_cast<int64_t>(i) * 1'000'000;
+    v1::IngestRequest r;
+    v1::SensorMessage* m = r.mutable_message();
+    m->set_seq(seq);
+    m->set_stamp_ns(stamp);
+    std::string expected;  // in the rejection's message
+    switch (std::uniform_int_distribution<int>(0, 10)(rng)) {
+      case 0:  // not finite, or beyond any car
+        m->mutable_wheel_speed()->set_speed_mps(pick({nan, inf, -inf, 1e308, -101.0}));
+        expected = "wheel_speed.speed_mps";
+        break;
+      case 1: {
+        auto* d = m->mutable_radar_scan()->add_detections();
+        m->mutable_radar_scan()->set_sensor_id("front");
+        d->set_range_m(pick({nan, inf, -1.0, 1e9}));
+        expected = "radar_scan.detections[0].range_m";
+        break;
+      }
+      case 2:
+        m->mutable_imu()->mutable_angular_velocity_radps()->set_z(pick({nan, inf, -inf, 1e6}));
+        expected = "imu.angular_velocity_radps.z";
+        break;
+      case 3:
+        m->mutable_imu()->mutable_linear_acceleration_mps2()->set_x(pick({nan, -inf, 1e300}));
+        expected = "imu.linear_acceleration_mps2.x";
+        break;
+      case 4:  // no time, or negative time
+        m->set_stamp_ns(static_cast<int64_t>(pick({0.0, -1.0, -9.2e18})));
+        m->mutable_wheel_speed()->set_speed_mps(1.0);
+        expected = "stamp_ns: must be > 0";
+        break;
+      case 5:  // the far future: would make every later message of the sensor go back in time
+        m->set_stamp_ns(std::numeric_limits<int64_t>::max() - static_cast<int64_t>(rng() % 1'000'000));
+        m->mutable_wheel_speed()->set_speed_mps(1.0);
+        expected = "engine.limits.max_future_stamp_s";
+        break;
+      case 6: {  // a sensor the rig does not have
+        m->mutable_radar_scan()->set_sensor_id("roof-" + std::to_string(rng() % 1000));
+        auto* d = m->mutable_radar_scan()->add_detections();
+        d->set_range_m(10.0);
+        expected = "radar_scan.sensor_id";
+        break;
+      }
+      case 7: {  // more detections than any scan may hold
+        m->mutable_radar_scan()->set_sensor_id("front");
+        for (int k = 0; k < 5000; ++k) m->mutable_radar_scan()->add_detections()->set_range_m(20.0);
+        expected = "exceed the limit of 4096";
+        break;
+      }
+      case 8: {  // not a whole number of points
+        auto* c = m->mutable_point_cloud();
+        c->set_sensor_id("lidar");
+        const int values = 3 * static_cast<int>(rng() % 100) + 1 + static_cast<int>(rng() % 2);
+        for (int k = 0; k < values; ++k) c->add_xyz_m(1.0f);
+        expected = "not a multiple of 3";
+        break;
+      }
+      case 9:
+        m->mutable_gnss()->mutable_position()->set_latitude_deg(pick({nan, 91.0, -1e9}));
+        m->mutable_gnss()->set_horizontal_accuracy_m(2.0);
+        expected = "gnss.position.latitude_deg";
+        break;
+      default:  // nothing in it
+        expected = "payload";
+        break;
+    }
+    ++per_kind[expected];
+    ASSERT_TRUE(stream->Write(r)) << "message " << i;
+    ASSERT_TRUE(stream->Read(&response)) << "message " << i << ": the stream ended";
+    ASSERT_EQ(response.ack().rejections_size(), 1) << "message " << i << " (" << expected << ") was not rejected";
+    EXPECT_EQ(response.ack().rejections(0).seq(), seq);
+    EXPECT_EQ(response.ack().rejections(0).code(), static_cast<int>(grpc::StatusCode::INVALID_ARGUMENT));
+    ASSERT_NE(response.ack().rejections(0).message().find(expected), std::string::npos)
+        << "message " << i << ": " << response.ack().rejections(0).message();
+  }
+  EXPECT_EQ(per_kind.size(), 11u) << "every kind drawn";
+  // The server still serves: a query answers, and a good message after the corpus is taken.
+  const auto status = client_->GetStatus();
+  ASSERT_TRUE(status.ok()) << status.status().ToString();
+  for (const auto& v : status->vehicles()) {
+    if (v.vehicle_id() == "adversary") {
+      EXPECT_EQ(v.messages_rejected(), static_cast<uint64_t>(kMessages));
+    }
+  }
+  ASSERT_TRUE(stream->Write(Wheel(kMessages + 1, t0 + int64_t{kMessages} * 1'000'000, 5.0)));
+  ASSERT_TRUE(stream->Read(&response));
+  EXPECT_EQ(response.ack().rejections_size(), 0);
+  EXPECT_EQ(response.ack().last_accepted_seq(), static_cast<uint64_t>(kMessages) + 1);
+  stream->WritesDone();
+  while (stream->Read(&response)) {}
+  EXPECT_TRUE(stream->Finish().ok());
 }
 
 TEST_F(MalformedE2eTest, ASeqOfTwoToThe64MinusOneIsRefusedAndTheRealDriveStillReplays) {
