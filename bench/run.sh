@@ -32,6 +32,7 @@
 #                    incremental_mb_per_km = (peak_rss_mb - baseline_rss_mb) / km, baseline = RSS once ready
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source bench/lib.sh
 
 vehicles=1 duration=240 seed=1 scenario=urban-loop config=config/server.yaml keep="" json=0 rate=0 in_flight=4096
 durability="" flood=0 flood_limit=""
@@ -108,21 +109,11 @@ PY
 fi
 
 log "== starting fleetslam-server"
-rm -f "$work/addr"
-"$server" --config "$config" --insecure --listen 127.0.0.1:0 --ready-file "$work/addr" --state-dir "$work/state" \
-  ${durability:+--durability "$durability"} "${token_args[@]}" > "$work/server.log" 2>&1 &
-server_pid=$!
-for _ in $(seq 1 300); do
-  [[ -s "$work/addr" ]] && break
-  kill -0 "$server_pid" 2>/dev/null || { echo "bench/run.sh: the server exited; see $work/server.log" >&2; exit 1; }
-  sleep 0.1
-done
-[[ -s "$work/addr" ]] || { echo "bench/run.sh: the server did not become ready" >&2; exit 1; }
-addr=$(cat "$work/addr")
+bench_start_server "$work" "$config" ${durability:+--durability "$durability"} "${token_args[@]}"
 ticks=$(getconf CLK_TCK)
-cpu_ticks() { awk '{print $14 + $15}' "/proc/$server_pid/stat"; }  # utime + stime (after the comm field)
+cpu_ticks() { bench_cpu_ticks "$server_pid"; }
 cpu0=$(cpu_ticks)
-baseline_kb=$(awk '/^VmRSS:/ {print $2}' "/proc/$server_pid/status")
+baseline_kb=$(bench_status_kb "$server_pid" VmRSS)
 
 log "== streaming $vehicles client(s) concurrently to $addr"
 start=$(date +%s.%N)
@@ -155,8 +146,8 @@ if [[ -n "$flood_pid" ]]; then wait "$flood_pid" || flood_rc=$?; fi
 kill -0 "$server_pid" 2>/dev/null || { echo "bench/run.sh: the server died; see $work/server.log" >&2; exit 1; }
 
 cpu1=$(cpu_ticks)
-hwm_kb=$(awk '/^VmHWM:/ {print $2}' "/proc/$server_pid/status")
-rss_kb=$(awk '/^VmRSS:/ {print $2}' "/proc/$server_pid/status")
+hwm_kb=$(bench_status_kb "$server_pid" VmHWM)
+rss_kb=$(bench_status_kb "$server_pid" VmRSS)
 connect ops
 "$cli" "${connection[@]}" status --json > "$work/status.json"
 kill -TERM "$server_pid"

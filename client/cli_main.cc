@@ -73,6 +73,12 @@ int main(int argc, char** argv) {
   rep->add_flag("!--no-progress", replay.progress, "no progress bar");
   rep->add_flag("--json", g.json, "machine-readable summary");
   rep->add_option("--id-suffix", replay.vehicles.id_suffix, "append this to every vehicle id of the log");
+  rep->add_option("--copies", replay.copies,
+                  "load test: stream every vehicle N times at once, as ID-1 .. ID-N, on one channel")
+      ->check(CLI::PositiveNumber);
+  rep->add_option("--sensors", replay.sensors,
+                  "stream only these payloads: radar_scan, wheel_speed, imu, gnss, point_cloud (default: all)")
+      ->delimiter(',');
   rep->add_flag("--localize", replay.vehicles.localize,
                 "register the vehicles for localization only: they localize in the existing map without changing it");
   rep->callback([&] { rc = Replay(g, replay); });

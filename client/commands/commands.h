@@ -102,6 +102,12 @@ struct ReplayOptions {
   int max_attempts = 12;      // stream attempts per vehicle (StreamOptions, client/fleet_client.h)
   int backoff_max_ms = 5000;  // the longest wait between them
   LogVehicleOptions vehicles;
+  // Load tests (bench/load.sh): every vehicle of the log is streamed `copies` times at once, as vehicles
+  // ID-1 .. ID-N (after id_suffix), each on its own stream of the one channel.
+  int copies = 1;
+  // Only these payloads (radar_scan, wheel_speed, imu, gnss, point_cloud) are streamed; empty: all. The others'
+  // seqs are left out (gaps are allowed).
+  std::vector<std::string> sensors;
 };
 int Replay(const Global& g, const ReplayOptions& o);
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "api/translate.h"
@@ -76,6 +77,44 @@ class StampNotingSource final : public MessageSource {
   std::atomic<int64_t>* stamp_ns_;
 };
 
+// Only the messages whose payload is one of `payloads` (the oneof's field names).
+class PayloadFilterSource final : public MessageSource {
+ public:
+  PayloadFilterSource(MessageSource* source, std::set<int> payload_cases)
+      : source_(source), payload_cases_(std::move(payload_cases)) {}
+  Status Restart() override { return source_->Restart(); }
+  bool Next(v1::SensorMessage* message) override {
+    while (source_->Next(message)) {
+      if (payload_cases_.count(static_cast<int>(message->payload_case())) > 0) return true;
+    }
+    return false;
+  }
+  Status status() const override { return source_->status(); }
+
+ private:
+  MessageSource* source_;
+  std::set<int> payload_cases_;
+};
+
+// The oneof cases named by --sensors, or INVALID_ARGUMENT naming the unknown one.
+StatusOr<std::set<int>> PayloadCases(const std::vector<std::string>& names) {
+  const auto* oneof = v1::SensorMessage::descriptor()->FindOneofByName("payload");
+  std::set<int> cases;
+  for (const std::string& name : names) {
+    const google::protobuf::FieldDescriptor* field = nullptr;
+    for (int k = 0; k < oneof->field_count(); ++k) {
+      if (oneof->field(k)->name() == name) field = oneof->field(k);
+    }
+    if (field == nullptr) {
+      std::string known;
+      for (int k = 0; k < oneof->field_count(); ++k) known += (k ? ", " : "") + oneof->field(k)->name();
+      return InvalidArgument("--sensors: unknown payload \"" + name + "\" (one of " + known + ")");
+    }
+    cases.insert(field->number());
+  }
+  return cases;
+}
+
 int RegisterAll(FleetClient* client, const v1::LogHeader& header, const LogVehicleOptions& options, bool quiet) {
   for (int i = 0; i < header.vehicles_size(); ++i) {
     const v1::RegisterVehicleRequest request = RegistrationFor(header, i, options);
@@ -128,12 +167,34 @@ int Replay(const Global& g, const ReplayOptions& o) {
   const uint64_t total = extent->records;
   auto client = ConnectOrReport(g);
   if (!client) return 1;
-  if (const int rc = RegisterAll(client.get(), header, o.vehicles, g.json || !o.progress); rc != 0) return rc;
+  if (o.copies < 1) return Fail("replay", InvalidArgument("--copies must be at least 1")) + 1;
+  std::optional<std::set<int>> payloads;
+  if (!o.sensors.empty()) {
+    auto cases = PayloadCases(o.sensors);
+    if (!cases.ok()) return Fail("replay", cases.status()) + 1;
+    payloads = std::move(*cases);
+  }
+  // One stream per vehicle of the log and copy.
+  const std::size_t vehicles = static_cast<std::size_t>(header.vehicles_size());
+  const std::size_t copies = static_cast<std::size_t>(o.copies);
+  std::vector<LogVehicleOptions> copy_options(copies, o.vehicles);
+  if (copies > 1) {
+    for (std::size_t c = 0; c < copies; ++c) copy_options[c].id_suffix += "-" + std::to_string(c + 1);
+  }
+  for (const LogVehicleOptions& options : copy_options) {
+    if (const int rc = RegisterAll(client.get(), header, options, g.json || !o.progress || copies > 1); rc != 0) {
+      return rc;
+    }
+  }
 
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = static_cast<std::size_t>(header.vehicles_size());
+  const std::size_t n = vehicles * copies;  // stream s: vehicle s % vehicles of copy s / vehicles
+  const auto vehicle_of = [&](std::size_t s) { return static_cast<int>(s % vehicles); };
+  const auto stream_id = [&](std::size_t s) {
+    return header.vehicles(vehicle_of(s)).vehicle_id() + copy_options[s / vehicles].id_suffix;
+  };
   std::vector<StreamProgress> progress(n);
-  std::vector<std::atomic<int64_t>> streamed_stamp_ns(n);  // of each vehicle's latest message handed to its stream
+  std::vector<std::atomic<int64_t>> streamed_stamp_ns(n);  // of each stream's latest message handed to it
   for (auto& stamp : streamed_stamp_ns) stamp = extent->first_stamp_ns;
   std::vector<StreamReport> reports(n);
   std::vector<std::thread> threads;
@@ -144,17 +205,19 @@ int Replay(const Global& g, const ReplayOptions& o) {
   options.backoff_max = std::chrono::milliseconds(o.backoff_max_ms);
   for (std::size_t i = 0; i < n; ++i) {
     threads.emplace_back([&, i, options]() mutable {
-      const std::string& log_id = header.vehicles(static_cast<int>(i)).vehicle_id();
-      options.registration = RegistrationFor(header, static_cast<int>(i), o.vehicles);
+      const std::string& log_id = header.vehicles(vehicle_of(i)).vehicle_id();
+      options.registration = RegistrationFor(header, vehicle_of(i), copy_options[i / vehicles]);
       LogVehicleSource log_source(o.log, log_id);
-      StampNotingSource source(&log_source, &streamed_stamp_ns[i]);
-      reports[i] = client->StreamVehicle(log_id + o.vehicles.id_suffix, &source, options, &progress[i]);
+      PayloadFilterSource filtered(&log_source, payloads.value_or(std::set<int>{}));
+      MessageSource* source = payloads ? static_cast<MessageSource*>(&filtered) : &log_source;
+      StampNotingSource noted(source, &streamed_stamp_ns[i]);
+      reports[i] = client->StreamVehicle(stream_id(i), &noted, options, &progress[i]);
     });
   }
   // Messages sent of the log's, and the data time of the vehicle furthest behind.
   ProgressLine bar("replay", "messages", o.progress && ProgressLine::TerminalWanted(g.json));
   bar.Follow([&] {
-    ProgressCounts counts{0, total, extent->span_s(), extent->span_s()};
+    ProgressCounts counts{0, total * copies, extent->span_s(), extent->span_s()};  // all payloads (--sensors: fewer)
     for (std::size_t i = 0; i < n; ++i) {
       counts.done += progress[i].sent;
       counts.data_s = std::min(counts.data_s, static_cast<double>(streamed_stamp_ns[i] - extent->first_stamp_ns) * 1e-9);
@@ -165,17 +228,24 @@ int Replay(const Global& g, const ReplayOptions& o) {
   bar.Finish();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // The log's messages that the server acknowledged (each vehicle's up to its acknowledged seq).
-  std::map<std::string, uint64_t> acknowledged_seq;
+  // The log's messages that the server acknowledged (each stream's up to its acknowledged seq), of the payloads
+  // streamed.
+  std::map<std::string, std::vector<uint64_t>> acknowledged_seq;  // log vehicle id -> per copy
   for (std::size_t i = 0; i < n; ++i) {
-    acknowledged_seq[header.vehicles(static_cast<int>(i)).vehicle_id()] = reports[i].acknowledged_seq();
+    auto& per_copy = acknowledged_seq[header.vehicles(vehicle_of(i)).vehicle_id()];
+    per_copy.resize(copies, 0);
+    per_copy[i / vehicles] = reports[i].acknowledged_seq();
   }
   uint64_t acknowledged = 0;
+  uint64_t offered = 0;  // the log's messages of the payloads streamed, times the copies
   if (auto again = LogReader::Open(o.log); again.ok()) {
     v1::LogRecord record;
     while ((*again)->Next(&record)) {
+      if (payloads && payloads->count(static_cast<int>(record.message().payload_case())) == 0) continue;
       const auto it = acknowledged_seq.find(record.vehicle_id());
-      if (it != acknowledged_seq.end() && record.message().seq() <= it->second) ++acknowledged;
+      if (it == acknowledged_seq.end()) continue;
+      offered += copies;
+      for (uint64_t seq : it->second) acknowledged += record.message().seq() <= seq ? 1 : 0;
     }
   }
   int rc = 0;
@@ -183,7 +253,7 @@ int Replay(const Global& g, const ReplayOptions& o) {
   nlohmann::json per_vehicle = nlohmann::json::object();
   std::vector<float> all_latencies_ms;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string id = header.vehicles(static_cast<int>(i)).vehicle_id() + o.vehicles.id_suffix;
+    const std::string id = stream_id(i);
     const StreamReport& r = reports[i];
     if (!r.status.ok()) rc = Fail("replay " + id, r.status);
     sent += r.sent;
@@ -210,7 +280,7 @@ int Replay(const Global& g, const ReplayOptions& o) {
   if (rc == 0 && rejected > 0) rc = 3;
   const nlohmann::json latency = LatencySummary(all_latencies_ms);
   if (g.json) {
-    PrintJson({{"log", o.log}, {"messages", total}, {"sent", sent}, {"acknowledged", acknowledged},
+    PrintJson({{"log", o.log}, {"messages", offered}, {"streams", n}, {"sent", sent}, {"acknowledged", acknowledged},
                {"rejected", rejected},
                {"skipped_already_accepted", skipped}, {"wall_s", wall_s}, {"vehicles", per_vehicle},
                {"ack_latency_ms", latency}});
@@ -218,7 +288,7 @@ int Replay(const Global& g, const ReplayOptions& o) {
     // What the server acknowledged (durably when it says so), not what was written to the socket.
     std::printf("acknowledged %llu of %llu messages%s for %zu vehicles in %.2f s (%llu sent, %llu rejected, "
                 "%llu already accepted)\n",
-                static_cast<unsigned long long>(acknowledged), static_cast<unsigned long long>(total),
+                static_cast<unsigned long long>(acknowledged), static_cast<unsigned long long>(offered),
                 std::all_of(reports.begin(), reports.end(), [](const StreamReport& r) { return r.durable; })
                     ? " durably"
                     : "",
