@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 #include "api/translate.h"
@@ -346,6 +347,18 @@ StatusOr<uint64_t> WriteStateFile(const std::string& path, const EngineState& st
   return static_cast<uint64_t>(file.ByteSizeLong());
 }
 
+namespace {
+
+// ReadStateFile's and ParseStateFile's answer once protobuf has (or has not) parsed the bytes.
+StatusOr<EngineState> StateFromParsedFile(bool parsed, const v1::StateFile& file, const std::string& name) {
+  if (!parsed) return InvalidArgument(name + " is not a fleetslam state file (it does not parse as fleetslam.v1.StateFile)");
+  auto state = FromProto(file);
+  if (!state.ok()) return state.status().WithContext(name);
+  return state;
+}
+
+}  // namespace
+
 StatusOr<EngineState> ReadStateFile(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) {
@@ -355,10 +368,14 @@ StatusOr<EngineState> ReadStateFile(const std::string& path) {
   v1::StateFile file;
   const bool parsed = file.ParseFromFileDescriptor(fd);
   ::close(fd);
-  if (!parsed) return InvalidArgument(path + " is not a fleetslam state file (it does not parse as fleetslam.v1.StateFile)");
-  auto state = FromProto(file);
-  if (!state.ok()) return state.status().WithContext(path);
-  return state;
+  return StateFromParsedFile(parsed, file, path);
+}
+
+StatusOr<EngineState> ParseStateFile(std::string_view bytes, const std::string& name) {
+  v1::StateFile file;
+  const bool parsed = bytes.size() <= static_cast<std::size_t>(std::numeric_limits<int>::max()) &&
+                      file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()));
+  return StateFromParsedFile(parsed, file, name);
 }
 
 StatusOr<v1::SaveStateResponse> SaveEngineState(const EngineState& state, const std::string& path,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "core/common/status.h"
 #include "core/engine/engine_state.h"
@@ -24,6 +25,9 @@ StatusOr<EngineState> FromProto(const v1::StateFile& file);
 StatusOr<uint64_t> WriteStateFile(const std::string& path, const EngineState& state, const std::string& server_version);
 // NOT_FOUND for a missing file, INVALID_ARGUMENT for one that is not a state file.
 StatusOr<EngineState> ReadStateFile(const std::string& path);
+// The same for a file's bytes already in memory (fuzz/state_file_fuzzer.cc); `name` stands for the path in
+// error messages.
+StatusOr<EngineState> ParseStateFile(std::string_view bytes, const std::string& name);
 
 // Saving an engine: its captured state (CaptureState) written with WriteStateFile, the missing directories of
 // `path` created first. The one way the server's SaveState, its save on shutdown and `fleetslam run

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "core/engine/fleet_engine.h"
 #include "core/sensor/test_rigs.h"
@@ -165,6 +166,14 @@ TEST(StateFileTest, WritesAtomicallyAndReadsBack) {
   EXPECT_EQ(ReadStateFile(dir + "/missing.fsstate").status().code(), StatusCode::kNotFound);
   std::ofstream(dir + "/junk.fsstate") << "this is not a protobuf message at all \xff\xff\xff";
   EXPECT_EQ(ReadStateFile(dir + "/junk.fsstate").status().code(), StatusCode::kInvalidArgument);
+  // The same bytes in memory (ParseStateFile): the same state, errors naming what the caller names.
+  std::ifstream file(path, std::ios::binary);
+  const std::string bytes_read((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const auto parsed = ParseStateFile(bytes_read, "memory");
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  EXPECT_EQ(parsed->vehicles[0].trajectory.size(), 2u);
+  EXPECT_EQ(ParseStateFile("\xff\xff\xff", "memory").status().message(),
+            "memory is not a fleetslam state file (it does not parse as fleetslam.v1.StateFile)");
   EXPECT_EQ(WriteStateFile(dir + "/no/such/dir/x.fsstate", ExampleState(), "1.0").status().code(), StatusCode::kInternal);
   std::filesystem::remove_all(dir);
 }

@@ -37,22 +37,27 @@ LogWriter::~LogWriter() {
 }
 
 StatusOr<std::unique_ptr<LogReader>> LogReader::Open(const std::string& path) {
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) return NotFound("cannot open log " + path + ": " + std::strerror(errno));
+  return FromStream(std::move(in), path);
+}
+
+StatusOr<std::unique_ptr<LogReader>> LogReader::FromStream(std::unique_ptr<std::istream> in, const std::string& name) {
   std::unique_ptr<LogReader> reader(new LogReader());
-  reader->path_ = path;
-  reader->in_.open(path, std::ios::binary);
-  if (!reader->in_) return NotFound("cannot open log " + path + ": " + std::strerror(errno));
+  reader->path_ = name;
+  reader->in_ = std::move(in);
   char magic[8] = {};
-  reader->in_.read(magic, 8);
-  if (reader->in_.gcount() != 8 || std::memcmp(magic, kLogMagic, 8) != 0) {
-    return InvalidArgument(path + " is not a fleetslam log (bad magic; expected \"FLSLMLOG\")");
+  reader->in_->read(magic, 8);
+  if (reader->in_->gcount() != 8 || std::memcmp(magic, kLogMagic, 8) != 0) {
+    return InvalidArgument(name + " is not a fleetslam log (bad magic; expected \"FLSLMLOG\")");
   }
-  reader->raw_ = std::make_unique<google::protobuf::io::IstreamInputStream>(&reader->in_);
+  reader->raw_ = std::make_unique<google::protobuf::io::IstreamInputStream>(reader->in_.get());
   bool clean_eof = false;
   if (!google::protobuf::util::ParseDelimitedFromZeroCopyStream(&reader->header_, reader->raw_.get(), &clean_eof)) {
-    return InvalidArgument(path + ": the log header is truncated or corrupt");
+    return InvalidArgument(name + ": the log header is truncated or corrupt");
   }
   if (reader->header_.format_version() != kLogFormatVersion) {
-    return InvalidArgument(path + ": log format version " + std::to_string(reader->header_.format_version()) +
+    return InvalidArgument(name + ": log format version " + std::to_string(reader->header_.format_version()) +
                            " is not supported (this build reads version " + std::to_string(kLogFormatVersion) + ")");
   }
   return reader;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <fstream>
+#include <istream>
 #include <memory>
 #include <string>
 
@@ -33,6 +34,9 @@ class LogWriter {
 class LogReader {
  public:
   static StatusOr<std::unique_ptr<LogReader>> Open(const std::string& path);
+  // A log from any stream (Open's file, a log in memory: fuzz/log_file_fuzzer.cc); `name` stands for the path
+  // in error messages.
+  static StatusOr<std::unique_ptr<LogReader>> FromStream(std::unique_ptr<std::istream> in, const std::string& name);
   const v1::LogHeader& header() const { return header_; }
   // Reads the next record: true with *record set, false at the end of the file or on error (then status()
   // says what is wrong, naming the record's index).
@@ -43,7 +47,7 @@ class LogReader {
  private:
   LogReader() = default;
   std::string path_;
-  std::ifstream in_;
+  std::unique_ptr<std::istream> in_;
   std::unique_ptr<google::protobuf::io::IstreamInputStream> raw_;
   v1::LogHeader header_;
   Status status_;

@@ -4,6 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <memory>
+#include <sstream>
 #include <vector>
 
 namespace fleetslam {
@@ -47,6 +50,38 @@ TEST(LogFileTest, WritesAndReadsBack) {
   }
   EXPECT_EQ(n, 100u);
   EXPECT_TRUE((*reader)->status().ok());
+}
+
+TEST(LogFileTest, ReadsALogFromAStream) {
+  const std::string path = TempPath("stream.log");
+  v1::LogHeader header;
+  header.set_description("in memory");
+  auto writer = LogWriter::Create(path, header);
+  ASSERT_TRUE(writer.ok());
+  for (uint64_t i = 1; i <= 3; ++i) {
+    v1::LogRecord r;
+    r.mutable_message()->set_seq(i);
+    ASSERT_TRUE((*writer)->Append(r).ok());
+  }
+  ASSERT_TRUE((*writer)->Close().ok());
+  std::ifstream file(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  auto reader = LogReader::FromStream(std::make_unique<std::istringstream>(bytes), "memory.log");
+  ASSERT_TRUE(reader.ok()) << reader.status().ToString();
+  EXPECT_EQ((*reader)->header().description(), "in memory");
+  v1::LogRecord r;
+  uint64_t n = 0;
+  while ((*reader)->Next(&r)) EXPECT_EQ(r.message().seq(), ++n);
+  EXPECT_EQ(n, 3u);
+  EXPECT_TRUE((*reader)->status().ok());
+  // Errors name the stream by the name given.
+  auto cut = LogReader::FromStream(std::make_unique<std::istringstream>(bytes.substr(0, bytes.size() - 1)), "memory.log");
+  ASSERT_TRUE(cut.ok());
+  while ((*cut)->Next(&r)) {
+  }
+  EXPECT_EQ((*cut)->status().message(), "memory.log: record 2 is truncated or corrupt");
+  EXPECT_EQ(LogReader::FromStream(std::make_unique<std::istringstream>("FLSLMLO"), "short.log").status().message(),
+            "short.log is not a fleetslam log (bad magic; expected \"FLSLMLOG\")");
 }
 
 TEST(LogFileTest, ScanLogCountsRecordsAndTheirStampSpan) {

@@ -5,7 +5,8 @@
 #
 #   scripts/install-deps.sh            build + test dependencies, and clang-format-14 for scripts/format.sh (default)
 #   scripts/install-deps.sh --container  also buildah and debootstrap for scripts/container-test.sh
-#   scripts/install-deps.sh --clang      also clang-14 for scripts/check-thread-safety.sh
+#   scripts/install-deps.sh --clang      also clang-14 for scripts/check-thread-safety.sh, and libFuzzer and the
+#                                        sanitizer runtimes (libclang-rt-14-dev) for scripts/check-fuzz.sh
 #   scripts/install-deps.sh --no-browser without chromium and python3-websocket (only the web map's browser
 #                                        test needs them; the Dockerfile's build stage runs no tests)
 set -euo pipefail
@@ -25,7 +26,7 @@ browser=(chromium python3-websocket)  # the web map's browser test (tests/e2e_we
 for arg in "$@"; do
   case "$arg" in
     --container) packages+=(buildah debootstrap) ;;
-    --clang) packages+=(clang-14) ;;
+    --clang) packages+=(clang-14 libclang-rt-14-dev) ;;
     --no-browser) browser=() ;;
     *) echo "install-deps: unknown option $arg (known: --container, --clang, --no-browser)" >&2; exit 2 ;;
   esac

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -37,16 +38,16 @@ Eigen::Isometry3d Pose(const json& row) {
   return T;
 }
 
-StatusOr<json> LoadTable(const fs::path& dir, const std::string& name) {
-  const fs::path path = dir / (name + ".json");
-  std::ifstream in(path);
-  if (!in) return NotFound("nuScenes table '" + path.string() + "' cannot be opened");
+constexpr const char* kTableNames[] = {"scene",      "sample",   "sensor",           "calibrated_sensor", "sample_data",
+                                       "ego_pose",   "sample_annotation", "instance", "category"};
+
+StatusOr<json> ParseTable(const std::string& text, const std::string& label) {
   try {
-    json table = json::parse(in);
-    if (!table.is_array()) return InvalidArgument(path.string() + ": expected a JSON array");
+    json table = json::parse(text);
+    if (!table.is_array()) return InvalidArgument(label + ": expected a JSON array");
     return table;
   } catch (const json::exception& e) {
-    return InvalidArgument(path.string() + ": " + e.what());
+    return InvalidArgument(label + ": " + e.what());
   }
 }
 
@@ -71,16 +72,17 @@ struct Tables {
   json scene, sample, sensor, calibrated_sensor, sample_data, ego_pose, sample_annotation, instance, category;
 };
 
-StatusOr<Tables> LoadTables(const fs::path& dir) {
+StatusOr<Tables> ParseTables(const std::map<std::string, std::string>& texts, const std::string& where) {
   Tables t;
-  const std::vector<std::pair<const char*, json*>> names = {
-      {"scene", &t.scene}, {"sample", &t.sample}, {"sensor", &t.sensor},
-      {"calibrated_sensor", &t.calibrated_sensor}, {"sample_data", &t.sample_data}, {"ego_pose", &t.ego_pose},
-      {"sample_annotation", &t.sample_annotation}, {"instance", &t.instance}, {"category", &t.category}};
-  for (const auto& [name, table] : names) {
-    StatusOr<json> loaded = LoadTable(dir, name);
-    if (!loaded.ok()) return loaded.status();
-    *table = std::move(*loaded);
+  json* const tables[] = {&t.scene,    &t.sample,            &t.sensor,   &t.calibrated_sensor, &t.sample_data,
+                          &t.ego_pose, &t.sample_annotation, &t.instance, &t.category};
+  for (std::size_t k = 0; k < std::size(kTableNames); ++k) {
+    const std::string name = kTableNames[k];
+    const auto text = texts.find(name);
+    if (text == texts.end()) return NotFound("nuScenes table '" + where + "/" + name + ".json' is missing");
+    StatusOr<json> parsed = ParseTable(text->second, where + "/" + name + ".json");
+    if (!parsed.ok()) return parsed.status();
+    *tables[k] = std::move(*parsed);
   }
   return t;
 }
@@ -91,7 +93,7 @@ double Yaw(const Eigen::Quaterniond& q) {
 }
 
 // Fills the rig, the sweeps and the samples; returns the ego_pose token of each sweep.
-Status ReadSensorData(const fs::path& scene_dir, const Tables& t, const std::string& scene_token,
+Status ReadSensorData(const NuScenesPcdReader& read_pcd, const Tables& t, const std::string& scene_token,
                       NuScenesSensorData* out, std::vector<std::string>* sweep_pose_tokens) {
   std::map<std::string, size_t> sample_index;
   for (const json& row : t.sample) {
@@ -129,7 +131,7 @@ Status ReadSensorData(const fs::path& scene_dir, const Tables& t, const std::str
     sweep.sample_token = r.row->at("sample_token").get<std::string>();
     sweep.is_key_frame = r.row->value("is_key_frame", false);
     sweep.filename = r.row->at("filename").get<std::string>();
-    StatusOr<RadarScan> scan = ReadNuScenesRadarPcd((scene_dir / sweep.filename).string(), r.channel);
+    StatusOr<RadarScan> scan = read_pcd(sweep.filename, r.channel);
     if (!scan.ok()) return scan.status();
     sweep.scan = std::move(*scan);
     out->samples[sample_index.at(sweep.sample_token)].sweep_indices.push_back(static_cast<int>(out->sweeps.size()));
@@ -225,28 +227,44 @@ RadarMount NuScenesRadarMount(const std::string& channel, const Eigen::Vector3d&
   return m;
 }
 
-StatusOr<NuScenesScene> ReadNuScenesScene(const std::string& scene_dir, const std::string& scene_name) {
-  const StatusOr<fs::path> dir = FindTablesDir(scene_dir);
-  if (!dir.ok()) return dir.status();
-  StatusOr<Tables> tables = LoadTables(*dir);
-  if (!tables.ok()) return tables.status();
+StatusOr<NuScenesScene> ParseNuScenesScene(const std::map<std::string, std::string>& tables,
+                                           const NuScenesPcdReader& read_pcd, const std::string& where,
+                                           const std::string& scene_name) {
+  StatusOr<Tables> parsed = ParseTables(tables, where);
+  if (!parsed.ok()) return parsed.status();
   NuScenesScene scene;
   try {
     std::string scene_token;
-    for (const json& row : tables->scene) {
+    for (const json& row : parsed->scene) {
       if (!scene_name.empty() && row.at("name") != scene_name) continue;
-      if (!scene_token.empty()) return InvalidArgument(dir->string() + "/scene.json: several scenes; name one");
+      if (!scene_token.empty()) return InvalidArgument(where + "/scene.json: several scenes; name one");
       scene_token = row.at("token").get<std::string>();
       scene.sensor_data.scene_name = row.at("name").get<std::string>();
     }
-    if (scene_token.empty()) return NotFound(dir->string() + "/scene.json: scene '" + scene_name + "' not found");
+    if (scene_token.empty()) return NotFound(where + "/scene.json: scene '" + scene_name + "' not found");
     std::vector<std::string> pose_tokens;
-    FLEETSLAM_RETURN_IF_ERROR(ReadSensorData(scene_dir, *tables, scene_token, &scene.sensor_data, &pose_tokens));
-    FLEETSLAM_RETURN_IF_ERROR(ReadGroundTruth(*tables, scene.sensor_data, pose_tokens, &scene.ground_truth));
+    FLEETSLAM_RETURN_IF_ERROR(ReadSensorData(read_pcd, *parsed, scene_token, &scene.sensor_data, &pose_tokens));
+    FLEETSLAM_RETURN_IF_ERROR(ReadGroundTruth(*parsed, scene.sensor_data, pose_tokens, &scene.ground_truth));
   } catch (const json::exception& e) {
-    return InvalidArgument(dir->string() + ": malformed table: " + e.what());
+    return InvalidArgument(where + ": malformed table: " + e.what());
   }
   return scene;
+}
+
+StatusOr<NuScenesScene> ReadNuScenesScene(const std::string& scene_dir, const std::string& scene_name) {
+  const StatusOr<fs::path> dir = FindTablesDir(scene_dir);
+  if (!dir.ok()) return dir.status();
+  std::map<std::string, std::string> tables;
+  for (const char* name : kTableNames) {
+    const fs::path path = *dir / (std::string(name) + ".json");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return NotFound("nuScenes table '" + path.string() + "' cannot be opened");
+    tables[name].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const NuScenesPcdReader read_pcd = [&scene_dir](const std::string& filename, const std::string& channel) {
+    return ReadNuScenesRadarPcd((fs::path(scene_dir) / filename).string(), channel);
+  };
+  return ParseNuScenesScene(tables, read_pcd, dir->string(), scene_name);
 }
 
 }  // namespace fleetslam

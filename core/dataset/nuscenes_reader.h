@@ -12,6 +12,8 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,5 +94,13 @@ RadarMount NuScenesRadarMount(const std::string& channel, const Eigen::Vector3d&
 // the tables hold several (empty: the tables must hold exactly one). NOT_FOUND for missing files,
 // INVALID_ARGUMENT for malformed content (the message names the file and the row).
 StatusOr<NuScenesScene> ReadNuScenesScene(const std::string& scene_dir, const std::string& scene_name = "");
+
+// ReadNuScenesScene's reading of what it has loaded: `tables` maps each table's name ("scene", "sample_data",
+// ...) to its JSON text, `read_pcd(filename, channel)` gives the scan of a sample_data row's file. `where`
+// names the tables' folder in error messages. Also used by fuzz/nuscenes_tables_fuzzer.cc.
+using NuScenesPcdReader = std::function<StatusOr<RadarScan>(const std::string& filename, const std::string& channel)>;
+StatusOr<NuScenesScene> ParseNuScenesScene(const std::map<std::string, std::string>& tables,
+                                           const NuScenesPcdReader& read_pcd, const std::string& where,
+                                           const std::string& scene_name = "");
 
 }  // namespace fleetslam
