@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -96,7 +97,7 @@ StatusOr<RadarScan> ParseNuScenesRadarPcd(std::string_view bytes, const std::str
         (f.type == 'F' && f.size != 4)) {
       return InvalidArgument(what + ": field '" + names[i] + "' has unsupported SIZE/TYPE/COUNT");
     }
-    record_size += static_cast<size_t>(f.size * count);
+    record_size += static_cast<size_t>(f.size) * static_cast<size_t>(count);  // size_t: no int overflow
     fields[names[i]] = f;
   }
   std::array<Field, kFieldNames.size()> layout;  // in kFieldNames order
@@ -124,7 +125,13 @@ StatusOr<RadarScan> ParseNuScenesRadarPcd(std::string_view bytes, const std::str
                                            kFieldNames.begin());
       return Decode(rec, layout[i]);
     };
-    auto code = [&](const char* name) { return static_cast<uint32_t>(std::max(0.0, get(name))); };
+    // Codes are unsigned integers: negative or NaN reads as 0, and beyond 2^32 - 1 (only a float field can hold
+    // that) as 2^32 - 1, which is no valid code either; a plain cast of such a value is undefined behaviour.
+    auto code = [&](const char* name) {
+      const double v = get(name);
+      if (!(v > 0.0)) return uint32_t{0};
+      return v >= 4294967295.0 ? std::numeric_limits<uint32_t>::max() : static_cast<uint32_t>(v);
+    };
     Ars408Cluster c;
     c.cluster_id = code("id");
     c.dyn_prop = code("dyn_prop");

@@ -58,5 +58,27 @@ TEST(NuScenesPcdTest, RejectsMalformedFiles) {
   EXPECT_EQ(ReadNuScenesRadarPcd("/nonexistent/x.pcd", "r").status().code(), StatusCode::kNotFound);
 }
 
+// Found with fuzz/nuscenes_pcd_fuzzer.cc: SIZE * COUNT beyond int and a code field holding a float beyond uint32
+// were undefined behaviour (UBSan: signed integer overflow; 1e+20 outside the range of unsigned int).
+TEST(NuScenesPcdTest, HugeCountsAndCodesAreNoUndefinedBehaviour) {
+  const std::string good = testing::MakeRadarPcd({testing::PcdPoint{}}, 0);
+  std::string huge_count = good;
+  huge_count.replace(huge_count.find("COUNT 1 1 1"), 11, "COUNT 1073741824 1 1");
+  const auto counted = ParseNuScenesRadarPcd(huge_count, "r", "count.pcd");
+  EXPECT_EQ(counted.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(counted.status().message().find("need more than the"), std::string::npos) << counted.status().message();
+
+  // `id` as a 4-byte float holding 1e20: the largest uint32 (no valid cluster id), as a negative one reads 0.
+  std::string float_id = good;
+  float_id.replace(float_id.find("SIZE 4 4 4 1 2"), 14, "SIZE 4 4 4 1 4");
+  float_id.replace(float_id.find("TYPE F F F I I"), 14, "TYPE F F F I F");
+  const std::size_t data = float_id.find("DATA binary\n") + 12;
+  const float big = 1e20f;
+  float_id.replace(data + 13, 2, std::string(reinterpret_cast<const char*>(&big), 4));  // after x y z dyn_prop
+  const auto scan = ParseNuScenesRadarPcd(float_id, "r", "id.pcd");
+  ASSERT_TRUE(scan.ok()) << scan.status().ToString();
+  EXPECT_EQ(scan->detections.at(0).ars408->cluster_id, 4294967295u);
+}
+
 }  // namespace
 }  // namespace fleetslam

@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "core/common/math.h"
@@ -21,7 +22,25 @@ using nlohmann::json;
 
 constexpr double kMaxBoxVelocityGapS = 1.5;  // the nuScenes devkit's box_velocity(max_time_diff)
 
-int64_t MicrosToNanos(const json& v) { return v.get<int64_t>() * 1000; }
+// A table value the reader cannot use; caught, with json's own exceptions, as a malformed table.
+struct MalformedValue : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Time stamps are integer microseconds in [0, 9 * 10^15] (up to the year 2255): their nanoseconds, and those
+// +-1 s (ReadGroundTruth's span), fit int64. A float's conversion or the product beyond int64 would be undefined
+// behaviour (found by fuzz/nuscenes_tables_fuzzer.cc).
+constexpr int64_t kMaxStampUs = 9'000'000'000'000'000;
+
+int64_t MicrosToNanos(const json& v) {
+  const bool in_range = v.is_number_unsigned() ? v.get<uint64_t>() <= static_cast<uint64_t>(kMaxStampUs)
+                        : v.is_number_integer() ? v.get<int64_t>() >= 0 && v.get<int64_t>() <= kMaxStampUs
+                                                : false;
+  if (!in_range) {
+    throw MalformedValue("timestamp " + v.dump() + ": not an integer number of microseconds in [0, 9e15]");
+  }
+  return v.get<int64_t>() * 1000;
+}
 
 Eigen::Vector3d Vec3(const json& v) { return Eigen::Vector3d(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>()); }
 
@@ -246,6 +265,8 @@ StatusOr<NuScenesScene> ParseNuScenesScene(const std::map<std::string, std::stri
     FLEETSLAM_RETURN_IF_ERROR(ReadSensorData(read_pcd, *parsed, scene_token, &scene.sensor_data, &pose_tokens));
     FLEETSLAM_RETURN_IF_ERROR(ReadGroundTruth(*parsed, scene.sensor_data, pose_tokens, &scene.ground_truth));
   } catch (const json::exception& e) {
+    return InvalidArgument(where + ": malformed table: " + e.what());
+  } catch (const MalformedValue& e) {
     return InvalidArgument(where + ": malformed table: " + e.what());
   }
   return scene;

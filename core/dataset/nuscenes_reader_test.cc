@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 
+#include "core/dataset/nuscenes_pcd.h"
 #include "core/dataset/testing/nuscenes_fixture.h"
 
 namespace fleetslam {
@@ -92,6 +96,43 @@ TEST(NuScenesReaderTest, ReadsTinyScene) {
   fs::remove(dir / "v1.0-test" / "instance.json");
   EXPECT_EQ(ReadNuScenesScene(dir.string()).status().code(), StatusCode::kNotFound);
   EXPECT_EQ(ReadNuScenesScene((dir / "nope").string()).status().code(), StatusCode::kNotFound);
+}
+
+// The tables of a scene folder as ParseNuScenesScene takes them.
+std::map<std::string, std::string> TablesOf(const fs::path& tables_dir) {
+  std::map<std::string, std::string> tables;
+  for (const auto& entry : fs::directory_iterator(tables_dir)) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    tables[entry.path().stem().string()].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return tables;
+}
+
+// Found with fuzz/nuscenes_tables_fuzzer.cc: a timestamp of 1e300 (float to int64) or 9e18 (times 1000) was
+// undefined behaviour (UBSan); stamps are integer microseconds in [0, 9e15] now, others refused naming the value.
+TEST(NuScenesReaderTest, ParsesTablesInMemoryAndRefusesStampsBeyondInt64Nanoseconds) {
+  const fs::path dir = WriteTinyScene();
+  const std::map<std::string, std::string> tables = TablesOf(dir / "v1.0-test");
+  const NuScenesPcdReader read_pcd = [&dir](const std::string& filename, const std::string& channel) {
+    return ReadNuScenesRadarPcd((dir / filename).string(), channel);
+  };
+  const StatusOr<NuScenesScene> scene = ParseNuScenesScene(tables, read_pcd, "memory");
+  ASSERT_TRUE(scene.ok()) << scene.status().ToString();
+  EXPECT_EQ(scene->sensor_data.sweeps.size(), 2u);
+  for (const std::string stamp : {"1e300", "9000000000000000000", "18446744073709551615", "-1", "1.5", "\"7\""}) {
+    std::map<std::string, std::string> bad = tables;
+    const std::size_t at = bad["sample"].find("1000000");
+    ASSERT_NE(at, std::string::npos);
+    bad["sample"].replace(at, 7, stamp);
+    const StatusOr<NuScenesScene> refused = ParseNuScenesScene(bad, read_pcd, "memory");
+    EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument) << stamp;
+    EXPECT_NE(refused.status().message().find("timestamp"), std::string::npos) << refused.status().message();
+  }
+  std::map<std::string, std::string> missing = tables;
+  missing.erase("category");
+  EXPECT_EQ(ParseNuScenesScene(missing, read_pcd, "memory").status().message(),
+            "nuScenes table 'memory/category.json' is missing");
+  fs::remove_all(dir);
 }
 
 TEST(NuScenesReaderTest, ReadsRealScene0523) {
