@@ -1,5 +1,5 @@
 // IngestRequest validation and translation, as the server's Ingest stream does it per frame
-// (server/ingest_handler.cc): the bytes as a fleetslam.v1.IngestRequest, its `message` translated by
+// (server/ingest_reactor.cc): the bytes as a fleetslam.v1.IngestRequest, its `message` translated by
 // FromProto (api/translate.h) and checked by ValidateSensorMessage (core/sensor/message_validation.h) against
 // a fixed rig (radars "front", "side" with a 360 deg field of view; point cloud "lidar").
 // Checks that neither crashes, hangs nor allocates without bound, and that a message that passes
