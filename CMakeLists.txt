@@ -26,6 +26,7 @@ if(FLEETSLAM_THREAD_SAFETY AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FLEETSLAM_THREAD_SAFETY needs Clang (-DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
 endif()
 include(FleetslamLayering)
+include(FleetslamSanitize)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED CONFIG)

@@ -33,6 +33,9 @@ function(fleetslam_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # Also labelled with its folder (core/engine, server, tests, ...): scripts/test.sh --sanitize thread selects by it.
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  list(APPEND ARG_LABELS ${folder})
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
