@@ -101,8 +101,9 @@ TEST(TrajectoryBuilderTest, MapsOnlyStaticDetectionsAtTheFusedPoseAndTracksTheMo
   }
   EXPECT_LE(far_from_static, static_cast<int>(rays.size() / 100)) << "moving detections must not be mapped";
   // The car: one tracked object moving at ~8 m/s across.
-  ASSERT_FALSE(builder.objects().empty());
-  const WorldObject& car = builder.objects().front();
+  const std::vector<WorldObject> objects = builder.objects();  // a copy: `car` must not refer into a temporary
+  ASSERT_FALSE(objects.empty());
+  const WorldObject& car = objects.front();
   EXPECT_GT(car.velocity_world_mps.y(), 5.0);
   EXPECT_GT(car.num_detections, 1);
   // Its covariance (x, y, v_x, v_y) in world axes: symmetric, positive, the velocity below the tracker's prior.
