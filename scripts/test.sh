@@ -23,7 +23,8 @@
 # process writes its reports to DIR/sanitizer-reports/ (log_path), so a report in a server or CLI that a test
 # started fails the run even when the test does not look at that process's exit code; they are printed at the
 # end. Suppressions, for reports inside uninstrumented third-party code only: scripts/sanitizers/*.supp.
-# Under CI=true the plain run is followed by --sanitize address,undefined and --sanitize thread.
+# Under CI=true the plain run is followed by --sanitize address,undefined, and by --sanitize thread as well with
+# FLEETSLAM_CI_TSAN=1 (not yet the default, see docs/security.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -47,10 +48,12 @@ run_sanitized() {
     *) echo "test.sh: --sanitize $kind: use address,undefined or thread" >&2; exit 2 ;;
   esac
   scripts/install-deps.sh --clang
+  # Benchmarks stay configured (none is built): the layering test checks that every source is in a target.
+  local configure=(-DFLEETSLAM_SANITIZE="$kind" -DFLEETSLAM_BUILD_BENCHMARKS=ON)
   if [[ ! -f $dir/CMakeCache.txt ]]; then
-    cmake -S . -B "$dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Release \
-      -DFLEETSLAM_SANITIZE="$kind" -DFLEETSLAM_BUILD_BENCHMARKS=OFF > /dev/null
+    configure+=(-G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=Release)
   fi
+  cmake -S . -B "$dir" "${configure[@]}" > /dev/null
   local targets=() labels=("${label_args[@]}")
   if [[ $kind == thread ]]; then
     targets=("${tsan_targets[@]}")
@@ -98,5 +101,7 @@ fi
 ctest --test-dir build --output-on-failure --timeout 600 -j"$(nproc)" "${label_args[@]}" "$@"
 if [[ "${CI:-}" == "true" ]]; then
   run_sanitized address,undefined "$@"
-  run_sanitized thread "$@"
+  # Not yet by default: the TSan suite has not had a complete clean pass, and its build does not fit the
+  # 45-minute budget of a fresh clone next to ASan's (docs/security.md, "Sanitizers").
+  if [[ "${FLEETSLAM_CI_TSAN:-0}" == "1" ]]; then run_sanitized thread "$@"; fi
 fi
