@@ -9,7 +9,8 @@
 # Warnings in project code are errors here (FLEETSLAM_WERROR=ON), locally as in CI: this script is the gate, and
 # a warning that only CI rejects would be found a push later. Under CI=true the Clang thread-safety analysis of
 # the engine and the service runs too (scripts/check-thread-safety.sh; it needs clang-14 and a second build
-# directory, so locally it runs only when asked: CI=true, or that script directly).
+# directory, so locally it runs only when asked: CI=true, or that script directly), and so does the fuzz smoke
+# (scripts/check-fuzz.sh: build-fuzz/, every harness for 10 s).
 #
 # --sanitize (docs/security.md, "Sanitizers"): a clang-14 build with -DFLEETSLAM_SANITIZE=... into its own
 # directory, sharing the one ccache with build/ and build-clang/, of only what the chosen tests need, then ctest
@@ -98,6 +99,8 @@ if [[ "${CI:-}" == "true" ]]; then
 fi
 ctest --test-dir build --output-on-failure --timeout 600 -j"$(nproc)" "${label_args[@]}" "$@"
 if [[ "${CI:-}" == "true" ]]; then
+  # The libFuzzer harnesses of every parser of outside input, 10 s each (docs/security.md, "Fuzzing").
+  scripts/check-fuzz.sh
   # Not yet by default (docs/security.md, "Sanitizers"): two simulator tests fail in the clang-14 build for a
   # reason that is no sanitizer report, and the TSan suite has not had a complete pass.
   if [[ "${FLEETSLAM_CI_ASAN:-0}" == "1" ]]; then run_sanitized address,undefined "$@"; fi
