@@ -193,16 +193,22 @@ class ScanBuilder {
     const int clutter = static_cast<int>(std::floor(random_.Uniform() * 3.0));
     for (int i = 0; i < clutter; ++i) {
       const double range = mount_.min_range_m + random_.Uniform() * (mount_.max_range_m - mount_.min_range_m);
-      Add(range, (2.0 * random_.Uniform() - 1.0) * half_fov_, -5.0 + random_.Normal(5.0), random_.Normal(8.0),
-          Kind::kClutter, false);
+      // One draw per statement, here and below: the order of a call's arguments is unspecified, so draws made
+      // inside one call would give gcc and clang different worlds from the same seed (the order is gcc's).
+      const double range_rate = random_.Normal(8.0);
+      const double rcs = -5.0 + random_.Normal(5.0);
+      const double az = (2.0 * random_.Uniform() - 1.0) * half_fov_;
+      Add(range, az, rcs, range_rate, Kind::kClutter, false);
     }
     // Interference from another radar: now and then a burst of detections with implausible range rates.
     if (random_.Uniform() < 0.01) {
       const int burst = 5 + static_cast<int>(random_.Uniform() * 10.0);
       for (int i = 0; i < burst; ++i) {
         const double range = mount_.min_range_m + random_.Uniform() * (mount_.max_range_m - mount_.min_range_m);
-        Add(range, (2.0 * random_.Uniform() - 1.0) * half_fov_, 0.0,
-            (random_.Uniform() < 0.5 ? -1.0 : 1.0) * (40.0 + 40.0 * random_.Uniform()), Kind::kInterference, false);
+        const double sign = random_.Uniform() < 0.5 ? -1.0 : 1.0;
+        const double range_rate = sign * (40.0 + 40.0 * random_.Uniform());
+        const double az = (2.0 * random_.Uniform() - 1.0) * half_fov_;
+        Add(range, az, 0.0, range_rate, Kind::kInterference, false);
       }
     }
   }

@@ -135,16 +135,21 @@ class VehicleSimulator {
     const double yaw_rate = v * p.curvature_1pm;
     Imu imu;
     imu.angular_velocity_radps.z() = yaw_rate * errors_.yaw_rate_gain + errors_.yaw_rate_bias_radps + random_.Normal(0.003);
-    imu.linear_acceleration_mps2 = Eigen::Vector3d(v_.AccelerationAt(NanosToSeconds(t)) + random_.Normal(0.05),
-                                                   v * yaw_rate + random_.Normal(0.05), 9.81 + random_.Normal(0.05));
+    // One draw per statement (the order of a call's arguments is unspecified; this is gcc's).
+    const double up_mps2 = 9.81 + random_.Normal(0.05);
+    const double lateral_mps2 = v * yaw_rate + random_.Normal(0.05);
+    const double forward_mps2 = v_.AccelerationAt(NanosToSeconds(t)) + random_.Normal(0.05);
+    imu.linear_acceleration_mps2 = Eigen::Vector3d(forward_mps2, lateral_mps2, up_mps2);
     return imu;
   }
 
   GnssFix MakeGnss(int64_t t) {
     const Rigid2d T = PoseAt(t).T_world_vehicle;
     const Eigen::Vector2d antenna = T * v_.vehicle.rig.gnss_antenna_vehicle_m.head<2>();
-    const GeodeticPoint g = frame_.FromEnu(
-        Eigen::Vector3d(antenna.x() + random_.Normal(1.5), antenna.y() + random_.Normal(1.5), random_.Normal(3.0)));
+    const double up_m = random_.Normal(3.0);  // one draw per statement, in gcc's order (see MakeImu)
+    const double north_m = antenna.y() + random_.Normal(1.5);
+    const double east_m = antenna.x() + random_.Normal(1.5);
+    const GeodeticPoint g = frame_.FromEnu(Eigen::Vector3d(east_m, north_m, up_m));
     return GnssFix{g.latitude_deg, g.longitude_deg, g.altitude_m, 1.5, 3.0, GnssFixType::kSingle};
   }
 

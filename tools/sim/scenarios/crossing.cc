@@ -41,7 +41,9 @@ StatusOr<Scenario> Crossing(ScenarioParams*) {
   for (std::size_t i = 0; i < s.roads.size(); ++i) {
     build::AddCurbs(s.roads, i, &w);
     for (int side : {+1, -1}) {
-      build::AddBuildingsAlong(s.roads, i, side, 3.5, random.Uniform(22.0, 34.0), 14.0, random.Uniform(4.0, 8.0), 0.85, &random, &w);
+      const double gap_m = random.Uniform(4.0, 8.0);  // one draw per statement: argument order is unspecified
+      const double length_m = random.Uniform(22.0, 34.0);
+      build::AddBuildingsAlong(s.roads, i, side, 3.5, length_m, 14.0, gap_m, 0.85, &random, &w);
       const Pole light{{0, 0}, 0.12, 5.0, ObjectKind::kLightPost};
       build::AddPolesAlong(s.roads, i, side, 0.6, 30.0, side > 0 ? 5.0 : 20.0, light, 1.0, &random, &w);
     }

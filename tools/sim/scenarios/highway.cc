@@ -74,7 +74,12 @@ StatusOr<Scenario> Highway(ScenarioParams*) {
   for (double x = 1000.0; x < 6400.0; x += 2000.0) w.poles.push_back({AxisPoint(h, x, -18.5), 0.15, 8.0, ObjectKind::kSign});
   for (double x = 0.0; x < 6475.0; x += 25.0) {
     for (double side : {-1.0, 1.0}) {
-      if (random.Chance(0.5)) w.vegetation.push_back({AxisPoint(h, x + random.Uniform(0, 20), side * random.Uniform(22, 30)), random.Uniform(1.5, 3.0), -8.0, 0.8});
+      if (!random.Chance(0.5)) continue;
+      // One draw per statement: the order of a call's arguments is unspecified (this is gcc's).
+      const double lateral_m = side * random.Uniform(22, 30);
+      const double along_m = x + random.Uniform(0, 20);
+      const double radius_m = random.Uniform(1.5, 3.0);
+      w.vegetation.push_back({AxisPoint(h, along_m, lateral_m), radius_m, -8.0, 0.8});
     }
   }
 

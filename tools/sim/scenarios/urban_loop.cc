@@ -134,7 +134,8 @@ void AddTown(Scenario* s) {
     w.vegetation.push_back({{x, 293.0}, 1.2, -8.0, 0.5});
   }
   for (int k = 0; k < 60; ++k) {
-    const Vector2d p(random.Uniform(215.0, 385.0), random.Uniform(165.0, 285.0));
+    const double y = random.Uniform(165.0, 285.0);  // one draw per statement: argument order is unspecified
+    const Vector2d p(random.Uniform(215.0, 385.0), y);
     if (random.Chance(0.6)) w.poles.push_back({p, random.Uniform(0.2, 0.4), 2.0, ObjectKind::kTree});
     else w.vegetation.push_back({p, random.Uniform(1.0, 2.5), -8.0, 0.6});
   }
