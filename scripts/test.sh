@@ -101,8 +101,8 @@ ctest --test-dir build --output-on-failure --timeout 600 -j"$(nproc)" "${label_a
 if [[ "${CI:-}" == "true" ]]; then
   # The libFuzzer harnesses of every parser of outside input, 10 s each (docs/security.md, "Fuzzing").
   scripts/check-fuzz.sh
-  # Not yet by default (docs/security.md, "Sanitizers"): two simulator tests fail in the clang-14 build for a
-  # reason that is no sanitizer report, and the TSan suite has not had a complete pass.
+  # Not yet by default (docs/security.md, "Sanitizers"): neither suite has had a complete green pass, and both
+  # builds uncached would strain the 45-minute budget of a fresh clone.
   if [[ "${FLEETSLAM_CI_ASAN:-0}" == "1" ]]; then run_sanitized address,undefined "$@"; fi
   if [[ "${FLEETSLAM_CI_TSAN:-0}" == "1" ]]; then run_sanitized thread "$@"; fi
 fi
