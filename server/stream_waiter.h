@@ -33,7 +33,7 @@ class StreamWaiter {
   // Checks `check` every `period` (the first time within one period) until it passes or `deadline` passes.
   void Add(Check check, std::chrono::milliseconds period, Clock::time_point deadline, Then then)
       FLEETSLAM_EXCLUDES(mu_);
-  // Waits in progress (for tests and the metrics).
+  // Waits in progress (tests read it).
   std::size_t pending() const FLEETSLAM_EXCLUDES(mu_);
 
  private:
